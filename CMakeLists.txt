@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(superclothoid VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Sketch to animation with super-clothoid rods")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(SUPERCLOTHOID_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(SUPERCLOTHOID_TOP_LEVEL ON)
+endif()
+option(SUPERCLOTHOID_BUILD_TESTS "Build the GoogleTest suite" ${SUPERCLOTHOID_TOP_LEVEL})
+option(SUPERCLOTHOID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${SUPERCLOTHOID_TOP_LEVEL})
+option(SUPERCLOTHOID_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(SuperclothoidHelpers)
+
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(geometry)
+add_subdirectory(fitting)
+add_subdirectory(physics)
+add_subdirectory(render)
+add_subdirectory(apps)
+
+if(SUPERCLOTHOID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

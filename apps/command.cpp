@@ -1,0 +1,10 @@
+#include "command.h"
+
+namespace sc::app {
+
+std::vector<CommandInfo>& commandRegistry() {
+  static std::vector<CommandInfo> registry;
+  return registry;
+}
+
+}  // namespace sc::app

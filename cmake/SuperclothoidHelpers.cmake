@@ -1,0 +1,34 @@
+# Shared build helpers: warnings, one-line test registration.
+
+# superclothoid_warnings(target): the project's warning set, clean by policy.
+function(superclothoid_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+endfunction()
+
+# superclothoid_library(name SOURCES ... DEPS ...): a library target per folder,
+# superclothoid_<name> with the alias superclothoid::<name> and include/ public.
+function(superclothoid_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(superclothoid_${name} ${ARG_SOURCES})
+  add_library(superclothoid::${name} ALIAS superclothoid_${name})
+  target_include_directories(superclothoid_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(superclothoid_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(superclothoid_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  superclothoid_warnings(superclothoid_${name})
+endfunction()
+
+# superclothoid_test(name SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable,
+# registered with CTest test by test (gtest_discover_tests).
+function(superclothoid_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  superclothoid_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()

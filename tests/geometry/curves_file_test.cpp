@@ -1,0 +1,87 @@
+#include "superclothoid/geometry/curves_file.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+namespace sc {
+namespace {
+
+CurvesDocument parse(const std::string& text) {
+  const auto doc = JsonView::parseString(text, "curves.json");
+  return parseCurvesDocument(doc.root());
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CurvesFile, RoundTripsThroughAFile) {
+  CurvesDocument doc;
+  doc.width = 640;
+  doc.height = 480;
+  CurveRecord a;
+  a.name = "stem";
+  a.stroke = 0;
+  a.curve = AngleBasisCurve(CurveModel::Clothoid, Vec2(1, 2), 0.3, {10, 20}, {0.1, -0.2, 0.05});
+  a.rmsError = 0.4;
+  a.maxError = 0.9;
+  a.color = "#336699";
+  a.strokeWidth = 3;
+  CurveRecord b;
+  b.name = "leaf";
+  b.stroke = 0;
+  b.curve = AngleBasisCurve(CurveModel::Polyline, Vec2(3, 4), -1.0, {1, 2, 3}, {0.5, -0.25});
+  b.joinedTo = 0;
+  b.cornerAngle = 1.2;
+  doc.curves = {a, b};
+  const auto file = std::filesystem::path(::testing::TempDir()) / "roundtrip_curves.json";
+  writeCurvesFile(file, doc);
+  const CurvesDocument back = readCurvesFile(file);
+  ASSERT_EQ(back.curves.size(), 2u);
+  EXPECT_EQ(back.width, 640);
+  EXPECT_EQ(back.curves[0].name, "stem");
+  EXPECT_EQ(back.curves[0].curve.coordinates(), a.curve.coordinates());
+  EXPECT_EQ(back.curves[0].curve.lengths(), a.curve.lengths());
+  EXPECT_EQ(back.curves[0].curve.origin(), a.curve.origin());
+  EXPECT_EQ(back.curves[0].color.value(), "#336699");
+  EXPECT_EQ(back.curves[1].curve.model(), CurveModel::Polyline);
+  EXPECT_EQ(back.curves[1].joinedTo.value(), 0);
+  EXPECT_DOUBLE_EQ(back.curves[1].cornerAngle.value(), 1.2);
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".partial"));
+}
+
+TEST(CurvesFile, ErrorsNameFilePathAndExpectation) {
+  EXPECT_EQ(errorOf(R"({"curves": [{"model": "clothoid", "r0": [0, 0], "lengths": [1],
+                                    "kappa": [0, 0]}]})"),
+            "curves.json: $.curves[0]: missing required field \"theta0\"");
+  EXPECT_EQ(errorOf(R"({"curves": [{"model": "clothoid", "r0": [0, 0], "theta0": 0,
+                                    "lengths": [1, -2], "kappa": [0, 0, 0]}]})"),
+            "curves.json: $.curves[0].lengths[1]: expected a number > 0, got -2");
+  EXPECT_EQ(errorOf(R"({"curves": [{"model": "arcs", "r0": [0, 0], "theta0": 0,
+                                    "lengths": [1, 2], "kappa": [0]}]})"),
+            "curves.json: $.curves[0].kappa: a arcs curve with 2 elements needs 2 values, got 1");
+  EXPECT_EQ(errorOf(R"({"curves": [{"model": "spline", "r0": [0, 0], "theta0": 0,
+                                    "lengths": [1], "kappa": [0]}]})")
+                .substr(0, 52),
+            "curves.json: $.curves[0].model: unknown model \"splin");
+  EXPECT_EQ(errorOf(R"({"curves": [{"model": "arcs", "r0": "here", "theta0": 0,
+                                    "lengths": [1], "kappa": [0]}]})"),
+            "curves.json: $.curves[0].r0: expected [x, y], got a string");
+  EXPECT_EQ(errorOf(R"({"curves": 3})"), "curves.json: $.curves: expected an array, got 3");
+  EXPECT_NE(errorOf("{\"curves\": [\n  {,}]}").find("curves.json: line 2, column 4: invalid JSON"),
+            std::string::npos)
+      << errorOf("{\"curves\": [\n  {,}]}");
+}
+
+TEST(CurvesFile, MissingFileIsAnInputError) {
+  EXPECT_THROW(readCurvesFile("/nonexistent/curves.json"), InputError);
+}
+
+}  // namespace
+}  // namespace sc
