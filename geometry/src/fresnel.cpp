@@ -6,6 +6,9 @@
 // square), so the absolute accuracy holds for every real x.
 //
 // Generalized integrals F(a, b, c) = X + iY = int_0^1 exp(i (a t^2/2 + b t + c)) dt:
+//  * small total phase (|b + a/2| <= kMidpointBeta and |a| <= kMidpointSlope, the common case
+//    of rod elements): expand about the midpoint t = 1/2, where the odd moments vanish and
+//    the double series has only positive-magnitude real coefficients (no cancellation);
 //  * |a| <= kSmallSlope: F = e^{ic} sum_n (i a / 2)^n / n! m_{2n}(b), with the moments
 //    m_k(b) = int_0^1 t^k e^{ibt} dt by forward recurrence where it is stable (|b| large
 //    against k) and otherwise by a power series for the highest moment and downward
@@ -29,6 +32,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kSeriesLimit = 1.5;   // below: power series of E(z) = C(z) + i S(z)
 constexpr double kSmallSlope = 1e-2;   // |a| at or below: series in a
 constexpr double kEps = 1e-17;         // series/continued-fraction stopping test
+constexpr double kMidpointBeta = 2.5;  // |b + a/2| at or below, with |a| <= kMidpointSlope:
+constexpr double kMidpointSlope = 5.0; //   the midpoint series
 
 // E(z) = C(z) + i S(z) by its power series, |z| < kSeriesLimit:
 // E(z) = sum_k (i pi z^2 / 2)^k / k! * z / (2k + 1).
@@ -128,6 +133,56 @@ void moments(double b, int K, Complex* m) {
   for (int k = K; k >= 1; --k) m[k - 1] = (eib - ib * m[k]) / double(k);
 }
 
+// F = e^{i phi(1/2)} int_{-1/2}^{1/2} e^{i (beta u + a u^2 / 2)} du, beta = b + a/2, and
+// int_{-1/2}^{1/2} u^{2m} du = 4^{-m} / (2m + 1):
+// F e^{-i phi(1/2)} = sum_n (i a / 8)^n / n! sum_p (-1)^p (beta / 2)^{2p} / (2p)! / (2p + 2n + 1).
+// 1 / k for k < 128: divisions dominate the series loops otherwise.
+struct Reciprocals {
+  double value[128];
+  constexpr Reciprocals() : value() {
+    value[0] = 0.0;
+    for (int k = 1; k < 128; ++k) value[k] = 1.0 / k;
+  }
+};
+constexpr Reciprocals kInv;
+
+Complex generalizedMidpoint(double a, double b, double c) {
+  const double beta = b + 0.5 * a;
+  const double w = 0.25 * beta * beta;  // (beta / 2)^2 <= 1.57
+  // (-w)^p / (2p)! for p < kTerms; with w <= 1.57, 12 terms reach 1.57^12 / 24! < 1e-21.
+  constexpr int kTerms = 12;
+  double wTerms[kTerms];
+  wTerms[0] = 1.0;
+  int p = 1;
+  for (; p < kTerms; ++p) {
+    wTerms[p] = -wTerms[p - 1] * w * kInv.value[2 * p - 1] * kInv.value[2 * p];
+    if (std::abs(wTerms[p]) < 1e-18) {
+      ++p;
+      break;
+    }
+  }
+  const int pTerms = p;
+  const double alpha = 0.125 * a;  // |alpha| <= 0.625
+  double re = 0.0, im = 0.0;
+  double slopeTerm = 1.0;  // (a / 8)^n / n!
+  for (int n = 0; n < 30; ++n) {
+    double inner = 0.0;
+    for (int q = 0; q < pTerms; ++q) inner += wTerms[q] * kInv.value[2 * q + 2 * n + 1];
+    const double value = slopeTerm * inner;
+    switch (n & 3) {
+      case 0: re += value; break;
+      case 1: im += value; break;
+      case 2: re -= value; break;
+      default: im -= value; break;
+    }
+    slopeTerm *= alpha * kInv.value[n + 1];
+    if (std::abs(slopeTerm) < 1e-18) break;
+  }
+  const double phase = 0.125 * a + 0.5 * b + c;  // phi(1/2)
+  const double cp = std::cos(phase), sp = std::sin(phase);
+  return {cp * re - sp * im, sp * re + cp * im};
+}
+
 Complex generalizedSmallSlope(double a, double b, double c) {
   // Number of terms: (|a|/2)^n / n! below 1e-18 (at most 8 for |a| <= 1e-2).
   int terms = 1;
@@ -213,8 +268,14 @@ FresnelPair generalizedFresnel(double a, double b, double c) {
     b = -b;
     c = -c;
   }
-  const Complex f =
-      a <= kSmallSlope ? generalizedSmallSlope(a, b, c) : generalizedLargeSlope(a, b, c);
+  Complex f;
+  if (a <= kMidpointSlope && std::abs(b + 0.5 * a) <= kMidpointBeta) {
+    f = generalizedMidpoint(a, b, c);
+  } else if (a <= kSmallSlope) {
+    f = generalizedSmallSlope(a, b, c);
+  } else {
+    f = generalizedLargeSlope(a, b, c);
+  }
   return {f.real(), negate ? -f.imag() : f.imag()};
 }
 
