@@ -1,4 +1,6 @@
-# Placeholder until the physics library has sources (see its issue).
-add_library(superclothoid_physics INTERFACE)
-add_library(superclothoid::physics ALIAS superclothoid_physics)
-target_link_libraries(superclothoid_physics INTERFACE superclothoid::geometry)
+# Rod models, time stepping, forces, scenes (DESIGN.md section 4). Later parts (constraints,
+# contact, inverse statics) add their sources to src/ and are picked up by the glob.
+file(GLOB SUPERCLOTHOID_PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+superclothoid_library(physics
+  SOURCES ${SUPERCLOTHOID_PHYSICS_SOURCES}
+  DEPS superclothoid::geometry Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,146 @@
+#pragma once
+// Several rods stepped together with the semi-implicit Euler scheme of the super-clothoid
+// paper (DESIGN.md section 4):
+//
+//   (M + h (mu K + nu/rhoS M + tau) + h^2 K) v+ = M v + h (f_explicit - K (q - q_rest))
+//   q+ = q + h v+
+//
+// Prescribed coordinates are eliminated: their known velocity at t+h moves to the right-hand
+// side, so a driven base feeds inertia into the rod. A step is split in three phases so that
+// constraint and contact solvers can plug in between:
+//   1. assemble: for each rod the reduced system A v_F = b over its free coordinates;
+//   2. hooks (StepHook): may replace the velocities (KKT constraints, frictional contact);
+//      each RodStep carries A, b, its Cholesky factor and the unconstrained velocity A^-1 b;
+//   3. update: q+ = q + h v+, prescribed coordinates set to their exact values at t+h.
+// The adaptive driver retries with h/2 on a large velocity change, a solver failure or a
+// NaN, grows h back after successful steps and lands exactly on requested times.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "superclothoid/physics/rod.h"
+
+namespace sc {
+
+// A force at one abscissa of one rod, active for from <= t < to.
+struct PointForce {
+  std::size_t rod = 0;
+  double s = 0.0;        // m
+  Vec2 force{0.0, 0.0};  // N, world axes
+  double torque = 0.0;   // N m, counter-clockwise couple at s
+  double from = 0.0;     // s
+  double to = 1e300;     // s
+};
+
+// A force per unit length along a whole rod (a gust), active for from <= t < to.
+struct DistributedForce {
+  std::size_t rod = 0;
+  Vec2 forcePerLength{0.0, 0.0};  // N/m
+  double from = 0.0;
+  double to = 1e300;
+};
+
+struct StepOptions {
+  double maxStep = 0.01;    // s: the nominal step h (the scene's dt)
+  bool adaptive = true;     // halve / grow h; otherwise every step uses maxStep
+  double minStep = 1e-8;    // s: below this a failing step is an error
+  // Accept a step when ||v+ - v||_M <= maxRelativeChange ||v||_M + sqrt(m) (floor + |g| h).
+  double maxRelativeChange = 0.5;
+  double velocityFloor = 0.05;  // m/s
+  int growAfter = 4;            // successful steps before h doubles (up to maxStep)
+};
+
+// One rod's linear system for the current step, over its free coordinates.
+struct RodStep {
+  std::vector<int> free;          // indices into q of the unknowns
+  Eigen::MatrixXd A;              // nf x nf, symmetric positive definite
+  Eigen::VectorXd b;              // nf
+  Eigen::LLT<Eigen::MatrixXd> factor;  // of A
+  Eigen::VectorXd freeVelocity;   // A^-1 b: the unconstrained v+ over the free coordinates
+  Eigen::VectorXd velocity;       // nf: v+ used by the update (hooks may overwrite it)
+  Eigen::VectorXd prescribedNext; // n: values of prescribed q at t+h (others unused)
+  Eigen::VectorXd prescribedVelocityNext;  // n: their velocities at t+h
+  RodDynamics dynamics;           // M, f, energies at the start of the step
+};
+
+class World;
+
+// Runs between assembly and update. Return false (and set `why`) if it failed; the adaptive
+// driver then retries with a smaller step.
+class StepHook {
+ public:
+  virtual ~StepHook() = default;
+  virtual bool adjustVelocities(const World& world, std::vector<RodStep>& steps, double t,
+                                double h, std::string* why) = 0;
+};
+
+struct WorldStats {
+  long long steps = 0;     // accepted steps
+  long long retries = 0;   // rejected attempts (each followed by a retry with h/2)
+  double minStep = 0.0;    // s, smallest accepted step
+  double maxStep = 0.0;    // s, largest accepted step
+  double cpuSeconds = 0.0; // CPU time spent stepping
+};
+
+class World {
+ public:
+  explicit World(Vec2 gravity = Vec2(0.0, -9.81)) : gravity_(gravity) {}
+
+  std::size_t addRod(Rod rod);
+  std::vector<Rod>& rods() { return rods_; }
+  const std::vector<Rod>& rods() const { return rods_; }
+  Rod& rod(std::size_t i) { return rods_.at(i); }
+  const Rod& rod(std::size_t i) const { return rods_.at(i); }
+
+  const Vec2& gravity() const { return gravity_; }
+  void setGravity(const Vec2& g) { gravity_ = g; }
+  double time() const { return time_; }
+  void setTime(double t) { time_ = t; }
+
+  void addPointForce(const PointForce& force) { pointForces_.push_back(force); }
+  void addDistributedForce(const DistributedForce& force) { distributed_.push_back(force); }
+  const std::vector<PointForce>& pointForces() const { return pointForces_; }
+  const std::vector<DistributedForce>& distributedForces() const { return distributed_; }
+  void addHook(std::shared_ptr<StepHook> hook) { hooks_.push_back(std::move(hook)); }
+
+  StepOptions& options() { return options_; }
+  const StepOptions& options() const { return options_; }
+  const WorldStats& stats() const { return stats_; }
+
+  // Phase 1: the reduced system of rod i for a step of h from the current time.
+  RodStep assemble(std::size_t i, double h) const;
+  // Phase 3: q+ = q + h v+ for rod i.
+  void update(std::size_t i, const RodStep& step, double h);
+
+  // One step of exactly h. Returns false with a reason (state unchanged) on solver failure,
+  // a NaN, or a failing hook; does not apply the adaptive velocity-change test.
+  bool tryStep(double h, std::string* why);
+  // Advance to time tEnd with the adaptive driver (or fixed steps of maxStep, the last one
+  // shortened to land on tEnd). Throws std::runtime_error naming the time and the rod when
+  // the run cannot continue.
+  void advanceTo(double tEnd);
+
+  // Per-rod energies at the current state (J).
+  RodDynamics evaluate(std::size_t i) const;
+
+ private:
+  bool attempt(double h, bool checkChange, std::string* why);
+
+  Vec2 gravity_;
+  double time_ = 0.0;
+  std::vector<Rod> rods_;
+  std::vector<PointForce> pointForces_;
+  std::vector<DistributedForce> distributed_;
+  std::vector<std::shared_ptr<StepHook>> hooks_;
+  StepOptions options_;
+  WorldStats stats_;
+  double currentStep_ = 0.0;
+  int successStreak_ = 0;
+};
+
+}  // namespace sc

@@ -1,0 +1,436 @@
+// The rod: mass matrix, generalized forces and energies of the angle-basis rod
+// (DESIGN.md section 4; Bertails-Descoubes 2012, section 3, eqs. for M, f and a_v).
+#include "superclothoid/physics/rod.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "quadrature.h"
+
+namespace sc {
+
+CurveModel toCurveModel(RodModel model) {
+  switch (model) {
+    case RodModel::SuperClothoid: return CurveModel::Clothoid;
+    case RodModel::SuperCircle: return CurveModel::Arcs;
+    case RodModel::RigidChain: return CurveModel::Polyline;
+  }
+  return CurveModel::Clothoid;
+}
+
+RodModel toRodModel(CurveModel model) {
+  switch (model) {
+    case CurveModel::Clothoid: return RodModel::SuperClothoid;
+    case CurveModel::Arcs: return RodModel::SuperCircle;
+    case CurveModel::Polyline: return RodModel::RigidChain;
+  }
+  return RodModel::SuperClothoid;
+}
+
+std::string_view rodModelName(RodModel model) {
+  switch (model) {
+    case RodModel::SuperClothoid: return "super-clothoid";
+    case RodModel::SuperCircle: return "super-circle";
+    case RodModel::RigidChain: return "rigid-chain";
+  }
+  return "super-clothoid";
+}
+
+std::optional<RodModel> parseRodModel(std::string_view name) {
+  const auto curveModel = parseCurveModel(name);
+  if (!curveModel) return std::nullopt;
+  return toRodModel(*curveModel);
+}
+
+Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& l) {
+  const std::size_t n = l.size();
+  const std::size_t m = sc::coordinateCount(toCurveModel(model), n);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  switch (model) {
+    case RodModel::SuperClothoid:
+      // int F_i F_j of hat functions: tridiagonal (l_{j-1} + l_j)/3, l_j/6.
+      for (std::size_t j = 0; j <= n; ++j) {
+        const double left = j > 0 ? l[j - 1] : 0.0;
+        const double right = j < n ? l[j] : 0.0;
+        T(j, j) = (left + right) / 3.0;
+        if (j < n) T(j, j + 1) = T(j + 1, j) = l[j] / 6.0;
+      }
+      break;
+    case RodModel::SuperCircle:
+      for (std::size_t e = 0; e < n; ++e) T(e, e) = l[e];
+      break;
+    case RodModel::RigidChain:
+      // Joint j sits between segments j and j+1: a spring 1 / l_bar_j.
+      for (std::size_t j = 0; j < m; ++j) T(j, j) = 1.0 / (0.5 * (l[j] + l[j + 1]));
+      break;
+  }
+  return T;
+}
+
+Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const Material& material,
+         const LeftEnd& leftEnd, const QuadratureRule& rule)
+    : name_(std::move(name)),
+      model_(model),
+      material_(material),
+      leftEnd_(leftEnd),
+      rule_(rule),
+      lengths_(shape.lengths()),
+      nodes_(shape.nodeAbscissae()) {
+  if (shape.model() != toCurveModel(model))
+    throw std::invalid_argument("rod '" + name_ + "': the curve model does not match the rod model");
+  if (!(material.bendingStiffness > 0.0) || !std::isfinite(material.bendingStiffness))
+    throw std::invalid_argument("rod '" + name_ + "': EI must be > 0");
+  if (!(material.massPerLength > 0.0) || !std::isfinite(material.massPerLength))
+    throw std::invalid_argument("rod '" + name_ + "': rhoS must be > 0");
+  if (material.internalDamping < 0.0 || material.airDrag < 0.0 || material.angleDamping < 0.0)
+    throw std::invalid_argument("rod '" + name_ + "': damping coefficients must be >= 0");
+  setQuadratureRule(rule);
+  m_ = shape.coordinateCount();
+  q_ = shape.generalizedCoordinates();
+  initialBase_ = q_.tail(3);
+  v_ = Eigen::VectorXd::Zero(q_.size());
+  rest_ = q_.head(static_cast<Eigen::Index>(m_));
+  for (std::size_t i = m_; i < m_ + 3; ++i)
+    if (endMode(i) == EndMode::Driven) q_[static_cast<Eigen::Index>(i)] = prescribedValue(i, 0.0);
+  for (std::size_t i = m_; i < m_ + 3; ++i)
+    if (endMode(i) == EndMode::Driven) v_[static_cast<Eigen::Index>(i)] = prescribedVelocity(i, 0.0);
+  rebuildStiffness();
+}
+
+void Rod::setQuadratureRule(const QuadratureRule& rule) {
+  if (rule.points < 1 || rule.points > detail::kMaxGaussPoints || !(rule.maxTurnPerCell > 0.0))
+    throw std::invalid_argument("quadrature rule needs 1..16 points and maxTurnPerCell > 0");
+  rule_ = rule;
+}
+
+void Rod::rebuildStiffness() {
+  const auto n = static_cast<Eigen::Index>(size());
+  stiffness_ = Eigen::MatrixXd::Zero(n, n);
+  const auto m = static_cast<Eigen::Index>(m_);
+  stiffness_.topLeftCorner(m, m) = material_.bendingStiffness * stiffnessT(model_, lengths_);
+  if (hasRootSpring()) stiffness_(m, m) = rootStiffness();
+}
+
+void Rod::setState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  if (q.size() != q_.size() || v.size() != v_.size())
+    throw std::invalid_argument("rod '" + name_ + "': state vector of the wrong size");
+  q_ = q;
+  v_ = v;
+  invalidate();
+}
+
+void Rod::setRestCoordinates(const Eigen::VectorXd& rest) {
+  if (rest.size() != static_cast<Eigen::Index>(m_))
+    throw std::invalid_argument("rod '" + name_ + "': rest coordinates of the wrong size");
+  rest_ = rest;
+}
+
+EndMode Rod::endMode(std::size_t i) const {
+  if (i == angleIndex()) return leftEnd_.angle.mode;
+  if (i == xIndex()) return leftEnd_.x.mode;
+  if (i == yIndex()) return leftEnd_.y.mode;
+  return EndMode::Free;
+}
+
+bool Rod::hasRootSpring() const {
+  return model_ == RodModel::RigidChain && leftEnd_.angle.mode != EndMode::Free;
+}
+
+double Rod::rootStiffness() const {
+  return hasRootSpring() ? material_.bendingStiffness / (0.5 * lengths_.front()) : 0.0;
+}
+
+bool Rod::isPrescribed(std::size_t i) const {
+  if (i < m_) return false;
+  if (i == angleIndex() && hasRootSpring()) return false;
+  return endMode(i) != EndMode::Free;
+}
+
+double Rod::prescribedValue(std::size_t i, double t) const {
+  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle : i == xIndex() ? &leftEnd_.x : &leftEnd_.y;
+  if (end->mode == EndMode::Driven) return end->motion.value(t);
+  return initialBase_[static_cast<Eigen::Index>(i - m_)];
+}
+
+double Rod::prescribedVelocity(std::size_t i, double t) const {
+  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle : i == xIndex() ? &leftEnd_.x : &leftEnd_.y;
+  if (end->mode == EndMode::Driven) return end->motion.velocity(t);
+  return 0.0;
+}
+
+std::vector<int> Rod::freeIndices() const {
+  std::vector<int> free;
+  for (std::size_t i = 0; i < size(); ++i)
+    if (!isPrescribed(i)) free.push_back(static_cast<int>(i));
+  return free;
+}
+
+Eigen::VectorXd Rod::elasticForce(double t) const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(q_.size());
+  const auto m = static_cast<Eigen::Index>(m_);
+  d.head(m) = q_.head(m) - rest_;
+  if (hasRootSpring()) d[m] = q_[m] - prescribedValue(angleIndex(), t);
+  return -(stiffness_ * d);
+}
+
+double Rod::elasticEnergy(double t) const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(q_.size());
+  const auto m = static_cast<Eigen::Index>(m_);
+  d.head(m) = q_.head(m) - rest_;
+  if (hasRootSpring()) d[m] = q_[m] - prescribedValue(angleIndex(), t);
+  return 0.5 * d.dot(stiffness_ * d);
+}
+
+const AngleBasisCurve& Rod::curve() const {
+  if (!curveValid_) {
+    const auto m = static_cast<Eigen::Index>(m_);
+    std::vector<double> c(q_.data(), q_.data() + m);
+    curve_ = AngleBasisCurve(toCurveModel(model_), Vec2(q_[m + 1], q_[m + 2]), q_[m], lengths_,
+                             std::move(c));
+    curveValid_ = true;
+  }
+  return curve_;
+}
+
+Vec2 Rod::centerOfMass() const {
+  const AngleBasisCurve& c = curve();
+  const detail::GaussRule& rule = detail::gaussRule(detail::kMaxGaussPoints);
+  Vec2 sum(0, 0);
+  for (std::size_t e = 0; e < lengths_.size(); ++e) {
+    const ClothoidElement& el = c.element(e);
+    for (int g = 0; g < rule.points; ++g)
+      sum += rule.weights[g] * el.length * el.position(rule.nodes[g] * el.length);
+  }
+  return sum / length();
+}
+
+double Rod::kineticEnergy() const {
+  return evaluate(Vec2(0.0, 0.0), 0.0).kineticEnergy;
+}
+
+double Rod::gravityEnergy(const Vec2& gravity) const {
+  return evaluate(gravity, 0.0).gravityEnergy;
+}
+
+RodDynamics Rod::evaluate(const Vec2& gravity, double t) const {
+  RodDynamics out;
+  evaluate(gravity, Vec2(0.0, 0.0), {}, t, out);
+  return out;
+}
+
+namespace {
+
+// Per-step scratch, reused between calls on one thread.
+struct Scratch {
+  Eigen::MatrixXd rows;  // 2 Q x n: sqrt(rhoS w) J at every quadrature point
+  Eigen::VectorXd rhs;   // 2 Q: sqrt(rhoS w) (g - a_v) + w_dist sqrt(w / rhoS)
+  std::vector<double> G;  // G_j at the current element start (final values when finished)
+  std::vector<Vec2> B;    // int_0^s rho F_j at the current cell start
+  std::vector<double> theta, thetaDot;
+  std::vector<Vec2> tangent, rho, av;
+  std::vector<Vec2> rhoPhiA, rhoPhiB;
+};
+
+}  // namespace
+
+// M = rhoS int J^T J, f = int J^T (rhoS g - rhoS a_v + w) + sum J(s_k)^T P_k.
+// J_j(s) = R (rho(s) G_j(s) - B_j(s)) with rho = r - r0 and B_j(s) = int_0^s rho F_j: the
+// integration by parts of int_0^s n G_j (DESIGN.md section 4) written with running integrals,
+// so one walk over the quadrature points gives every column.
+void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
+                   const std::vector<PointLoad>& pointLoads, double t, RodDynamics& out) const {
+  thread_local Scratch sc;
+  const detail::GaussRule& rule = detail::gaussRule(rule_.points);
+  const int P = rule.points;
+  const std::size_t N = lengths_.size();
+  const auto m = static_cast<Eigen::Index>(m_);
+  const auto n = m + 3;
+  const double rhoS = material_.massPerLength;
+
+  // Element polynomials theta(u) = th + k u + a u^2 / 2, and the same for thetadot.
+  auto slopeOf = [&](const Eigen::VectorXd& x, std::size_t e, double& k, double& a) {
+    switch (model_) {
+      case RodModel::SuperClothoid:
+        k = x[static_cast<Eigen::Index>(e)];
+        a = (x[static_cast<Eigen::Index>(e + 1)] - k) / lengths_[e];
+        break;
+      case RodModel::SuperCircle:
+        k = x[static_cast<Eigen::Index>(e)];
+        a = 0.0;
+        break;
+      case RodModel::RigidChain:
+        k = a = 0.0;
+        break;
+    }
+  };
+
+  // Cells: split an element where the tangent turns by more than maxTurnPerCell.
+  std::size_t cellCount = 0;
+  thread_local std::vector<int> pieces;
+  pieces.resize(N);
+  for (std::size_t e = 0; e < N; ++e) {
+    double k = 0, a = 0;
+    slopeOf(q_, e, k, a);
+    const double l = lengths_[e];
+    const double turn = std::abs(k) * l + 0.5 * std::abs(a) * l * l;
+    pieces[e] = std::clamp(static_cast<int>(std::ceil(turn / rule_.maxTurnPerCell)), 1, 256);
+    cellCount += static_cast<std::size_t>(pieces[e]);
+  }
+  const auto rowCount = static_cast<Eigen::Index>(2 * P * cellCount);
+  if (sc.rows.rows() != rowCount || sc.rows.cols() != n) sc.rows.resize(rowCount, n);
+  sc.rows.setZero();
+  sc.rhs.resize(rowCount);
+  sc.G.assign(m_, 0.0);
+  sc.B.assign(m_, Vec2(0, 0));
+  sc.theta.resize(P);
+  sc.thetaDot.resize(P);
+  sc.tangent.resize(P);
+  sc.rho.resize(P);
+  sc.av.resize(P);
+  sc.rhoPhiA.resize(P);
+  sc.rhoPhiB.resize(P);
+
+  const Vec2 r0(q_[m + 1], q_[m + 2]);
+  double thetaStart = q_[m];
+  double thetaDotStart = v_[m];
+  Vec2 rhoCell(0, 0);  // rho at the current cell start
+  Vec2 avCell(0, 0);   // a_v at the current cell start
+  double gravityEnergy = -rhoS * length() * gravity.dot(r0);
+  Eigen::Index row = 0;
+
+  for (std::size_t e = 0; e < N; ++e) {
+    const double l = lengths_[e];
+    if (model_ == RodModel::RigidChain && e > 0) {
+      // Joint e-1 at node e: G jumps to 1, B_j = rho(s_e) (a Dirac F_j).
+      thetaStart += q_[static_cast<Eigen::Index>(e - 1)];
+      thetaDotStart += v_[static_cast<Eigen::Index>(e - 1)];
+      sc.G[e - 1] = 1.0;
+      sc.B[e - 1] = rhoCell;
+    }
+    double k = 0, a = 0, kd = 0, ad = 0;
+    slopeOf(q_, e, k, a);
+    slopeOf(v_, e, kd, ad);
+    // Coordinates carried by this element (F_j = alpha + beta u): A falls, B rises.
+    int ja = -1, jb = -1;
+    if (model_ == RodModel::SuperClothoid) {
+      ja = static_cast<int>(e);
+      jb = static_cast<int>(e + 1);
+    } else if (model_ == RodModel::SuperCircle) {
+      ja = static_cast<int>(e);
+    }
+    // Started coordinates: columns 0 .. started-1 may be nonzero on this element.
+    const std::size_t started = model_ == RodModel::SuperClothoid ? e + 2
+                                : model_ == RodModel::SuperCircle ? e + 1
+                                                                  : e;
+    const double gaStart = ja >= 0 ? sc.G[ja] : 0.0;
+    const double gbStart = jb >= 0 ? sc.G[jb] : 0.0;
+    const int cells = pieces[e];
+    const double hc = l / cells;
+    for (int c = 0; c < cells; ++c) {
+      const double ua = c * hc;
+      for (int g = 0; g < P; ++g) {
+        const double u = ua + hc * rule.nodes[g];
+        sc.theta[g] = thetaStart + u * (k + 0.5 * a * u);
+        sc.thetaDot[g] = thetaDotStart + u * (kd + 0.5 * ad * u);
+        sc.tangent[g] = Vec2(std::cos(sc.theta[g]), std::sin(sc.theta[g]));
+      }
+      // Positions and a_v = -int t thetadot^2 at the nodes (spectral partial integrals).
+      Vec2 rhoEnd = rhoCell, avEnd = avCell;
+      for (int g = 0; g < P; ++g) {
+        Vec2 pr(0, 0), pa(0, 0);
+        for (int kk = 0; kk < P; ++kk) {
+          const double q = rule.partial(g, kk);
+          pr += q * sc.tangent[kk];
+          pa += (q * sc.thetaDot[kk] * sc.thetaDot[kk]) * sc.tangent[kk];
+        }
+        sc.rho[g] = rhoCell + hc * pr;
+        sc.av[g] = avCell - hc * pa;
+        rhoEnd += (hc * rule.weights[g]) * sc.tangent[g];
+        avEnd -= (hc * rule.weights[g] * sc.thetaDot[g] * sc.thetaDot[g]) * sc.tangent[g];
+      }
+      // rho F_j at the nodes for the carried coordinates.
+      for (int g = 0; g < P; ++g) {
+        const double u = ua + hc * rule.nodes[g];
+        const double x = u / l;
+        if (model_ == RodModel::SuperClothoid) {
+          sc.rhoPhiA[g] = (1.0 - x) * sc.rho[g];
+          sc.rhoPhiB[g] = x * sc.rho[g];
+        } else {
+          sc.rhoPhiA[g] = sc.rho[g];
+        }
+      }
+      const Vec2 BaCell = ja >= 0 ? sc.B[ja] : Vec2(0, 0);
+      const Vec2 BbCell = jb >= 0 ? sc.B[jb] : Vec2(0, 0);
+      for (int g = 0; g < P; ++g) {
+        const double u = ua + hc * rule.nodes[g];
+        const double w = hc * rule.weights[g];
+        const double sw = std::sqrt(rhoS * w);
+        const Vec2& rho = sc.rho[g];
+        auto put = [&](Eigen::Index col, const Vec2& v) {
+          sc.rows(row, col) = -sw * v.y();
+          sc.rows(row + 1, col) = sw * v.x();
+        };
+        // Finished coordinates (and the polyline's started joints): constant G and B.
+        for (std::size_t j = 0; j < started; ++j) {
+          if (static_cast<int>(j) == ja || static_cast<int>(j) == jb) continue;
+          put(static_cast<Eigen::Index>(j), sc.G[j] * rho - sc.B[j]);
+        }
+        if (ja >= 0) {
+          Vec2 pb(0, 0);
+          for (int kk = 0; kk < P; ++kk) pb += rule.partial(g, kk) * sc.rhoPhiA[kk];
+          const double Ga = model_ == RodModel::SuperClothoid ? gaStart + u - 0.5 * u * u / l
+                                                              : gaStart + u;
+          put(ja, Ga * rho - (BaCell + hc * pb));
+        }
+        if (jb >= 0) {
+          Vec2 pb(0, 0);
+          for (int kk = 0; kk < P; ++kk) pb += rule.partial(g, kk) * sc.rhoPhiB[kk];
+          const double Gb = gbStart + 0.5 * u * u / l;
+          put(jb, Gb * rho - (BbCell + hc * pb));
+        }
+        put(m, rho);
+        sc.rows(row, m + 1) = sw;
+        sc.rows(row + 1, m + 2) = sw;
+        const Vec2 load = sw * (gravity - sc.av[g]) + distributedLoad * (w / sw);
+        sc.rhs[row] = load.x();
+        sc.rhs[row + 1] = load.y();
+        gravityEnergy -= rhoS * w * gravity.dot(rho);
+        row += 2;
+      }
+      // Advance the running integrals to the cell end.
+      for (int g = 0; g < P; ++g) {
+        const double w = hc * rule.weights[g];
+        if (ja >= 0) sc.B[ja] += w * sc.rhoPhiA[g];
+        if (jb >= 0) sc.B[jb] += w * sc.rhoPhiB[g];
+      }
+      rhoCell = rhoEnd;
+      avCell = avEnd;
+    }
+    // Element end: G of the carried coordinates, start angle of the next element.
+    if (model_ == RodModel::SuperClothoid) {
+      sc.G[ja] = gaStart + 0.5 * l;
+      sc.G[jb] = gbStart + 0.5 * l;
+    } else if (model_ == RodModel::SuperCircle) {
+      sc.G[ja] = gaStart + l;
+    }
+    thetaStart += l * (k + 0.5 * a * l);
+    thetaDotStart += l * (kd + 0.5 * ad * l);
+  }
+
+  out.mass.resize(n, n);
+  out.mass.noalias() = sc.rows.transpose() * sc.rows;
+  out.force.resize(n);
+  out.force.noalias() = sc.rows.transpose() * sc.rhs;
+  for (const PointLoad& load : pointLoads) {
+    const double s = std::clamp(load.s, 0.0, length());
+    if (load.force.x() != 0.0 || load.force.y() != 0.0)
+      out.force.noalias() += positionJacobian(s).transpose() * load.force;
+    if (load.torque != 0.0) out.force.noalias() += angleJacobian(s).transpose() * load.torque;
+  }
+  out.kineticEnergy = 0.5 * v_.dot(out.mass * v_);
+  out.elasticEnergy = elasticEnergy(t);
+  out.gravityEnergy = gravityEnergy;
+}
+
+}  // namespace sc
