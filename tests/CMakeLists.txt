@@ -1,9 +1,10 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-add_subdirectory(geometry)
-foreach(dir fitting physics render apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+# Every tests/<area>/ with a CMakeLists.txt is a suite (mirroring the library folders).
+file(GLOB SUPERCLOTHOID_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${SUPERCLOTHOID_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
