@@ -1,4 +1,20 @@
-# Placeholder until the render library has sources (see its issue).
-add_library(superclothoid_render INTERFACE)
-add_library(superclothoid::render ALIAS superclothoid_render)
-target_link_libraries(superclothoid_render INTERFACE superclothoid::geometry)
+# Rendering: Cairo 2D and OSMesa OpenGL off-screen renderers, PNG/SVG/PDF frames, charts,
+# pictures of fits, video through the ffmpeg command.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(osmesa REQUIRED IMPORTED_TARGET osmesa)  # only OSMesa, never libGL
+pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
+
+superclothoid_library(render
+  SOURCES
+    src/trajectory.cpp
+    src/render_options.cpp
+    src/image.cpp
+    src/frame_drawing.cpp
+    src/cairo_renderer.cpp
+    src/gl_renderer.cpp
+    src/sequence.cpp
+    src/chart.cpp
+    src/plot_fits.cpp
+  DEPS superclothoid::geometry Threads::Threads
+  PRIVATE_DEPS PkgConfig::cairo PkgConfig::osmesa PkgConfig::libpng)

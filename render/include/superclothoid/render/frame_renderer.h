@@ -1,0 +1,125 @@
+#pragma once
+// Drawing one frame. A trajectory frame is first turned into a FrameDrawing in canvas pixels
+// (y down), so the two back ends (Cairo, OpenGL through OSMesa) draw exactly the same thing.
+// FrameRenderer hides the back end: an EGL renderer could replace OSMesa behind it.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "superclothoid/geometry/bezier.h"
+#include "superclothoid/geometry/types.h"
+#include "superclothoid/render/image.h"
+#include "superclothoid/render/render_options.h"
+#include "superclothoid/render/trajectory.h"
+
+namespace sc {
+
+struct Rgba {
+  double r = 0.0, g = 0.0, b = 0.0, a = 1.0;  // 0..1, unpremultiplied
+};
+// "#rrggbb" or "#rrggbbaa"; std::nullopt when malformed.
+std::optional<Rgba> parseColor(const std::string& text);
+
+// One rod in canvas pixels: a smooth path of cubic Beziers (consecutive), widths in px.
+struct RodDrawing {
+  std::vector<CubicBezier> path;
+  Rgba color;
+  double rootWidth = 4.0;
+  double tipWidth = 4.0;     // == rootWidth without taper
+  bool ghost = false;        // drawn faded and thin (rest shape overlay)
+};
+
+struct Disc {
+  Vec2 center;
+  double radius;
+  Rgba color;
+};
+struct Segment {
+  Vec2 a, b;
+  double width;
+  Rgba color;
+};
+
+// Everything of one frame, in canvas pixels, in drawing order: background colour, picture,
+// ground and obstacles (filled polygons), rods, overlay segments and discs.
+struct FrameDrawing {
+  int width = 0;
+  int height = 0;
+  Rgba background{1.0, 1.0, 1.0, 1.0};
+  std::shared_ptr<const Image> picture;   // scaled to pictureRect
+  Vec2 pictureMin{0.0, 0.0}, pictureMax{0.0, 0.0};
+  std::vector<std::vector<Vec2>> polygons;  // ground, half-planes (clipped to the canvas)
+  std::vector<Rgba> polygonColors;
+  std::vector<RodDrawing> rods;
+  std::vector<Segment> segments;  // segment obstacles, comb hairs
+  std::vector<Disc> discs;        // circle obstacles, nodes, contacts
+};
+
+// World metres <-> canvas pixels: px = (x * scale + offset.x, offset.y - y * scale).
+struct CanvasMapping {
+  double scale = 1000.0;      // px per metre
+  Vec2 offset{0.0, 0.0};
+  int width = 0, height = 0;  // canvas px
+  Vec2 sceneMin{0.0, 0.0}, sceneMax{0.0, 0.0};  // the scene's canvas inside ours (picture)
+  Vec2 toPixels(const Vec2& world) const {
+    return {world.x() * scale + offset.x(), offset.y() - world.y() * scale};
+  }
+};
+
+// The canvas of a trajectory under the options: the scene's canvas (or one derived from the
+// bounding box of all frames plus options.margin), scaled uniformly and centred into
+// options.width x options.height when given.
+CanvasMapping canvasMapping(const Trajectory& trajectory, const RenderOptions& options);
+
+// Builds the drawing of one frame. picture may be null (no background).
+FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFrame& frame,
+                               const CanvasMapping& mapping, const RenderOptions& options,
+                               std::shared_ptr<const Image> picture);
+
+// A smooth curve through samples uniform in arc length: uniform Catmull-Rom -> cubic Beziers
+// (C1, through every sample; the ends use reflected neighbours).
+std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& points);
+// A polyline within `tolerance` px of the Bezier path (both ends and every joint included).
+std::vector<Vec2> flattenBeziers(const std::vector<CubicBezier>& path, double tolerance);
+
+class FrameRenderer {
+ public:
+  virtual ~FrameRenderer() = default;
+  // Renders into an RGBA image of drawing.width x drawing.height.
+  virtual Image render(const FrameDrawing& drawing) = 0;
+};
+
+// Cairo: anti-aliased strokes of the exact Bezier paths, round caps and joins; tapered rods
+// as filled outlines. Also writes vector frames (SVG, PDF).
+class CairoRenderer final : public FrameRenderer {
+ public:
+  Image render(const FrameDrawing& drawing) override;
+  // Renders and writes a PNG straight from Cairo's surface (no copy).
+  void renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
+                 int compression = 1);
+  void renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file);
+  void renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file);
+};
+
+// OpenGL 3.3 core profile off-screen through OSMesa: rods as triangle strips with round
+// joins and caps, 4x multisampling resolved by an FBO blit, rows flipped to top-first.
+// One context per renderer; use a renderer from one thread at a time.
+class GlRenderer final : public FrameRenderer {
+ public:
+  GlRenderer();  // throws std::runtime_error when no context can be created
+  ~GlRenderer() override;
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+  Image render(const FrameDrawing& drawing) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend);
+
+}  // namespace sc

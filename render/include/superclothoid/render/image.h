@@ -1,0 +1,31 @@
+#pragma once
+// An 8-bit RGBA picture in memory (rows top to bottom, unpremultiplied), and PNG I/O.
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace sc {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // width * height * 4, row-major, top row first
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0) {}
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
+  }
+  std::uint8_t* pixel(int x, int y) {
+    return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
+  }
+};
+
+// Writes through a temporary file and a rename. compression: zlib level 0..9.
+// Throws std::runtime_error naming the file.
+void writePng(const std::filesystem::path& file, const Image& image, int compression = 1);
+// Throws InputError when the file is missing or not a PNG.
+Image readPng(const std::filesystem::path& file);
+
+}  // namespace sc

@@ -1,0 +1,233 @@
+// The Cairo back end: every rod is one anti-aliased stroke of its exact Bezier path (round
+// caps and joins); a tapered rod is a filled outline whose half-width varies linearly with
+// arc length from root to tip, closed by round caps.
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <system_error>
+
+#include "cairo_util.h"
+#include "superclothoid/render/frame_renderer.h"
+
+namespace sc {
+namespace {
+
+void setColor(cairo_t* cr, const Rgba& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+
+void appendPath(cairo_t* cr, const std::vector<CubicBezier>& path) {
+  bool first = true;
+  for (const CubicBezier& b : path) {
+    if (first) {
+      cairo_move_to(cr, b.p0.x(), b.p0.y());
+      first = false;
+    } else {
+      double x, y;
+      cairo_get_current_point(cr, &x, &y);
+      if (std::abs(x - b.p0.x()) + std::abs(y - b.p0.y()) > 1e-9) cairo_line_to(cr, b.p0.x(), b.p0.y());
+    }
+    cairo_curve_to(cr, b.p1.x(), b.p1.y(), b.p2.x(), b.p2.y(), b.p3.x(), b.p3.y());
+  }
+}
+
+// Outline of a stroke whose width goes from w0 at the root to w1 at the tip.
+void fillTapered(cairo_t* cr, const RodDrawing& rod) {
+  constexpr double kFlatten = 0.05;  // px: as close as the Bezier conversion itself
+  const std::vector<Vec2> p = flattenBeziers(rod.path, kFlatten);
+  if (p.size() < 2) return;
+  std::vector<double> s(p.size(), 0.0);
+  for (std::size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
+  const double L = std::max(s.back(), 1e-12);
+  std::vector<Vec2> left, right;
+  left.reserve(p.size());
+  right.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 t = (p[std::min(i + 1, p.size() - 1)] - p[i > 0 ? i - 1 : 0]).normalized();
+    const double h = 0.5 * (rod.rootWidth + (rod.tipWidth - rod.rootWidth) * s[i] / L);
+    left.push_back(p[i] + h * perp(t));
+    right.push_back(p[i] - h * perp(t));
+  }
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  cairo_move_to(cr, left[0].x(), left[0].y());
+  for (std::size_t i = 1; i < left.size(); ++i) cairo_line_to(cr, left[i].x(), left[i].y());
+  for (std::size_t i = right.size(); i-- > 0;) cairo_line_to(cr, right[i].x(), right[i].y());
+  cairo_close_path(cr);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, p.front().x(), p.front().y(), 0.5 * rod.rootWidth, 0, 2 * M_PI);
+  if (rod.tipWidth > 0.0) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, p.back().x(), p.back().y(), 0.5 * rod.tipWidth, 0, 2 * M_PI);
+  }
+  cairo_fill(cr);
+}
+
+}  // namespace
+
+namespace detail {
+
+cairo_surface_t* imageToSurface(const Image& image) {
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int y = 0; y < image.height; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      const std::uint32_t a = p[3];
+      const std::uint32_t r = p[0] * a / 255, g = p[1] * a / 255, b = p[2] * a / 255;
+      row[x] = (a << 24) | (r << 16) | (g << 8) | b;
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+  return surface;
+}
+
+Image surfaceToImage(cairo_surface_t* surface) {
+  cairo_surface_flush(surface);
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  Image image(w, h);
+  for (int y = 0; y < h; ++y) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    std::uint8_t* out = image.pixel(0, y);
+    for (int x = 0; x < w; ++x, out += 4) {
+      const std::uint32_t v = row[x];
+      const std::uint32_t a = v >> 24;
+      if (a == 255) {
+        out[0] = (v >> 16) & 255;
+        out[1] = (v >> 8) & 255;
+        out[2] = v & 255;
+      } else if (a == 0) {
+        out[0] = out[1] = out[2] = 0;
+      } else {
+        out[0] = static_cast<std::uint8_t>((((v >> 16) & 255) * 255 + a / 2) / a);
+        out[1] = static_cast<std::uint8_t>((((v >> 8) & 255) * 255 + a / 2) / a);
+        out[2] = static_cast<std::uint8_t>(((v & 255) * 255 + a / 2) / a);
+      }
+      out[3] = static_cast<std::uint8_t>(a);
+    }
+  }
+  return image;
+}
+
+void drawFrame(cairo_t* cr, const FrameDrawing& d) {
+  cairo_save(cr);
+  setColor(cr, d.background);
+  cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
+  cairo_paint(cr);
+  cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
+  if (d.picture && d.picture->width > 0 && d.picture->height > 0) {
+    cairo_surface_t* pic = imageToSurface(*d.picture);
+    cairo_save(cr);
+    cairo_translate(cr, d.pictureMin.x(), d.pictureMin.y());
+    cairo_scale(cr, (d.pictureMax.x() - d.pictureMin.x()) / d.picture->width,
+                (d.pictureMax.y() - d.pictureMin.y()) / d.picture->height);
+    cairo_set_source_surface(cr, pic, 0, 0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+    cairo_paint(cr);
+    cairo_restore(cr);
+    cairo_surface_destroy(pic);
+  }
+  for (std::size_t i = 0; i < d.polygons.size(); ++i) {
+    const auto& poly = d.polygons[i];
+    cairo_move_to(cr, poly[0].x(), poly[0].y());
+    for (std::size_t k = 1; k < poly.size(); ++k) cairo_line_to(cr, poly[k].x(), poly[k].y());
+    cairo_close_path(cr);
+    setColor(cr, d.polygonColors[i]);
+    cairo_fill(cr);
+  }
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const RodDrawing& rod : d.rods) {
+    if (rod.path.empty()) continue;
+    setColor(cr, rod.color);
+    if (std::abs(rod.tipWidth - rod.rootWidth) > 1e-9) {
+      fillTapered(cr, rod);
+    } else {
+      appendPath(cr, rod.path);
+      cairo_set_line_width(cr, rod.rootWidth);
+      cairo_stroke(cr);
+    }
+  }
+  for (const Segment& s : d.segments) {
+    setColor(cr, s.color);
+    cairo_set_line_width(cr, s.width);
+    cairo_move_to(cr, s.a.x(), s.a.y());
+    cairo_line_to(cr, s.b.x(), s.b.y());
+    cairo_stroke(cr);
+  }
+  for (const Disc& disc : d.discs) {
+    setColor(cr, disc.color);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, disc.center.x(), disc.center.y(), disc.radius, 0, 2 * M_PI);
+    cairo_fill(cr);
+  }
+  cairo_restore(cr);
+}
+
+}  // namespace detail
+
+Image CairoRenderer::render(const FrameDrawing& drawing) {
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, drawing.width, drawing.height);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    throw std::runtime_error("cannot create a " + std::to_string(drawing.width) + "x" +
+                             std::to_string(drawing.height) + " Cairo surface");
+  }
+  cairo_t* cr = cairo_create(surface);
+  detail::drawFrame(cr, drawing);
+  cairo_destroy(cr);
+  Image image = detail::surfaceToImage(surface);
+  cairo_surface_destroy(surface);
+  return image;
+}
+
+void CairoRenderer::renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
+                              int compression) {
+  writePng(file, render(drawing), compression);
+}
+
+namespace {
+template <class Create>
+void renderVector(const FrameDrawing& drawing, const std::filesystem::path& file, Create create) {
+  const std::filesystem::path temp = file.string() + ".tmp";
+  cairo_surface_t* surface = create(temp.c_str(), drawing.width, drawing.height);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    throw std::runtime_error(file.string() + ": cannot create the file");
+  }
+  cairo_t* cr = cairo_create(surface);
+  detail::drawFrame(cr, drawing);
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const cairo_status_t status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  std::error_code ec;
+  if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(temp, file, ec);
+  if (status != CAIRO_STATUS_SUCCESS || ec) {
+    std::filesystem::remove(temp, ec);
+    throw std::runtime_error(file.string() + ": cannot write the file");
+  }
+}
+}  // namespace
+
+void CairoRenderer::renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file) {
+  renderVector(drawing, file, cairo_svg_surface_create);
+}
+
+void CairoRenderer::renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file) {
+  renderVector(drawing, file, cairo_pdf_surface_create);
+}
+
+std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend) {
+  if (backend == RenderBackend::Gl) return std::make_unique<GlRenderer>();
+  return std::make_unique<CairoRenderer>();
+}
+
+}  // namespace sc

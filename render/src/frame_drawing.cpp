@@ -1,0 +1,299 @@
+#include <algorithm>
+#include <cmath>
+
+#include "superclothoid/geometry/bezier.h"
+#include "superclothoid/render/chart.h"
+#include "superclothoid/render/frame_renderer.h"
+
+namespace sc {
+namespace {
+
+Rgba styleColor(const nlohmann::json& style, const char* key, Rgba fallback) {
+  auto it = style.find(key);
+  if (it == style.end() || !it->is_string()) return fallback;
+  return parseColor(it->get<std::string>()).value_or(fallback);
+}
+
+double styleNumber(const nlohmann::json& style, const char* key, double fallback) {
+  auto it = style.find(key);
+  return it != style.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+// Sutherland-Hodgman: the part of `poly` where (x - p) . n <= 0.
+std::vector<Vec2> clipInside(const std::vector<Vec2>& poly, const Vec2& p, const Vec2& n) {
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[(i + 1) % poly.size()];
+    const double da = (a - p).dot(n), db = (b - p).dot(n);
+    if (da <= 0.0) out.push_back(a);
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
+const RodStyle* findStyle(const TrajectoryScene& scene, const RodState& rod, std::size_t index) {
+  for (const RodStyle& s : scene.rods)
+    if (!rod.name.empty() && s.name == rod.name) return &s;
+  return index < scene.rods.size() ? &scene.rods[index] : nullptr;
+}
+
+// Curvature (1/px) at the samples of a polyline, from turning angles.
+std::vector<double> discreteCurvature(const std::vector<Vec2>& p) {
+  std::vector<double> k(p.size(), 0.0);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    const Vec2 a = p[i] - p[i - 1], b = p[i + 1] - p[i];
+    const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    const double ds = 0.5 * (a.norm() + b.norm());
+    k[i] = ds > 0.0 ? turn / ds : 0.0;
+  }
+  if (p.size() > 2) {
+    k.front() = k[1];
+    k.back() = k[p.size() - 2];
+  }
+  return k;
+}
+
+}  // namespace
+
+std::optional<Rgba> parseColor(const std::string& text) {
+  if ((text.size() != 7 && text.size() != 9) || text[0] != '#') return std::nullopt;
+  auto hex = [&](std::size_t i) -> int {
+    auto digit = [](char c) -> int {
+      if (c >= '0' && c <= '9') return c - '0';
+      if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+      if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+      return -1;
+    };
+    const int hi = digit(text[i]), lo = digit(text[i + 1]);
+    return hi < 0 || lo < 0 ? -1 : hi * 16 + lo;
+  };
+  Rgba c;
+  const int r = hex(1), g = hex(3), b = hex(5), a = text.size() == 9 ? hex(7) : 255;
+  if (r < 0 || g < 0 || b < 0 || a < 0) return std::nullopt;
+  c.r = r / 255.0;
+  c.g = g / 255.0;
+  c.b = b / 255.0;
+  c.a = a / 255.0;
+  return c;
+}
+
+std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& p) {
+  std::vector<CubicBezier> out;
+  const std::size_t n = p.size();
+  if (n < 2) return out;
+  auto at = [&](long i) -> Vec2 {
+    if (i < 0) return 2.0 * p[0] - p[1];
+    if (i >= static_cast<long>(n)) return 2.0 * p[n - 1] - p[n - 2];
+    return p[static_cast<std::size_t>(i)];
+  };
+  for (long i = 0; i + 1 < static_cast<long>(n); ++i) {
+    const Vec2 p0 = at(i), p3 = at(i + 1);
+    out.push_back({p0, p0 + (p3 - at(i - 1)) / 6.0, p3 - (at(i + 2) - p0) / 6.0, p3});
+  }
+  return out;
+}
+
+std::vector<Vec2> flattenBeziers(const std::vector<CubicBezier>& path, double tolerance) {
+  std::vector<Vec2> out;
+  for (const CubicBezier& b : path) {
+    if (out.empty() || (out.back() - b.p0).norm() > 1e-9) out.push_back(b.p0);
+    // Subdivision count from the second differences: the chord error of a cubic split into
+    // n pieces is <= (3/4) max|P''| / (8 n^2) ... with max|B''| <= 6 max|p_i - 2 p_i+1 + p_i+2|.
+    const double dd = std::max((b.p0 - 2.0 * b.p1 + b.p2).norm(), (b.p1 - 2.0 * b.p2 + b.p3).norm());
+    const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(6.0 * dd / (8.0 * tolerance)))), 1, 256);
+    for (int i = 1; i <= n; ++i) out.push_back(b.at(static_cast<double>(i) / n));
+  }
+  return out;
+}
+
+CanvasMapping canvasMapping(const Trajectory& trajectory, const RenderOptions& options) {
+  const TrajectoryScene& scene = trajectory.scene;
+  CanvasMapping m;
+  m.scale = scene.pixelsPerMeter;
+  double w0 = scene.width, h0 = scene.height;
+  if (w0 > 0.0 && h0 > 0.0) {
+    m.offset = {0.0, h0};
+  } else {
+    BoundingBox box;
+    bool first = true;
+    for (const TrajectoryFrame& f : trajectory.frames)
+      for (const RodState& r : f.rods)
+        for (const Vec2& p : r.points) {
+          if (first) box.min = box.max = p;
+          box.extend(p);
+          first = false;
+        }
+    const double mg = options.margin;
+    w0 = std::max(16.0, std::ceil(box.width() * m.scale + 2.0 * mg));
+    h0 = std::max(16.0, std::ceil(box.height() * m.scale + 2.0 * mg));
+    m.offset = {mg - box.min.x() * m.scale, mg + box.max.y() * m.scale};
+  }
+  m.sceneMin = {0.0, 0.0};
+  m.sceneMax = {w0, h0};
+  m.width = static_cast<int>(std::lround(w0));
+  m.height = static_cast<int>(std::lround(h0));
+  if (options.width > 0 && options.height > 0) {
+    const double s = std::min(options.width / w0, options.height / h0);
+    const Vec2 shift((options.width - w0 * s) / 2.0, (options.height - h0 * s) / 2.0);
+    m.scale *= s;
+    m.offset = m.offset * s + shift;
+    m.sceneMin = shift;
+    m.sceneMax = shift + Vec2(w0 * s, h0 * s);
+    m.width = options.width;
+    m.height = options.height;
+  }
+  return m;
+}
+
+FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFrame& frame,
+                               const CanvasMapping& mapping, const RenderOptions& options,
+                               std::shared_ptr<const Image> picture) {
+  const TrajectoryScene& scene = trajectory.scene;
+  const nlohmann::json& style = scene.style;
+  FrameDrawing d;
+  d.width = mapping.width;
+  d.height = mapping.height;
+  const std::uint32_t bg = options.backgroundColor;
+  d.background = styleColor(style, "background_color",
+                            {((bg >> 16) & 255) / 255.0, ((bg >> 8) & 255) / 255.0,
+                             (bg & 255) / 255.0, ((bg >> 24) & 255) / 255.0});
+  if (picture) {
+    d.picture = std::move(picture);
+    d.pictureMin = mapping.sceneMin;
+    d.pictureMax = mapping.sceneMax;
+  }
+  const double W = d.width, H = d.height;
+  const std::vector<Vec2> canvas{{0, 0}, {W, 0}, {W, H}, {0, H}};
+  const Rgba groundColor = styleColor(style, "ground_color", {0.55, 0.47, 0.38, 1.0});
+  const Rgba obstacleColor = styleColor(style, "obstacle_color", {0.45, 0.45, 0.5, 1.0});
+  if (scene.groundY) {
+    // Solid below y = groundY: in pixels, below the row of the ground line.
+    const Vec2 p = mapping.toPixels({0.0, *scene.groundY});
+    auto poly = clipInside(canvas, p, {0.0, -1.0});
+    if (poly.size() >= 3) {
+      d.polygons.push_back(std::move(poly));
+      d.polygonColors.push_back(groundColor);
+    }
+  }
+  const double scale = mapping.scale;
+  for (const Obstacle& o : scene.obstacles) {
+    switch (o.type) {
+      case Obstacle::Type::HalfPlane: {
+        // Free space on the normal's side; flip the normal's y for pixels.
+        auto poly = clipInside(canvas, mapping.toPixels(o.a), {o.b.x(), -o.b.y()});
+        if (poly.size() >= 3) {
+          d.polygons.push_back(std::move(poly));
+          d.polygonColors.push_back(obstacleColor);
+        }
+        break;
+      }
+      case Obstacle::Type::Segment:
+        d.segments.push_back({mapping.toPixels(o.a), mapping.toPixels(o.b),
+                              styleNumber(style, "segment_width", 4.0), obstacleColor});
+        break;
+      case Obstacle::Type::Circle:
+        d.discs.push_back({mapping.toPixels(o.a), o.radius * scale, obstacleColor});
+        break;
+    }
+  }
+
+  const double defaultWidth = styleNumber(style, "rod_width", options.defaultRodWidth);
+  const double tolerance = options.curveTolerance;
+  auto rodPath = [&](const RodState& rod) {
+    if (rod.curve)
+      return toCubicBeziers(rod.curve->mapped(scale, true, mapping.offset), tolerance);
+    std::vector<Vec2> px;
+    px.reserve(rod.points.size());
+    for (const Vec2& p : rod.points) px.push_back(mapping.toPixels(p));
+    return catmullRomBeziers(px);
+  };
+
+  std::vector<RodDrawing> ghosts;
+  for (std::size_t i = 0; i < frame.rods.size(); ++i) {
+    const RodState& rod = frame.rods[i];
+    const RodStyle* rs = findStyle(scene, rod, i);
+    RodDrawing r;
+    r.path = rodPath(rod);
+    r.color = Chart::paletteColor(i);
+    if (rs && rs->color) r.color = parseColor(*rs->color).value_or(r.color);
+    r.rootWidth = rs && rs->width ? *rs->width : defaultWidth;
+    r.rootWidth *= scale / scene.pixelsPerMeter;  // widths follow a --width/--height zoom
+    r.tipWidth = r.rootWidth;
+    if (options.taper && rs && rs->tipWidth)
+      r.tipWidth = *rs->tipWidth * scale / scene.pixelsPerMeter;
+
+    if (options.overlays.ghost) {
+      RodDrawing g;
+      if (rs && rs->restCurve) {
+        g.path = toCubicBeziers(rs->restCurve->mapped(scale, true, mapping.offset), tolerance);
+      } else {
+        const TrajectoryFrame& f0 = trajectory.frames.front();
+        const RodState* first = i < f0.rods.size() ? &f0.rods[i] : nullptr;
+        for (const RodState& r0 : f0.rods)
+          if (!rod.name.empty() && r0.name == rod.name) first = &r0;
+        if (first) g.path = rodPath(*first);
+      }
+      g.color = r.color;
+      g.color.a = 0.3;
+      g.rootWidth = g.tipWidth = std::max(1.0, 0.6 * r.rootWidth);
+      g.ghost = true;
+      if (!g.path.empty()) ghosts.push_back(std::move(g));
+    }
+
+    if (options.overlays.comb) {
+      // Hairs along -normal * curvature: length (px) = combScale * kappa (1/px).
+      const double combScale = styleNumber(style, "comb_scale", 3000.0);  // px^2
+      const Rgba combColor{0.2, 0.2, 0.8, 0.8};
+      std::vector<Vec2> pts;
+      std::vector<double> kappa;
+      if (rod.curve) {
+        const AngleBasisCurve c = rod.curve->mapped(scale, true, mapping.offset);
+        constexpr int kHairs = 64;
+        for (int h = 0; h <= kHairs; ++h) {
+          const double s = c.length() * h / kHairs;
+          pts.push_back(c.position(s));
+          kappa.push_back(c.curvature(s));
+        }
+        std::vector<Vec2> normals;
+        for (int h = 0; h <= kHairs; ++h)
+          normals.push_back(perp(c.tangent(c.length() * h / kHairs)));
+        for (std::size_t h = 0; h < pts.size(); ++h)
+          d.segments.push_back({pts[h], pts[h] - combScale * kappa[h] * normals[h], 1.0, combColor});
+      } else {
+        for (const Vec2& p : rod.points) pts.push_back(mapping.toPixels(p));
+        kappa = discreteCurvature(pts);
+        for (std::size_t h = 0; h < pts.size(); ++h) {
+          const Vec2 t = (pts[std::min(h + 1, pts.size() - 1)] - pts[h > 0 ? h - 1 : 0]).normalized();
+          d.segments.push_back({pts[h], pts[h] - combScale * kappa[h] * perp(t), 1.0, combColor});
+        }
+      }
+    }
+    if (options.overlays.nodes) {
+      const Rgba nodeColor{0.1, 0.1, 0.1, 1.0};
+      const double radius = std::max(2.5, 0.75 * r.rootWidth);
+      if (rod.curve) {
+        for (const Vec2& p : rod.curve->nodePositions())
+          d.discs.push_back({mapping.toPixels(p), radius, nodeColor});
+      } else if (rs && rs->elements > 0 && rod.points.size() >= 2) {
+        // Without the exact curve: nodes of equal elements, interpolated along the samples.
+        const std::size_t K = rod.points.size();
+        for (int e = 0; e <= rs->elements; ++e) {
+          const double u = static_cast<double>(e) / rs->elements * (K - 1);
+          const std::size_t k = std::min(static_cast<std::size_t>(u), K - 2);
+          const Vec2 p = rod.points[k] + (u - k) * (rod.points[k + 1] - rod.points[k]);
+          d.discs.push_back({mapping.toPixels(p), radius, nodeColor});
+        }
+      }
+    }
+    if (options.overlays.contacts)
+      for (const Vec2& p : rod.contacts)
+        d.discs.push_back({mapping.toPixels(p), 4.0, {0.85, 0.1, 0.1, 1.0}});
+    d.rods.push_back(std::move(r));
+  }
+  d.rods.insert(d.rods.begin(), std::make_move_iterator(ghosts.begin()),
+                std::make_move_iterator(ghosts.end()));
+  return d;
+}
+
+}  // namespace sc

@@ -1,0 +1,63 @@
+#include "superclothoid/render/image.h"
+
+#include <png.h>
+
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <system_error>
+
+#include "superclothoid/geometry/input_error.h"
+
+namespace sc {
+
+void writePng(const std::filesystem::path& file, const Image& image, int compression) {
+  const std::filesystem::path temp = file.string() + ".tmp";
+  FILE* fp = std::fopen(temp.c_str(), "wb");
+  if (!fp) throw std::runtime_error(file.string() + ": cannot open for writing: " +
+                                    std::strerror(errno));
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(fp);
+    std::filesystem::remove(temp);
+    throw std::runtime_error(file.string() + ": PNG encoding failed");
+  }
+  png_init_io(png, fp);
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB_ALPHA,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, compression);
+  // The SUB filter is cheap and nearly as good as adaptive filtering on flat drawings.
+  png_set_filter(png, 0, PNG_FILTER_SUB);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(image.pixel(0, y)));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  const bool closed = std::fclose(fp) == 0;
+  std::error_code ec;
+  if (closed) std::filesystem::rename(temp, file, ec);
+  if (!closed || ec) {
+    std::filesystem::remove(temp, ec);
+    throw std::runtime_error(file.string() + ": cannot write the file");
+  }
+}
+
+Image readPng(const std::filesystem::path& file) {
+  png_image img;
+  std::memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, file.c_str()))
+    throw InputError(file.string(), "", std::string("cannot read the PNG: ") + img.message);
+  img.format = PNG_FORMAT_RGBA;
+  Image out(static_cast<int>(img.width), static_cast<int>(img.height));
+  if (!png_image_finish_read(&img, nullptr, out.rgba.data(), 0, nullptr)) {
+    const std::string message = img.message;
+    png_image_free(&img);
+    throw InputError(file.string(), "", "cannot decode the PNG: " + message);
+  }
+  return out;
+}
+
+}  // namespace sc

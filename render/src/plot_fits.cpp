@@ -1,0 +1,1 @@
+#include "superclothoid/render/plot_fits.h"
