@@ -93,7 +93,9 @@ struct TrajectoryOptions {
   std::size_t samples = 32;  // points per rod per frame, uniform in arc length
 };
 
-struct Trajectory {
+// (Named SimulationRecord, not Trajectory: sc::Trajectory is the render library's parsed
+// trajectory file, and one program links both libraries. Renamed by the lead.)
+struct SimulationRecord {
   nlohmann::json scene;                 // render info
   nlohmann::json frames = nlohmann::json::array();
   WorldStats stats;
@@ -103,7 +105,7 @@ struct Trajectory {
 
 // Simulate the scene from t = 0 to duration, recording a frame at t = 0 and every 1/fps.
 // Throws std::runtime_error (naming time and rod) when the run cannot continue.
-Trajectory simulateScene(const SceneDef& scene, const TrajectoryOptions& options = {});
+SimulationRecord simulateScene(const SceneDef& scene, const TrajectoryOptions& options = {});
 
 // One frame of the world (t, rods with points, q, energies).
 nlohmann::json frameJson(const World& world, std::size_t samples);
