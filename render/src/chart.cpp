@@ -145,8 +145,13 @@ std::vector<double> Chart::ticks(double lo, double hi, AxisScale scale, int targ
       step = m * mag;
       break;
     }
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
-    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  // Integer multiples of the step (accumulating v += step drifts: 0.6000000000000001).
+  const long k0 = static_cast<long>(std::ceil(lo / step - 1e-9));
+  const long k1 = static_cast<long>(std::floor(hi / step + 1e-9));
+  const int digits = std::max(0, static_cast<int>(-std::floor(std::log10(step))));
+  const double unit = std::pow(10.0, digits);
+  for (long k = k0; k <= k1; ++k)
+    out.push_back(digits > 0 ? std::round(k * step * unit) / unit : k * step);
   return out;
 }
 

@@ -234,8 +234,12 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
           if (!rod.name.empty() && r0.name == rod.name) first = &r0;
         if (first) g.path = rodPath(*first);
       }
-      g.color = r.color;
-      g.color.a = 0.3;
+      // Faded by mixing with the background colour (opaque), so overlapping pieces of the
+      // stroke (GL join discs) do not darken where a translucent colour would.
+      constexpr double kGhostInk = 0.3;
+      g.color = {kGhostInk * r.color.r + (1 - kGhostInk) * d.background.r,
+                 kGhostInk * r.color.g + (1 - kGhostInk) * d.background.g,
+                 kGhostInk * r.color.b + (1 - kGhostInk) * d.background.b, 1.0};
       g.rootWidth = g.tipWidth = std::max(1.0, 0.6 * r.rootWidth);
       g.ghost = true;
       if (!g.path.empty()) ghosts.push_back(std::move(g));
@@ -271,7 +275,7 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     }
     if (options.overlays.nodes) {
       const Rgba nodeColor{0.1, 0.1, 0.1, 1.0};
-      const double radius = std::max(2.5, 0.75 * r.rootWidth);
+      const double radius = std::max(2.5, 0.45 * r.rootWidth);
       if (rod.curve) {
         for (const Vec2& p : rod.curve->nodePositions())
           d.discs.push_back({mapping.toPixels(p), radius, nodeColor});
