@@ -353,4 +353,12 @@ AngleBasisCurve AngleBasisCurve::mapped(double scale, bool flipY, const Vec2& of
                          std::move(coords));
 }
 
+AngleBasisCurve AngleBasisCurve::reversed() const {
+  std::vector<double> lengths(lengths_.rbegin(), lengths_.rend());
+  std::vector<double> coords(coordinates_.rbegin(), coordinates_.rend());
+  for (double& c : coords) c = -c;
+  return AngleBasisCurve(model_, nodePositions_.back(), nodeAngle(elements_.size()) + std::numbers::pi,
+                         std::move(lengths), std::move(coords));
+}
+
 }  // namespace sc

@@ -92,6 +92,21 @@ TEST_P(CurveModels, BoundingBoxIsTightAndContainsDenseSamples) {
   }
 }
 
+TEST_P(CurveModels, ReversedTracesTheSameCurveBackwards) {
+  std::mt19937 rng(13);
+  const AngleBasisCurve curve = randomCurve(GetParam(), 4, rng);
+  const AngleBasisCurve back = curve.reversed();
+  EXPECT_DOUBLE_EQ(back.length(), curve.length());
+  for (double f : {0.0, 0.21, 0.5, 0.9, 1.0}) {
+    const double s = f * curve.length();
+    // Positions agree to the accumulated rounding of the node positions (~1e-15 per element).
+    EXPECT_LE((back.position(curve.length() - s) - curve.position(s)).norm(), 1e-13) << s;
+  }
+  if (GetParam() != CurveModel::Polyline) {
+    EXPECT_NEAR(back.curvature(0.3), -curve.curvature(curve.length() - 0.3), 1e-12);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(All, CurveModels,
                          ::testing::Values(CurveModel::Clothoid, CurveModel::Arcs,
                                            CurveModel::Polyline));

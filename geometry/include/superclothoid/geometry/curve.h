@@ -105,6 +105,9 @@ class AngleBasisCurve {
   // The image under p -> scale * (x, flipY ? -y : y) + offset (scale > 0). Lengths scale,
   // curvatures divide by scale; a y flip negates angles, curvatures and joint angles.
   AngleBasisCurve mapped(double scale, bool flipY, const Vec2& offset) const;
+  // The same curve traversed from its end to its start (s -> L - s): origin and start angle
+  // at the old end (turned by pi), lengths reversed, coordinates reversed and negated.
+  AngleBasisCurve reversed() const;
 
  private:
   void rebuild();
