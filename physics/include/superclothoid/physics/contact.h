@@ -1,0 +1,173 @@
+#pragma once
+// Frictional contact and the constraint/contact step hook (DESIGN.md section 5).
+//
+// Per step, after the stepper has assembled A v = b for every rod (world.h), the hook
+//   1. enforces the bilateral constraints (constraints.h) with the KKT system
+//      [A H^T; H 0]: v0 = A^-1 b + Y S^-1 (e - H A^-1 b), Y = A^-1 H^T, S = H Y;
+//   2. detects contacts between the rods and the obstacles (ground, half-planes, segments,
+//      circles) and, when asked, between rods: candidate material points at a spacing tied to
+//      each element's length and curvature (the curve between two samples deviates from
+//      their chord by at most `sagTolerance`) plus the point of each element nearest to the
+//      obstacle; a candidate is a contact when its gap, now or after the unconstrained step,
+//      is below `margin`;
+//   3. builds each contact's frame (normal n, tangent t), the rows H_c = [n^T; t^T] J(s) over
+//      the free coordinates, the Delassus operator W = H_c P H_c^T with P the inverse of A
+//      restricted to the constraint manifold, and u = W r + u_free;
+//   4. solves exact 2D Coulomb friction: 0 <= r_n _|_ u_n + g/h >= 0, |r_t| <= mu r_n,
+//      r_t = -mu r_n sign(u_t) when sliding, as the zero of the Alart-Curnier function
+//      (Alart & Curnier 1991; Bertails-Descoubes et al., "A nonsmooth Newton solver for
+//      capturing exact Coulomb friction in fiber assemblies", ACM TOG 2011, eq. 7-9) with a
+//      generalized Newton method and an Armijo line search on 1/2 |Phi|^2; when Newton stalls
+//      a projected Gauss-Seidel with exact 2D local solves takes over (reported);
+//   5. sets v+ = v0 + P H_c^T r and projects the predicted positions q + h v+ back onto the
+//      position constraints (chord Newton with the same S).
+// Contacts are inelastic (no restitution): a ball bounces by its own elasticity.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "superclothoid/physics/constraints.h"
+#include "superclothoid/physics/world.h"
+
+namespace sc {
+
+struct Obstacle {
+  enum class Kind {
+    HalfPlane,  // the solid side of the line through `point` opposite to `normal`
+    Segment,    // a two-sided segment a-b (thin wall)
+    Circle,     // a solid disc (center a, radius)
+  };
+  Kind kind = Kind::HalfPlane;
+  Vec2 a{0.0, 0.0};           // m: half-plane point, segment start or circle center
+  Vec2 b{1.0, 0.0};           // m: segment end
+  Vec2 normal{0.0, 1.0};      // half-plane outward unit normal
+  double radius = 0.0;        // m, circle
+  double friction = 0.0;      // Coulomb mu >= 0
+
+  static Obstacle ground(double y, double friction, Vec2 normal = Vec2(0.0, 1.0));
+  static Obstacle halfPlane(const Vec2& point, const Vec2& normal, double friction);
+  static Obstacle segment(const Vec2& a, const Vec2& b, double friction);
+  static Obstacle circle(const Vec2& center, double radius, double friction);
+};
+
+// Gap between a point and an obstacle (m, negative inside) and the unit normal pointing from
+// the obstacle to the point.
+double obstacleGap(const Obstacle& obstacle, const Vec2& p, Vec2* normal);
+
+struct ContactSolverOptions {
+  int maxNewtonIterations = 30;
+  double tolerance = 1e-12;      // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
+  int maxGaussSeidelSweeps = 5000;
+  double gaussSeidelTolerance = 1e-10;  // m/s, the fallback's acceptance
+};
+
+enum class ContactSolver { None, Newton, GaussSeidel };
+
+// The 2D frictional contact problem u = W r + uFree (pairs (n, t) per contact).
+struct ContactSolution {
+  Eigen::VectorXd impulses;  // r = (r_n0, r_t0, r_n1, ...), N s
+  ContactSolver solver = ContactSolver::None;
+  bool converged = false;
+  bool fellBack = false;     // Newton stalled and Gauss-Seidel ran
+  int newtonIterations = 0;
+  int gaussSeidelSweeps = 0;
+  double residual = 0.0;     // m/s: max_i |Phi_i(r)| / rho_i (Alart-Curnier)
+};
+
+// Solve with Alart-Curnier Newton, then projected Gauss-Seidel if needed. `friction` has one
+// mu per contact. W must be symmetric positive semi-definite.
+ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
+                                       const Eigen::VectorXd& friction,
+                                       const ContactSolverOptions& options = {});
+// The Alart-Curnier residual max_i |Phi_i(r)| / rho_i of any r (rho_i = 1 / W_ii).
+double alartCurnierResidual(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
+                            const Eigen::VectorXd& friction, const Eigen::VectorXd& r);
+
+struct ContactOptions {
+  double radius = 0.0;         // m: rod half-thickness (contact when gap < radius)
+  double margin = 1e-3;        // m: a candidate closer than this (now or predicted) is a contact
+  double sagTolerance = 1e-4;  // m: max chord deviation between two candidate points
+  int minSamplesPerElement = 4;
+  double penetrationCorrection = 0.5;  // fraction of a penetration removed per step
+  double constraintCorrection = 1.0;   // beta of H v+ = -beta C/h
+  int projectionIterations = 4;        // position projection after the velocity solve
+  double projectionTolerance = 1e-13;  // m (relative to the rod length)
+  bool selfContact = false;            // contact between distant parts of one rod
+  bool rodContact = false;             // contact between different rods
+  double rodFriction = 0.0;            // mu between rods
+  ContactSolverOptions solver;
+};
+
+// What one hook invocation did (one attempted step: the adaptive driver may retry).
+struct ContactStepStats {
+  double time = 0.0;  // s, start of the step
+  double step = 0.0;  // s
+  int contacts = 0;
+  int constraintRows = 0;
+  ContactSolver solver = ContactSolver::None;
+  int iterations = 0;          // Newton iterations + Gauss-Seidel sweeps
+  double residual = 0.0;       // m/s, Alart-Curnier
+  bool fellBack = false;
+  bool converged = true;
+  double constraintError = 0.0;  // max |C| after the position projection (m, rad, 1/m)
+};
+
+// Collects per-step statistics (summaries always, the history when keepHistory).
+struct ContactStatsSink {
+  bool keepHistory = false;
+  std::vector<ContactStepStats> history;
+  ContactStepStats last;
+  long long solves = 0;        // hook invocations
+  long long contactSolves = 0; // invocations with at least one contact
+  long long fallbacks = 0;
+  long long unconverged = 0;
+  long long newtonIterations = 0;
+  long long gaussSeidelSweeps = 0;
+  int maxContacts = 0;
+  double maxResidual = 0.0;
+  double maxConstraintError = 0.0;
+
+  void record(const ContactStepStats& s);
+  // {"solves", "contact_solves", "max_contacts", "fallbacks", "unconverged", ...}
+  nlohmann::json toJson() const;
+};
+
+// The step hook of constraints and contact. Install with World::addHook.
+class ConstraintContactHook : public StepHook {
+ public:
+  explicit ConstraintContactHook(ContactOptions options = {}) : options_(options) {}
+
+  void addConstraint(const BilateralConstraint& c) { constraints_.push_back(c); }
+  void addObstacle(const Obstacle& o) { obstacles_.push_back(o); }
+  const std::vector<BilateralConstraint>& constraints() const { return constraints_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  ContactOptions& options() { return options_; }
+  const ContactOptions& options() const { return options_; }
+  // Statistics go to the hook's own sink and, if set, to an external one.
+  const ContactStatsSink& stats() const { return stats_; }
+  ContactStatsSink& stats() { return stats_; }
+  void setExternalSink(ContactStatsSink* sink) { external_ = sink; }
+
+  // Throws std::invalid_argument for bad constraints or obstacles.
+  void validate(const World& world) const;
+
+  bool adjustVelocities(const World& world, std::vector<RodStep>& steps, double t, double h,
+                        std::string* why) override;
+
+ private:
+  ContactOptions options_;
+  std::vector<BilateralConstraint> constraints_;
+  std::vector<Obstacle> obstacles_;
+  ContactStatsSink stats_;
+  ContactStatsSink* external_ = nullptr;
+};
+
+// Max |C| over a set of constraints at the world's current state (m, rad, 1/m).
+double constraintViolation(const World& world, const std::vector<BilateralConstraint>& cs);
+
+}  // namespace sc

@@ -1,0 +1,6 @@
+# Constraints and frictional contact (issue 7): solver properties, loop closure, friction
+# closed forms, penetration, rolling vs sliding, scene errors.
+superclothoid_test(physics_contact_tests
+  SOURCES contact_solver_test.cpp constraints_test.cpp friction_test.cpp scene_contact_test.cpp
+  LIBS superclothoid::physics
+  LABELS physics contact)
