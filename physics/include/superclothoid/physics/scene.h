@@ -20,8 +20,8 @@ namespace sc {
 enum class RestShape {
   AsDrawn,         // c_rest = the drawn curvatures (the rod sags under gravity)
   Straight,        // c_rest = 0
-  InverseStatics,  // c_rest such that the drawn shape is an equilibrium (issue: inverse
-                   // statics; until implemented it behaves as AsDrawn with a note)
+  InverseStatics,  // c_rest such that the drawn shape is an equilibrium under gravity
+                   // (applyInverseStatics, inverse_statics.h; applied by buildWorld)
 };
 
 struct MaterialDef {

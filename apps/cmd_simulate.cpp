@@ -1,0 +1,66 @@
+// `superclothoid simulate SCENE.json -o trajectory.json`: simulate a scene (DESIGN.md
+// section 8) and write the trajectory (frames of sampled rod points, q and energies).
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "superclothoid/geometry/json_view.h"
+#include "superclothoid/physics/scene.h"
+
+namespace sc::app {
+namespace {
+
+struct SimulateOptions {
+  std::string scene;
+  std::string output = "trajectory.json";
+  std::optional<double> duration;
+  std::optional<double> dt;
+  std::optional<double> fps;
+  std::size_t samples = 32;
+  bool quiet = false;
+};
+
+int runSimulate(const SimulateOptions& options) {
+  SceneDef scene = loadScene(options.scene);
+  if (options.duration) scene.duration = *options.duration;
+  if (options.dt) scene.dt = *options.dt;
+  if (options.fps) scene.fps = *options.fps;
+  TrajectoryOptions trajectoryOptions;
+  trajectoryOptions.samples = options.samples;
+  const SimulationRecord record = simulateScene(scene, trajectoryOptions);
+  writeFileAtomically(options.output, record.toJson().dump() + "\n");
+  if (!options.quiet) {
+    std::cerr << "simulated " << scene.rods.size() << " rod(s), " << scene.duration << " s: "
+              << record.stats.steps << " steps, " << record.stats.retries << " retries, "
+              << record.stats.cpuSeconds << " s cpu, " << record.frames.size() << " frames -> "
+              << options.output << "\n";
+    for (const std::string& note : record.notes) std::cerr << "note: " << note << "\n";
+  }
+  return kExitOk;
+}
+
+const CommandRegistration kSimulate{
+    "simulate", "Simulate a scene of elastic rods and write the trajectory (JSON)", 20,
+    [](CLI::App& sub) -> CommandRun {
+      auto options = std::make_shared<SimulateOptions>();
+      sub.add_option("scene", options->scene, "Scene file (JSON)")->required();
+      sub.add_option("-o,--output", options->output, "Trajectory file to write (JSON)")
+          ->capture_default_str();
+      sub.add_option("--duration", options->duration, "Override the scene duration (s)")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--dt", options->dt, "Override the nominal time step (s)")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--fps", options->fps, "Override the output frame rate (frames/s)")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--samples,-k", options->samples, "Points per rod per frame")
+          ->capture_default_str()
+          ->check(CLI::Range(2, 100000));
+      sub.add_flag("--quiet,-q", options->quiet, "Do not print the summary");
+      return [options] { return runSimulate(*options); };
+    }};
+
+}  // namespace
+}  // namespace sc::app
