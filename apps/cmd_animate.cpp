@@ -1,0 +1,99 @@
+// `superclothoid animate SKETCH|SCENE -o DIR`: the whole pipeline (fit -> rods -> inverse
+// statics -> simulate -> render -> video). Prints one line per stage on stdout.
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "support/pipeline.h"
+#include "support/progress.h"
+
+namespace sc::app {
+namespace {
+
+struct AnimateCommandOptions {
+  AnimateOptions pipeline;
+  double duration = 0.0;
+  double fps = 0.0;
+  bool noGust = false;
+  bool noVideo = false;
+  bool quiet = false;
+};
+
+int runAnimateCommand(AnimateCommandOptions& o) {
+  if (o.duration > 0) o.pipeline.duration = o.duration;
+  if (o.fps > 0) o.pipeline.fps = o.fps;
+  o.pipeline.gust = !o.noGust;
+  o.pipeline.video = !o.noVideo;
+  ProgressBar bar("render", !o.quiet);
+  const AnimateResult result = runAnimate(
+      o.pipeline,
+      [&](const StageReport& stage) {
+        std::cout << std::left << std::setw(9) << stage.stage << std::right << std::fixed
+                  << std::setprecision(3) << std::setw(8) << stage.seconds << " s  "
+                  << stage.summary << std::defaultfloat << std::endl;
+      },
+      [&](int done, int total) { bar.update(done, total); });
+  for (const std::string& note : result.notes) std::cout << "note: " << note << "\n";
+  double total = 0.0;
+  for (const StageReport& s : result.stages) total += s.seconds;
+  std::cout << "total    " << std::fixed << std::setprecision(3) << std::setw(8) << total
+            << " s  " << result.frames << " frames in " << o.pipeline.outputDir.string()
+            << (result.video.empty() ? "" : ", video " + result.video.string()) << "\n";
+  return kExitOk;
+}
+
+const CommandRegistration kAnimate{
+    "animate",
+    "The whole pipeline: a sketch (SVG/JSON) or scene becomes frames and a video", 50,
+    [](CLI::App& sub) -> CommandRun {
+      auto o = std::make_shared<AnimateCommandOptions>();
+      sub.add_option("input", o->pipeline.input, "Sketch (.svg, .json) or scene (.json)")
+          ->required()
+          ->check(CLI::ExistingFile);
+      sub.add_option("-o,--output", o->pipeline.outputDir, "Output folder (frames, video)")
+          ->required();
+      sub.add_option("--tolerance", o->pipeline.tolerance, "Fit tolerance, px")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber)
+          ->group("Fit");
+      sub.add_option("--duration", o->duration, "Simulated seconds (default: scene, 4)")
+          ->check(CLI::PositiveNumber)
+          ->group("Simulation");
+      sub.add_option("--fps", o->fps, "Frames per second (default: scene, 30)")
+          ->check(CLI::PositiveNumber)
+          ->group("Simulation");
+      sub.add_flag("--no-gust", o->noGust, "No default gust for bare sketches")->group("Simulation");
+      sub.add_option("--gust", o->pipeline.gustStrength, "Gust strength, x weight per length")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber)
+          ->group("Simulation");
+      sub.add_flag("--strict", o->pipeline.strict,
+                   "Stop when a material cannot hold the drawing, instead of raising EI")
+          ->group("Simulation");
+      sub.add_option("--safety", o->pipeline.safety, "EI = safety x threshold when raised")
+          ->capture_default_str()
+          ->check(CLI::Range(1.0001, 1000.0))
+          ->group("Simulation");
+      sub.add_option("--samples", o->pipeline.samples, "Points per rod per frame in trajectory.json")
+          ->capture_default_str()
+          ->check(CLI::Range(2, 100000))
+          ->group("Simulation");
+      sub.add_option("--backend", o->pipeline.backend, "cairo or gl")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"cairo", "gl"}))
+          ->group("Render");
+      sub.add_option("--width", o->pipeline.width, "Canvas width, px (default: the sketch's)")
+          ->check(CLI::PositiveNumber)
+          ->group("Render");
+      sub.add_option("--height", o->pipeline.height, "Canvas height, px")
+          ->check(CLI::PositiveNumber)
+          ->group("Render");
+      sub.add_flag("--no-video", o->noVideo, "Frames only, no animation.mp4")->group("Render");
+      sub.add_flag("--quiet,-q", o->quiet, "No progress bar")->group("Render");
+      return [o] { return runAnimateCommand(*o); };
+    }};
+
+}  // namespace
+}  // namespace sc::app

@@ -1,0 +1,340 @@
+#include "pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "superclothoid/fitting/fit.h"
+#include "superclothoid/fitting/sketch.h"
+#include "superclothoid/geometry/curves_file.h"
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/geometry/json_view.h"
+#include "superclothoid/physics/scene.h"
+#include "superclothoid/render/render_options.h"
+#include "superclothoid/render/sequence.h"
+#include "superclothoid/render/trajectory.h"
+
+namespace sc::app {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Default material of a rod made from a sketch stroke: a light stem (20 g/m) whose first
+// mode sways at ~0.6-1.7 Hz for 0.3-0.5 m strokes; inverse statics raises EI when the drawing
+// needs it to stand.
+json defaultMaterial() {
+  return {{"EI", 1.5e-3}, {"rhoS", 0.02}, {"damping", 0.01}, {"air", 0.02}};
+}
+
+// The strokes of a sketch as rods of a scene: fitted at the requested tolerance with the
+// model's own basis (clothoids for super-clothoids, arcs for super-circles, polylines for
+// rigid chains), mapped to world metres (y up), clamped at the requested end.
+class StrokeRodBuilder {
+ public:
+  StrokeRodBuilder(const Sketch& sketch, double pixelsPerMeter, double canvasHeight,
+                   double tolerance, std::vector<std::string>& notes)
+      : sketch_(sketch),
+        ppm_(pixelsPerMeter),
+        height_(canvasHeight),
+        tolerance_(tolerance),
+        notes_(notes) {}
+
+  // Appends the rods of stroke `index` (one per piece when split at corners) to `rods`,
+  // starting from the `spec` object (model, elements, material, ...).
+  void add(std::size_t index, const JsonView& spec, json& rods) {
+    const SketchStroke& stroke = sketch_.strokes.at(index);
+    const std::string modelName = spec.string("model", "super-clothoid");
+    const auto model = parseRodModel(modelName);
+    if (!model) spec.at("model").fail("expected \"super-clothoid\", \"super-circle\" or \"rigid-chain\"");
+    FitOptions fit;
+    fit.model = toCurveModel(*model);
+    fit.tolerance = tolerance_;
+    if (const auto e = spec.find("elements")) {
+      const long long n = e->integer();
+      if (n < 1 || n > 1000) e->fail("expected an integer in [1, 1000]");
+      fit.segments = static_cast<int>(n);
+    }
+    const std::string clamp = spec.string("clamp", "first");
+    if (clamp != "first" && clamp != "last" && clamp != "lowest")
+      spec.at("clamp").fail("expected \"first\", \"last\" or \"lowest\", got \"" + clamp + "\"");
+
+    const auto start = Clock::now();
+    const StrokeFit result = fitStroke(stroke.points, fit, stroke.closed);
+    fitSeconds_ += since(start);
+    const std::string base = stroke.name.empty() ? "stroke" + std::to_string(index) : stroke.name;
+    if (result.status == FitStatus::Skipped) {
+      notes_.push_back("stroke '" + base + "' skipped: " + result.message);
+      return;
+    }
+    ++strokes_;
+    segments_ += result.segments;
+    rmsWorst_ = std::max(rmsWorst_, result.rmsError);
+    if (result.status == FitStatus::ToleranceNotMet)
+      notes_.push_back("stroke '" + base + "': " + result.message);
+    if (stroke.closed || (!result.pieces.empty() && result.pieces.front().closed))
+      notes_.push_back("stroke '" + base +
+                       "' is closed; simulated as an open rod clamped at its first point");
+    const double k = 1.0 / ppm_;
+    for (std::size_t p = 0; p < result.pieces.size(); ++p) {
+      const CurveRecord& piece = result.pieces[p];
+      AngleBasisCurve curve = piece.curve.mapped(k, true, Vec2(0.0, height_ * k));
+      const bool reverse =
+          clamp == "last" ||
+          (clamp == "lowest" && curve.nodePositions().back().y() < curve.origin().y());
+      if (reverse) curve = curve.reversed();
+      json rod = spec.raw();
+      rod.erase("stroke");
+      rod.erase("clamp");
+      rod.erase("elements");
+      if (!rod.contains("name"))
+        rod["name"] = result.pieces.size() == 1 ? base : base + "." + std::to_string(p);
+      rod["model"] = rodModelName(*model);
+      rod["curve"] = toJson(curve);
+      if (!rod.contains("material")) rod["material"] = defaultMaterial();
+      if (!rod.contains("rest")) rod["rest"] = "inverse-statics";
+      if (!rod.contains("color") && stroke.color) rod["color"] = *stroke.color;
+      if (!rod.contains("width") && stroke.width) rod["width"] = *stroke.width;
+      if (piece.joinedTo)
+        notes_.push_back("rod '" + rod["name"].get<std::string>() +
+                         "' meets the previous piece at a corner; clamped at the joint "
+                         "(no glue constraint yet)");
+      rods.push_back(std::move(rod));
+    }
+  }
+
+  std::string summary(std::size_t rods) const {
+    std::ostringstream os;
+    os << strokes_ << " strokes -> " << rods << " rods, " << segments_
+       << " elements, worst RMS " << rmsWorst_ << " px";
+    return os.str();
+  }
+  double seconds() const { return fitSeconds_; }
+
+ private:
+  const Sketch& sketch_;
+  double ppm_, height_, tolerance_;
+  std::vector<std::string>& notes_;
+  int strokes_ = 0, segments_ = 0;
+  double rmsWorst_ = 0.0;
+  double fitSeconds_ = 0.0;
+};
+
+// A smooth gust: `strength` x weight per length along `direction`, sin^2 in time over
+// [from, to], as eight piecewise-constant windows (the simulator's distributed force is
+// constant over a window).
+void addGust(json& scene, const json& rod, double strength, const Vec2& direction, double from,
+             double to) {
+  const double rhoS = rod.at("material").value("rhoS", 0.02);
+  const double g = 9.81;
+  const Vec2 dir = direction.normalized();
+  constexpr int kWindows = 8;
+  for (int w = 0; w < kWindows; ++w) {
+    const double a = from + (to - from) * w / kWindows;
+    const double b = from + (to - from) * (w + 1) / kWindows;
+    const double envelope = std::pow(std::sin(std::numbers::pi * (w + 0.5) / kWindows), 2);
+    const Vec2 f = strength * envelope * rhoS * g * dir;
+    scene["forces"].push_back({{"type", "gust"},
+                               {"rod", rod.at("name")},
+                               {"force", {f.x(), f.y()}},
+                               {"from", a},
+                               {"to", b}});
+  }
+}
+
+}  // namespace
+
+json assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
+                   std::vector<StageReport>& stages) {
+  const std::filesystem::path& input = options.input;
+  const std::string ext = lower(input.extension().string());
+  json scene;
+  std::optional<Sketch> sketch;
+  std::filesystem::path baseDir = input.parent_path();
+  bool bareSketch = false;
+  JsonView::Document doc;
+  if (ext == ".svg") {
+    sketch = readSketch(input);
+    bareSketch = true;
+  } else if (ext == ".json") {
+    doc = JsonView::parseFile(input);
+    const JsonView root = doc.root();
+    root.requireObject();
+    if (root.has("strokes")) {
+      sketch = parseSketchJson(root);
+      bareSketch = true;
+    } else {
+      scene = doc.json;
+      if (const auto s = root.find("sketch")) sketch = readSketch(baseDir / s->string());
+    }
+  } else {
+    throw InputError(input.string(), "", "expected a sketch (.svg, .json) or a scene (.json)");
+  }
+
+  if (bareSketch) {
+    scene = json::object();
+    scene["duration"] = 4.0;
+    scene["fps"] = 30.0;
+    scene["dt"] = 0.005;
+    scene["adaptive"] = true;
+  }
+  const JsonView root(scene, input.string());
+  const double ppm = root.number("pixels_per_meter", 1000.0);
+  if (!(ppm > 0)) root.at("pixels_per_meter").fail("expected a number > 0");
+  if (sketch) {
+    if (!scene.contains("width") && sketch->width > 0) scene["width"] = sketch->width;
+    if (!scene.contains("height") && sketch->height > 0) scene["height"] = sketch->height;
+  }
+  const double height = scene.value("height", sketch ? sketch->height : 0.0);
+  double tolerance = options.tolerance;
+  if (const auto fit = root.find("fit")) tolerance = fit->at("tolerance").positiveNumber();
+
+  // Rods from strokes.
+  const auto fitStart = Clock::now();
+  if (sketch) {
+    StrokeRodBuilder builder(*sketch, ppm, height, tolerance, notes);
+    json rods = json::array();
+    if (root.has("rods")) {
+      for (const JsonView& rod : root.at("rods").elements()) {
+        const auto stroke = rod.find("stroke");
+        if (!stroke) {
+          rods.push_back(rod.raw());
+          continue;
+        }
+        std::size_t index = 0;
+        if (stroke->isString()) {
+          const std::string name = stroke->string();
+          auto it = std::find_if(sketch->strokes.begin(), sketch->strokes.end(),
+                                 [&](const SketchStroke& s) { return s.name == name; });
+          if (it == sketch->strokes.end()) stroke->fail("no stroke named \"" + name + "\" in the sketch");
+          index = static_cast<std::size_t>(it - sketch->strokes.begin());
+        } else {
+          const long long i = stroke->integer();
+          if (i < 0 || static_cast<std::size_t>(i) >= sketch->strokes.size())
+            stroke->fail("expected a stroke index in [0, " + std::to_string(sketch->strokes.size()) + ")");
+          index = static_cast<std::size_t>(i);
+        }
+        builder.add(index, rod, rods);
+      }
+    } else {
+      const json defaults = scene.value("defaults", json::object());
+      const JsonView spec(defaults, input.string(), "$.defaults");
+      spec.requireObject();
+      for (std::size_t i = 0; i < sketch->strokes.size(); ++i) builder.add(i, spec, rods);
+    }
+    scene["rods"] = rods;
+    scene.erase("defaults");
+    stages.push_back({"fit", since(fitStart), builder.summary(rods.size())});
+    if (rods.empty()) throw InputError(input.string(), "", "no stroke could be fitted");
+  }
+
+  // The gust: on by default for bare sketches ("something must move").
+  const json gust = scene.value("gust", bareSketch && options.gust ? json::object() : json(false));
+  if (gust.is_object()) {
+    const JsonView g(gust, input.string(), "$.gust");
+    const double strength = g.number("strength", options.gustStrength);
+    const Vec2 direction = g.find("direction") ? g.at("direction").vec2() : Vec2(1.0, 0.0);
+    if (direction.norm() == 0) g.at("direction").fail("expected a non-zero direction");
+    const double from = g.number("from", 0.3), to = g.number("to", 1.3);
+    if (!(to > from)) g.fail("expected \"to\" > \"from\"");
+    if (!scene.contains("forces")) scene["forces"] = json::array();
+    for (const json& rod : scene.at("rods"))
+      if (rod.contains("material") && rod.contains("name")) addGust(scene, rod, strength, direction, from, to);
+  } else if (!gust.is_boolean()) {
+    JsonView(gust, input.string(), "$.gust").fail("expected an object or false");
+  }
+  scene.erase("gust");
+  scene.erase("sketch");
+  scene.erase("fit");
+  if (!scene.contains("inverse_statics"))
+    scene["inverse_statics"] = {{"safety", options.safety}, {"strict", options.strict}};
+  if (options.duration) scene["duration"] = *options.duration;
+  if (options.fps) scene["fps"] = *options.fps;
+  return scene;
+}
+
+AnimateResult runAnimate(const AnimateOptions& options,
+                         const std::function<void(const StageReport&)>& log,
+                         const std::function<void(int, int)>& progress) {
+  AnimateResult result;
+  auto report = [&](const StageReport& stage) {
+    result.stages.push_back(stage);
+    if (log) log(stage);
+  };
+  std::vector<StageReport> fitStages;
+  const json sceneJson = assembleScene(options, result.notes, fitStages);
+  for (const StageReport& s : fitStages) report(s);
+
+  std::filesystem::create_directories(options.outputDir);
+  writeFileAtomically(options.outputDir / "scene.json", sceneJson.dump(2) + "\n");
+
+  // Simulate (inverse statics happens as the rods are built: "rest": "inverse-statics").
+  const auto simStart = Clock::now();
+  SceneDef scene = parseScene(JsonView(sceneJson, options.input.string()));
+  scene.source = options.input.string();
+  TrajectoryOptions trajectoryOptions;
+  trajectoryOptions.samples = options.samples;
+  const SimulationRecord record = simulateScene(scene, trajectoryOptions);
+  for (const std::string& note : record.notes) result.notes.push_back(note);
+  const json trajectoryJson = record.toJson();
+  writeFileAtomically(options.outputDir / "trajectory.json", trajectoryJson.dump() + "\n");
+  {
+    std::ostringstream os;
+    os << scene.rods.size() << " rods, " << scene.duration << " s: " << record.stats.steps
+       << " steps, " << record.stats.retries << " retries, " << record.stats.cpuSeconds
+       << " s CPU";
+    report({"simulate", since(simStart), os.str()});
+  }
+
+  // Render.
+  const auto renderStart = Clock::now();
+  const Trajectory trajectory =
+      parseTrajectory(JsonView(trajectoryJson, (options.outputDir / "trajectory.json").string()),
+                      options.input.parent_path());
+  RenderOptions renderOptions;
+  const auto backend = parseRenderBackend(options.backend);
+  if (!backend) throw InputError("--backend", "", "expected cairo or gl, got " + options.backend);
+  renderOptions.backend = *backend;
+  renderOptions.width = options.width;
+  renderOptions.height = options.height;
+  renderOptions.fps = scene.fps;
+  const SequenceResult frames =
+      renderSequence(trajectory, renderOptions, options.outputDir,
+                     [&](int done, int total) {
+                       if (progress) progress(done, total);
+                     });
+  result.frames = frames.frames;
+  {
+    std::ostringstream os;
+    os << frames.frames << " frames " << frames.width << "x" << frames.height << " ("
+       << options.backend << ")";
+    report({"render", since(renderStart), os.str()});
+  }
+
+  if (options.video) {
+    const auto videoStart = Clock::now();
+    const std::filesystem::path video = options.outputDir / "animation.mp4";
+    if (!ffmpegAvailable()) {
+      report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
+    } else {
+      const VideoStatus status = encodeVideo(options.outputDir, frames.fps, video);
+      if (!status) throw std::runtime_error("video: " + status.message);
+      result.video = video;
+      report({"video", since(videoStart), video.string()});
+    }
+  }
+  return result;
+}
+
+}  // namespace sc::app

@@ -1,0 +1,71 @@
+#pragma once
+// The whole pipeline (issue 6): sketch or scene -> fit -> rods -> inverse statics ->
+// simulate -> render. Fitting and physics do not know each other (DESIGN.md section 1);
+// this unit joins them: it turns sketch strokes into world-metre curves in a scene document,
+// hands the scene to the physics parser (so every scene error names its JSON path), and
+// feeds the recorded trajectory to the renderer.
+//
+// Scene keys this unit adds to DESIGN.md section 8 (all optional):
+//   "sketch": "file.svg"                    strokes to turn into rods (relative to the scene)
+//   "rods": [{"stroke": 2 | "name", ...}]   a rod from one stroke (fitted, mapped to metres)
+//   "defaults": {model, elements, material, rest, left_end, clamp, color, width}
+//                                           for rods made from every stroke when "rods" is absent
+//   "fit": {"tolerance": px}                fit tolerance for stroke rods (default 1 px)
+//   "clamp": "first" | "last" | "lowest"    (per rod or in defaults) which stroke end is clamped
+//   "gust": {"strength", "direction": [x, y], "from", "to"} | false
+//                                           a smooth distributed push, as a fraction of the
+//                                           rod's weight per length (default for sketches)
+//   "inverse_statics": {"safety": 1.5, "strict": false}   read by the physics scene build
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sc::app {
+
+struct AnimateOptions {
+  std::filesystem::path input;         // sketch (.svg/.json with "strokes") or scene (.json)
+  std::filesystem::path outputDir;     // frames, trajectory.json, curves.json, animation.mp4
+  double tolerance = 1.0;              // px, fit tolerance (a scene's "fit" wins)
+  std::optional<double> duration;      // s (default: the scene's, 4 s for sketches)
+  std::optional<double> fps;           // default: the scene's, 30 for sketches
+  bool gust = true;                    // the default gust for bare sketches
+  double gustStrength = 0.6;           // x weight per length
+  bool strict = false;                 // unstable material -> error instead of raising EI
+  double safety = 1.5;                 // EI = safety x threshold when raised
+  std::string backend = "cairo";       // "cairo" | "gl"
+  bool video = true;                   // MP4 through ffmpeg when it is installed
+  int width = 0, height = 0;           // canvas override, px
+  std::size_t samples = 48;            // points per rod per frame in trajectory.json
+  std::optional<double> accuracy;      // target error / L: choose the cheapest model and N
+};
+
+struct StageReport {
+  std::string stage;    // "fit", "statics", "simulate", "render", "video"
+  double seconds = 0.0; // wall time
+  std::string summary;  // one line
+};
+
+struct AnimateResult {
+  std::vector<StageReport> stages;
+  std::vector<std::string> notes;     // remarks (EI raised, corners clamped, ...)
+  int frames = 0;
+  std::filesystem::path video;        // empty when none was written
+};
+
+// The scene document a sketch or scene file becomes (strokes fitted and mapped to world
+// metres as "curve" rods), with the fit's reports appended to `notes`. Throws InputError.
+nlohmann::json assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
+                             std::vector<StageReport>& stages);
+
+// Runs every stage; `log` receives one line per stage as it finishes; `progress` the frames
+// rendered so far. Throws InputError for bad input, std::runtime_error for failures.
+AnimateResult runAnimate(const AnimateOptions& options,
+                         const std::function<void(const StageReport&)>& log = {},
+                         const std::function<void(int, int)>& progress = {});
+
+}  // namespace sc::app
