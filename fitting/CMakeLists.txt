@@ -1,4 +1,11 @@
-# Placeholder until the fitting library has sources (see its issue).
-add_library(superclothoid_fitting INTERFACE)
-add_library(superclothoid::fitting ALIAS superclothoid_fitting)
-target_link_libraries(superclothoid_fitting INTERFACE superclothoid::geometry)
+# Fitting: sketch readers (JSON, SVG) and the least-squares fit of strokes with G2 clothoid
+# splines, G1 arc splines and polylines (Ceres).
+find_package(Ceres CONFIG REQUIRED)
+find_package(pugixml CONFIG REQUIRED)
+
+superclothoid_library(fitting
+  SOURCES src/sketch_json.cpp src/svg.cpp src/preprocess.cpp src/spline_fit.cpp src/fit.cpp
+  DEPS superclothoid::geometry
+  PRIVATE_DEPS Ceres::ceres pugixml::pugixml)
+# The tests reach the internals (fit_internal.h) through this folder.
+target_include_directories(superclothoid_fitting PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
