@@ -378,6 +378,11 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
     if (nb > 0) PHt -= Y * Sfactor.solve(G * PHt);
     Eigen::MatrixXd W = Hc * PHt;
     W = 0.5 * (W + W.transpose()).eval();
+    // Redundant contacts (a rod lying flat, several candidates at a ball's bottom) make W
+    // singular and the impulses non-unique; a tiny compliance makes them unique and keeps the
+    // Newton Jacobian invertible. It changes u by compliance * r: ~1e-9 of the velocities.
+    if (options_.compliance > 0.0 && nc > 0)
+      W.diagonal().array() += options_.compliance * W.diagonal().maxCoeff();
     const Eigen::VectorXd uFree = Hc * v0 + uShift;
     // 4. Exact Coulomb friction.
     const ContactSolution sol = solveFrictionalContact(W, uFree, mu, options_.solver);

@@ -1,6 +1,9 @@
 # Constraints and frictional contact (issue 7): solver properties, loop closure, friction
-# closed forms, penetration, rolling vs sliding, scene errors.
+# closed forms, penetration, rolling vs sliding, scene errors, the contact samples.
 superclothoid_test(physics_contact_tests
   SOURCES contact_solver_test.cpp constraints_test.cpp friction_test.cpp scene_contact_test.cpp
+          samples_test.cpp
   LIBS superclothoid::physics
   LABELS physics contact)
+target_compile_definitions(physics_contact_tests PRIVATE
+  SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

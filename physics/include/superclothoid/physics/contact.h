@@ -94,6 +94,7 @@ struct ContactOptions {
   double sagTolerance = 1e-4;  // m: max chord deviation between two candidate points
   int minSamplesPerElement = 4;
   double penetrationCorrection = 0.5;  // fraction of a penetration removed per step
+  double compliance = 1e-9;            // x max diag(W), added to W's diagonal (uniqueness)
   double constraintCorrection = 1.0;   // beta of H v+ = -beta C/h
   int projectionIterations = 4;        // position projection after the velocity solve
   double projectionTolerance = 1e-13;  // m (relative to the rod length)

@@ -1,0 +1,62 @@
+// The contact samples (samples/ball, rope, hair_on_table, slope) load, build and run for a
+// short while with converged contact, closed constraints and no penetration.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "fixtures.h"
+#include "superclothoid/physics/scene_contact.h"
+
+namespace sc {
+namespace {
+
+struct SampleCase {
+  const char* file;
+  double seconds;  // simulated; short: the suite stays fast
+};
+
+class ContactSample : public ::testing::TestWithParam<SampleCase> {};
+
+TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
+  const std::filesystem::path file =
+      std::filesystem::path(SUPERCLOTHOID_SOURCE_DIR) / "samples" / GetParam().file;
+  const SceneDef scene = loadScene(file);
+  World world = buildWorld(scene);
+  ContactStatsSink sink;
+  const auto hook = addSceneConstraintsAndContact(world, scene, &sink);
+  ASSERT_TRUE(hook);
+  world.options().maxStep = scene.dt;
+  world.options().adaptive = scene.adaptive;
+  double deepest = 0.0, maxLength = 0.0;
+  for (const Rod& r : world.rods()) maxLength = std::max(maxLength, r.length());
+  const int frames = static_cast<int>(GetParam().seconds * 100);
+  for (int k = 1; k <= frames; ++k) {
+    world.advanceTo(0.01 * k);
+    for (const Rod& r : world.rods())
+      for (const Obstacle& o : hook->obstacles())
+        deepest = std::min(deepest, test::minimumGap(r, o) - hook->options().radius);
+  }
+  // Issue 7 section 4 bounds: penetration <= 1e-3 L, constraints closed to 1e-6 L.
+  EXPECT_GE(deepest, -1e-3 * maxLength);
+  EXPECT_LE(constraintViolation(world, hook->constraints()), 1e-6 * maxLength);
+  EXPECT_EQ(sink.unconverged, 0);
+  std::printf("%s: %lld solves, max contacts %d, fallbacks %lld, deepest %.1e L, CPU %.2f s\n",
+              GetParam().file, sink.solves, sink.maxContacts, sink.fallbacks,
+              -deepest / maxLength, world.stats().cpuSeconds);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, ContactSample,
+                         ::testing::Values(SampleCase{"ball/scene.json", 1.5},
+                                           SampleCase{"ball/slippery.json", 1.0},
+                                           SampleCase{"rope/scene.json", 1.0},
+                                           SampleCase{"hair_on_table/scene.json", 1.0},
+                                           SampleCase{"slope/scene.json", 1.0}),
+                         [](const auto& info) {
+                           std::string n = info.param.file;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace sc
