@@ -172,25 +172,52 @@ void drawFrame(cairo_t* cr, const FrameDrawing& d) {
 
 }  // namespace detail
 
-Image CairoRenderer::render(const FrameDrawing& drawing) {
-  cairo_surface_t* surface =
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, drawing.width, drawing.height);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(surface);
-    throw std::runtime_error("cannot create a " + std::to_string(drawing.width) + "x" +
-                             std::to_string(drawing.height) + " Cairo surface");
+struct CairoRenderer::Impl {
+  cairo_surface_t* surface = nullptr;
+  ~Impl() {
+    if (surface) cairo_surface_destroy(surface);
   }
-  cairo_t* cr = cairo_create(surface);
-  detail::drawFrame(cr, drawing);
-  cairo_destroy(cr);
-  Image image = detail::surfaceToImage(surface);
-  cairo_surface_destroy(surface);
-  return image;
+  cairo_surface_t* draw(const FrameDrawing& drawing) {
+    if (!surface || cairo_image_surface_get_width(surface) != drawing.width ||
+        cairo_image_surface_get_height(surface) != drawing.height) {
+      if (surface) cairo_surface_destroy(surface);
+      surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, drawing.width, drawing.height);
+      if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(surface);
+        surface = nullptr;
+        throw std::runtime_error("cannot create a " + std::to_string(drawing.width) + "x" +
+                                 std::to_string(drawing.height) + " Cairo surface");
+      }
+    }
+    cairo_t* cr = cairo_create(surface);
+    detail::drawFrame(cr, drawing);
+    cairo_destroy(cr);
+    cairo_surface_flush(surface);
+    return surface;
+  }
+};
+
+CairoRenderer::CairoRenderer() : impl_(std::make_unique<Impl>()) {}
+CairoRenderer::~CairoRenderer() = default;
+
+Image CairoRenderer::render(const FrameDrawing& drawing) {
+  return detail::surfaceToImage(impl_->draw(drawing));
 }
 
 void CairoRenderer::renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
                               int compression) {
-  writePng(file, render(drawing), compression);
+  cairo_surface_t* s = impl_->draw(drawing);
+  const bool littleEndian = [] {
+    const std::uint32_t one = 1;
+    return *reinterpret_cast<const unsigned char*>(&one) == 1;
+  }();
+  if (drawing.background.a >= 1.0 && littleEndian) {
+    // Opaque: premultiplied equals straight colour; write B, G, R, X rows as RGB.
+    detail::writePngBgrx(file, cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),
+                         drawing.width, drawing.height, compression);
+  } else {
+    writePng(file, detail::surfaceToImage(s), compression);
+  }
 }
 
 namespace {

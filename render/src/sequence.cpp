@@ -85,11 +85,14 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
       // One renderer per thread: OSMesa contexts are current per thread.
       std::unique_ptr<FrameRenderer> renderer;
       CairoRenderer cairo;
-      if (options.png) renderer = makeRenderer(options.backend);
+      if (options.png && options.backend != RenderBackend::Cairo)
+        renderer = makeRenderer(options.backend);
       for (int i = next++; i < total && !failed; i = next++) {
         const TrajectoryFrame frame = trajectory.at(times[i]);
         const FrameDrawing drawing = buildFrameDrawing(trajectory, frame, mapping, options, picture);
-        if (options.png)
+        if (options.png && options.backend == RenderBackend::Cairo)
+          cairo.renderPng(drawing, outputDir / frameFileName(i, "png"), options.pngCompression);
+        else if (options.png)
           writePng(outputDir / frameFileName(i, "png"), renderer->render(drawing),
                    options.pngCompression);
         if (options.svg) cairo.renderSvg(drawing, outputDir / frameFileName(i, "svg"));

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "render_test_support.h"
 #include "superclothoid/render/chart.h"
@@ -44,10 +45,42 @@ TEST(Chart, PngAndSvgFiles) {
   EXPECT_EQ(img.height, 400);
   chart.writeSvg(dir / "c.svg", 640, 400);
   std::ifstream in(dir / "c.svg");
-  std::string head(200, '\0');
-  in.read(head.data(), 200);
-  EXPECT_NE(head.find("<svg"), std::string::npos);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<svg"), std::string::npos);
   EXPECT_THROW(chart.writePng("/no/such/folder/c.png", 10, 10), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sc
+
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/render/plot_fits.h"
+
+namespace sc {
+namespace {
+
+TEST(PlotFits, WritesThePictureAndRejectsUnknownFormats) {
+  FitPlotInput clothoid, arcs;
+  CurveRecord c;
+  c.curve = AngleBasisCurve(CurveModel::Clothoid, {100, 500}, 0.0, {300, 300}, {0.0, -0.004, -0.012});
+  clothoid.curves.curves.push_back(c);
+  c.curve = AngleBasisCurve(CurveModel::Arcs, {100, 500}, 0.0, {200, 200, 200}, {-0.001, -0.005, -0.01});
+  arcs.curves.curves.push_back(c);
+  const std::vector<std::vector<Vec2>> strokes{{{100, 500}, {300, 490}, {450, 420}}};
+  const auto dir = test::freshDir("plot");
+  std::filesystem::create_directories(dir);
+  FitPlotOptions options;
+  options.width = 900;
+  options.height = 600;
+  plotFits(strokes, {clothoid, arcs}, dir / "fit.png", options);
+  const Image img = readPng(dir / "fit.png");
+  EXPECT_EQ(img.width, 900);
+  EXPECT_EQ(img.height, 600);
+  plotFits(strokes, {clothoid}, dir / "fit.svg", options);
+  EXPECT_GT(std::filesystem::file_size(dir / "fit.svg"), 1000u);
+  EXPECT_THROW(plotFits(strokes, {clothoid}, dir / "fit.bmp", options), InputError);
+  EXPECT_THROW(plotFits(strokes, {}, dir / "fit.png", options), InputError);
   std::filesystem::remove_all(dir);
 }
 

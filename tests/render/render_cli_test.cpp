@@ -76,3 +76,26 @@ TEST(RenderCli, VideoWhenFfmpegIsPresent) {
 
 }  // namespace
 }  // namespace sc
+
+namespace sc {
+namespace {
+
+TEST(PlotCli, DrawsACurvesFile) {
+  const fs::path dir = fresh("plot");
+  fs::create_directories(dir);
+  const std::string curves = std::string(SUPERCLOTHOID_SOURCE_DIR) + "/samples/curves/spiral.json";
+  auto r = test::runTool("plot " + curves + " -o " + (dir / "fit.png").string() +
+                         " --width 600 --height 400");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Image img = readPng(dir / "fit.png");
+  EXPECT_EQ(img.width, 600);
+  EXPECT_EQ(img.height, 400);
+  r = test::runTool("plot " + curves + " -o " + (dir / "fit.tiff").string());
+  EXPECT_EQ(r.exitCode, 2);
+  r = test::runTool("plot " + (dir / "missing.json").string());
+  EXPECT_EQ(r.exitCode, 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sc

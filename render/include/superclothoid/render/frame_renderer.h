@@ -96,12 +96,20 @@ class FrameRenderer {
 // as filled outlines. Also writes vector frames (SVG, PDF).
 class CairoRenderer final : public FrameRenderer {
  public:
+  CairoRenderer();
+  ~CairoRenderer() override;
+  CairoRenderer(const CairoRenderer&) = delete;
+  CairoRenderer& operator=(const CairoRenderer&) = delete;
   Image render(const FrameDrawing& drawing) override;
   // Renders and writes a PNG straight from Cairo's surface (no copy).
   void renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
                  int compression = 1);
   void renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file);
   void renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file);
+
+ private:
+  struct Impl;  // the image surface, reused while the size stays (no page faults per frame)
+  std::unique_ptr<Impl> impl_;
 };
 
 // OpenGL 3.3 core profile off-screen through OSMesa: rods as triangle strips with round
