@@ -81,6 +81,7 @@ void BM_FrameInMemory(benchmark::State& state) {
   const CanvasMapping m = canvasMapping(tr, options);
   auto renderer = makeRenderer(state.range(0) ? RenderBackend::Gl : RenderBackend::Cairo);
   const FrameDrawing d = buildFrameDrawing(tr, tr.frames[7], m, options, nullptr);
+  renderer->render(d);  // warm up: GL compiles its shaders on first use
   for (auto _ : state) {
     Image img = renderer->render(d);
     benchmark::DoNotOptimize(img);
@@ -89,7 +90,7 @@ void BM_FrameInMemory(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FrameInMemory)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameInMemory)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 void BM_PngEncode(benchmark::State& state) {
   const Trajectory& tr = scene();

@@ -115,20 +115,22 @@ Image surfaceToImage(cairo_surface_t* surface) {
   return image;
 }
 
-void drawFrame(cairo_t* cr, const FrameDrawing& d) {
+void drawFrame(cairo_t* cr, const FrameDrawing& d, cairo_surface_t* cached) {
   cairo_save(cr);
   setColor(cr, d.background);
   cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
   cairo_paint(cr);
   cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
   if (d.picture && d.picture->width > 0 && d.picture->height > 0) {
-    cairo_surface_t* pic = imageToSurface(*d.picture);
+    cairo_surface_t* pic = cached ? cairo_surface_reference(cached) : imageToSurface(*d.picture);
     cairo_save(cr);
     cairo_translate(cr, d.pictureMin.x(), d.pictureMin.y());
     cairo_scale(cr, (d.pictureMax.x() - d.pictureMin.x()) / d.picture->width,
                 (d.pictureMax.y() - d.pictureMin.y()) / d.picture->height);
     cairo_set_source_surface(cr, pic, 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+    // Bilinear, as the GL back end (GL_LINEAR); GOOD blurs strongly upscaled pictures.
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_BILINEAR);
+    cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
     cairo_paint(cr);
     cairo_restore(cr);
     cairo_surface_destroy(pic);
@@ -174,8 +176,12 @@ void drawFrame(cairo_t* cr, const FrameDrawing& d) {
 
 struct CairoRenderer::Impl {
   cairo_surface_t* surface = nullptr;
+  // The background picture converted once (sequences share one picture across frames).
+  std::shared_ptr<const Image> picture;
+  cairo_surface_t* pictureSurface = nullptr;
   ~Impl() {
     if (surface) cairo_surface_destroy(surface);
+    if (pictureSurface) cairo_surface_destroy(pictureSurface);
   }
   cairo_surface_t* draw(const FrameDrawing& drawing) {
     if (!surface || cairo_image_surface_get_width(surface) != drawing.width ||
@@ -189,8 +195,13 @@ struct CairoRenderer::Impl {
                                  std::to_string(drawing.height) + " Cairo surface");
       }
     }
+    if (drawing.picture && drawing.picture != picture) {
+      if (pictureSurface) cairo_surface_destroy(pictureSurface);
+      pictureSurface = detail::imageToSurface(*drawing.picture);
+      picture = drawing.picture;
+    }
     cairo_t* cr = cairo_create(surface);
-    detail::drawFrame(cr, drawing);
+    detail::drawFrame(cr, drawing, drawing.picture ? pictureSurface : nullptr);
     cairo_destroy(cr);
     cairo_surface_flush(surface);
     return surface;

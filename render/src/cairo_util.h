@@ -9,7 +9,8 @@ namespace sc::detail {
 
 cairo_surface_t* imageToSurface(const Image& image);  // caller destroys
 Image surfaceToImage(cairo_surface_t* surface);       // an ARGB32 image surface
-void drawFrame(cairo_t* cr, const FrameDrawing& drawing);
+// picture: the drawing's picture already as a surface (reused across frames), or null.
+void drawFrame(cairo_t* cr, const FrameDrawing& drawing, cairo_surface_t* picture = nullptr);
 // PNG from 4-byte pixels B, G, R, X in memory (Cairo ARGB32 on little-endian machines) whose
 // alpha is 255 everywhere: written as 8-bit RGB. Through a temporary file and a rename.
 void writePngBgrx(const std::filesystem::path& file, const unsigned char* data, int stride,

@@ -146,3 +146,45 @@ TEST(Video, EncodesMp4AndGifWhenFfmpegIsPresent) {
 
 }  // namespace
 }  // namespace sc
+
+namespace sc {
+namespace {
+
+TEST(Background, PictureIsScaledUnderTheRodsInBothBackends) {
+  // A 4 x 2 picture: left half red, right half blue, stretched over a 160 x 80 canvas.
+  Image pic(4, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) {
+      std::uint8_t* p = pic.pixel(x, y);
+      p[0] = x < 2 ? 255 : 0;
+      p[2] = x < 2 ? 0 : 255;
+      p[3] = 255;
+    }
+  const auto dir = test::freshDir("bgpic");
+  std::filesystem::create_directories(dir);
+  writePng(dir / "bg.png", pic);
+  const AngleBasisCurve bar(CurveModel::Clothoid, {0.02, 0.04}, 0.0, {0.12}, {0.0, 0.0});
+  Trajectory tr = test::singleFrame({bar}, 160, 80, 6.0, true);
+  tr.scene.background = dir / "bg.png";
+  for (RenderBackend backend : {RenderBackend::Cairo, RenderBackend::Gl}) {
+    RenderOptions options;
+    options.backend = backend;
+    options.threads = 1;
+    renderSequence(tr, options, dir / "out");
+    const Image img = readPng(dir / "out" / "frame_0001.png");
+    // Away from the rod (y = 40 px) and from the red/blue seam (x = 80): the picture's colours
+    // within the bilinear filter's blend (a few units of 255).
+    constexpr int kFilterTol = 8;
+    EXPECT_NEAR(img.pixel(20, 10)[0], 255, kFilterTol) << renderBackendName(backend);
+    EXPECT_NEAR(img.pixel(20, 10)[2], 0, kFilterTol);
+    EXPECT_NEAR(img.pixel(140, 70)[0], 0, kFilterTol);
+    EXPECT_NEAR(img.pixel(140, 70)[2], 255, kFilterTol);
+    // On the rod: black ink over the picture.
+    EXPECT_LT(img.pixel(60, 40)[0], 40);
+    EXPECT_LT(img.pixel(60, 40)[2], 40);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sc
