@@ -109,8 +109,10 @@ TEST(Backends, CairoAndGlAgreeOnTheSameFrame) {
   const FrameDrawing drawing = buildFrameDrawing(tr, tr.frames[0], mapping, options, nullptr);
   const Image cairo = CairoRenderer().render(drawing);
   const Image gl = GlRenderer().render(drawing);
-  constexpr double kMinIoU = 0.9;  // the figure; measured 0.97
-  EXPECT_GE(inkIoU(cairo, gl), kMinIoU);
+  constexpr double kMinIoU = 0.9;  // the figure; measured 0.987 (rims of AA differ)
+  const double iou = inkIoU(cairo, gl);
+  RecordProperty("ink_iou", std::to_string(iou));
+  EXPECT_GE(iou, kMinIoU);
 }
 
 TEST(Backends, GlRowsAreTopFirst) {

@@ -93,8 +93,13 @@ TEST(Sequence, GlBackendWritesTheSameFrames) {
   RenderOptions options;
   options.backend = RenderBackend::Gl;
   options.threads = 2;  // one OSMesa context per thread
+  options.pdf = true;   // vector frames always come from Cairo's PDF surface
   const SequenceResult r = renderSequence(tr, options, dir);
   EXPECT_EQ(r.frames, 4);
+  std::ifstream pdf(dir / "frame_0004.pdf");
+  std::string magic(5, ' ');
+  pdf.read(magic.data(), 5);
+  EXPECT_EQ(magic, "%PDF-");
   const Image img = readPng(dir / "frame_0004.png");
   EXPECT_EQ(img.width, 161);
   EXPECT_EQ(img.height, 121);
