@@ -76,7 +76,9 @@ PieceFit fitPiece(const std::vector<Vec2>& points, const std::vector<Vec2>& raw,
   const double scale = std::max(s.back(), 1e-300);
   std::vector<Vec2> local(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) local[i] = (points[i] - offset) / scale;
-  const std::vector<Vec2> fitPoints = resample(local, options.fitPoints);
+  // A forced segment count needs enough points per segment (3 angle samples per clothoid).
+  const int resampled = std::max(options.fitPoints, 3 * options.segments + 4);
+  const std::vector<Vec2> fitPoints = resample(local, resampled);
 
   SplineFitSettings settings;
   settings.model = options.model;
