@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -121,6 +122,8 @@ Eigen::VectorXd predictedCoordinates(const Rod& rod, const RodStep& step, const 
 struct Contact {
   std::size_t rod = 0;
   double s = 0.0;
+  std::optional<std::size_t> otherRod;  // rod-rod contact: the normal points from other to rod
+  double otherS = 0.0;
   Vec2 normal{0.0, 1.0};
   double gap = 0.0;  // m, minus the rod radius
   double friction = 0.0;
@@ -228,6 +231,64 @@ void detectObstacleContacts(std::size_t rodIndex, const AngleBasisCurve& now,
       c.friction = o.friction;
       out.push_back(c);
     }
+  }
+}
+
+// Contact between rods (A != B) or between distant parts of one rod (A == B): each candidate
+// point of A against the chords between B's candidates (which stay within the sag tolerance
+// of the curve), the nearest chord per point; a contact when the gap |r_A - r_B| - 2 radius,
+// now or after the step, is below the margin. For one rod, places closer than `exclusion`
+// along the rod are neighbours, not contacts, and only s_A < s_B is kept.
+void detectRodContacts(std::size_t ia, std::size_t ib, const AngleBasisCurve& nowA,
+                       const AngleBasisCurve& nextA, const AngleBasisCurve& nowB,
+                       const AngleBasisCurve& nextB, const ContactOptions& opt,
+                       std::vector<Contact>& out) {
+  const std::vector<double> sa = candidateAbscissae(nowA, opt);
+  const std::vector<double> sb = ia == ib ? sa : candidateAbscissae(nowB, opt);
+  auto positions = [](const AngleBasisCurve& c, const std::vector<double>& s) {
+    std::vector<Vec2> p(s.size());
+    for (std::size_t j = 0; j < s.size(); ++j) p[j] = c.position(s[j]);
+    return p;
+  };
+  const std::vector<Vec2> pa = positions(nowA, sa), qa = positions(nextA, sa);
+  const std::vector<Vec2> pb = ia == ib ? pa : positions(nowB, sb);
+  const std::vector<Vec2> qb = ia == ib ? qa : positions(nextB, sb);
+  const double reach = 2.0 * opt.radius + opt.margin;
+  double spacing = 0.0;
+  for (std::size_t j = 1; j < sb.size(); ++j) spacing = std::max(spacing, sb[j] - sb[j - 1]);
+  const double exclusion = std::max(3.0 * spacing, 10.0 * reach);
+  // Bounding boxes of both shapes (now and next) to skip far pairs quickly.
+  BoundingBox boxB{pb[0], pb[0]};
+  for (std::size_t k = 0; k < pb.size(); ++k) boxB.extend(pb[k]), boxB.extend(qb[k]);
+  for (std::size_t j = 0; j < sa.size(); ++j) {
+    const Vec2& p = pa[j];
+    const double far = reach + spacing;
+    if (p.x() < boxB.min.x() - far || p.x() > boxB.max.x() + far || p.y() < boxB.min.y() - far ||
+        p.y() > boxB.max.y() + far)
+      continue;
+    double best = 1e300, bestS = 0.0;
+    for (std::size_t k = 0; k + 1 < sb.size(); ++k) {
+      if (ia == ib && sb[k] < sa[j] + exclusion) continue;
+      const Vec2 d = pb[k + 1] - pb[k];
+      const double t = std::clamp((p - pb[k]).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+      const double gNow = (p - (pb[k] + t * d)).norm();
+      const Vec2 dn = qb[k + 1] - qb[k];
+      const double gNext = (qa[j] - (qb[k] + t * dn)).norm();
+      const double g = std::min(gNow, gNext);
+      if (g < best) best = g, bestS = sb[k] + t * (sb[k + 1] - sb[k]);
+    }
+    if (best - 2.0 * opt.radius >= opt.margin) continue;
+    Contact c;
+    c.rod = ia;
+    c.s = sa[j];
+    c.otherRod = ib;
+    c.otherS = bestS;
+    const Vec2 d = p - nowB.position(bestS);
+    const double dist = d.norm();
+    c.normal = dist > 1e-12 ? Vec2(d / dist) : Vec2(perp(nowB.tangent(bestS)));
+    c.gap = dist - 2.0 * opt.radius;
+    c.friction = opt.rodFriction;
+    out.push_back(c);
   }
 }
 
@@ -344,12 +405,21 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
 
   // 2. Contact detection on the current shape and the shape after the constrained step.
   std::vector<Contact> contacts;
-  if (!obstacles_.empty()) {
+  const bool rodPairs = options_.rodContact || options_.selfContact;
+  if (!obstacles_.empty() || rodPairs) {
+    std::vector<AngleBasisCurve> predicted;
+    predicted.reserve(rods.size());
     for (std::size_t i = 0; i < rods.size(); ++i) {
       const Eigen::VectorXd qp = predictedCoordinates(rods[i], steps[i], v0, off[i], h);
-      const AngleBasisCurve predicted = curveAt(rods[i], qp);
-      detectObstacleContacts(i, *curves[i], predicted, obstacles_, options_, contacts);
+      predicted.push_back(curveAt(rods[i], qp));
+      detectObstacleContacts(i, *curves[i], predicted.back(), obstacles_, options_, contacts);
     }
+    for (std::size_t a = 0; a < rods.size() && rodPairs; ++a)
+      for (std::size_t b = a; b < rods.size(); ++b) {
+        if ((a == b && !options_.selfContact) || (a != b && !options_.rodContact)) continue;
+        detectRodContacts(a, b, *curves[a], predicted[a], *curves[b], predicted[b], options_,
+                          contacts);
+      }
   }
   st.contacts = static_cast<int>(contacts.size());
 
@@ -368,6 +438,14 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       const Eigen::RowVectorXd jt = tangent.transpose() * J;
       uShift[2 * i] = scatterRow(jn, steps[c.rod], off[c.rod], Hc.row(2 * i));
       uShift[2 * i + 1] = scatterRow(jt, steps[c.rod], off[c.rod], Hc.row(2 * i + 1));
+      if (c.otherRod) {  // relative velocity: minus the other rod's point velocity
+        const AngleBasisCurve::Jacobian JB = curves[*c.otherRod]->positionJacobian(c.otherS);
+        const Eigen::RowVectorXd bn = -(c.normal.transpose() * JB);
+        const Eigen::RowVectorXd bt = -(tangent.transpose() * JB);
+        const std::size_t ob = *c.otherRod;
+        uShift[2 * i] += scatterRow(bn, steps[ob], off[ob], Hc.row(2 * i));
+        uShift[2 * i + 1] += scatterRow(bt, steps[ob], off[ob], Hc.row(2 * i + 1));
+      }
       // u_n + g/h >= 0: an open gap may close within the step; a penetration is pushed out
       // by a fraction of it per step.
       const double g = c.gap >= 0.0 ? c.gap : options_.penetrationCorrection * c.gap;

@@ -175,12 +175,12 @@ std::shared_ptr<ConstraintContactHook> addSceneConstraintsAndContact(World& worl
     if (const auto r = c->find("radius")) opt.radius = r->nonNegativeNumber();
     if (const auto m = c->find("margin")) opt.margin = m->positiveNumber();
     if (const auto f = c->find("friction")) opt.rodFriction = f->nonNegativeNumber();
-    for (const char* key : {"self", "rods"}) {
-      if (const auto b = c->find(key); b && b->boolean())
-        b->fail("contact between rods is not implemented yet (issue 7); set it to false");
-    }
+    opt.selfContact = c->boolean("self", false);
+    opt.rodContact = c->boolean("rods", false);
   }
-  if (hook->constraints().empty() && hook->obstacles().empty()) return nullptr;
+  if (hook->constraints().empty() && hook->obstacles().empty() && !hook->options().selfContact &&
+      !hook->options().rodContact)
+    return nullptr;
   hook->validate(world);
   if (stats) hook->setExternalSink(stats);
   world.addHook(hook);

@@ -220,5 +220,38 @@ TEST(Friction, BallSlidesWithoutTurningWithoutFriction) {
               run.acceleration, expected, run.travel, run.rolled);
 }
 
+// Rod-rod contact: a short rod dropped across a stiff cantilever comes to rest on it (their
+// distance stays >= 2 radius up to 1e-3 L) and friction holds it there.
+TEST(Friction, RodRestsOnAnotherRod) {
+  const double radius = 0.005, L = 0.3;
+  ContactWorld s;
+  Material stiff = rodMaterial();
+  stiff.bendingStiffness = 50.0;
+  s.world.addRod(Rod("beam", RodModel::SuperClothoid, test::straight(3, 1.0, 0.0, Vec2(0.0, 0.5)),
+                     stiff, LeftEnd{}));
+  s.world.addRod(Rod("stick", RodModel::SuperClothoid,
+                     test::straight(2, L, 0.0, Vec2(0.4, 0.5 + 2 * radius + 0.05)), rodMaterial(),
+                     test::freeLeftEnd()));
+  s.hook->options().rodContact = true;
+  s.hook->options().radius = radius;
+  s.hook->options().rodFriction = 0.8;
+  s.install();
+  double closest = 1e300;
+  for (int k = 1; k <= 500; ++k) {
+    s.world.advanceTo(k * 2e-3);
+    for (const Vec2& p : s.world.rod(1).sample(60))
+      for (const Vec2& q : s.world.rod(0).sample(400)) closest = std::min(closest, (p - q).norm());
+  }
+  // Both rods' sample sets resolve the beam to 1e-6 m (400 points on 1 m, straight).
+  EXPECT_GE(closest, 2 * radius - 1e-3 * L);
+  // It landed and stays: resting 2 radius above the (slightly sagging) beam.
+  const double height = s.world.rod(1).position(0.5 * L).y() - s.world.rod(0).position(0.55).y();
+  EXPECT_NEAR(height, 2 * radius, 1e-3 * L);
+  EXPECT_LE(test::pointVelocity(s.world.rod(1), 0.5 * L).norm(), 1e-3);
+  EXPECT_EQ(s.hook->stats().unconverged, 0);
+  std::printf("rod on rod: closest %.5f m (2 radius %.3f), height %.5f, max contacts %d\n", closest,
+              2 * radius, height, s.hook->stats().maxContacts);
+}
+
 }  // namespace
 }  // namespace sc

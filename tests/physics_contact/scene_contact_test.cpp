@@ -94,7 +94,8 @@ TEST(SceneContact, BadDefinitionsNameFileAndPath) {
       {R"("obstacles": [{"type": "segment", "a": [0, 0], "b": [0, 0]}])", "zero length", "$.obstacles[0].b"},
       {R"("ground": {"y": 0, "friction": -0.1})", ">= 0", "$.ground.friction"},
       {R"("ground": {"y": 0, "normal": [0, 0]})", "non-zero", "$.ground.normal"},
-      {R"("contact": {"rods": true})", "not implemented", "$.contact.rods"},
+      {R"("contact": {"rods": 1})", "true or false", "$.contact.rods"},
+      {R"("contact": {"radius": -0.01})", ">= 0", "$.contact.radius"},
   };
   for (const Case& c : cases) {
     const std::string message = errorOf(c.json);

@@ -10,8 +10,8 @@
 //     {"type": "segment", "a": [x, y], "b": [x, y]},
 //     {"type": "circle", "center": [x, y], "radius": m}]
 //   "contact": {"radius": m (rod half-thickness, default 0), "margin": m (default 1e-3),
-//               "self": bool, "rods": bool (rod-rod contact: not implemented yet, an error
-//               when true), "friction": mu between rods}
+//               "self": bool (distant parts of one rod), "rods": bool (between rods),
+//               "friction": mu between rods (default 0)}
 // A "ground" with "y" only and no other key is also accepted as the render hint.
 
 #include <memory>
