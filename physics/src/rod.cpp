@@ -230,6 +230,7 @@ struct Scratch {
   std::vector<double> theta, thetaDot;
   std::vector<Vec2> tangent, rho, av;
   std::vector<Vec2> rhoPhiA, rhoPhiB;
+  std::vector<Eigen::Index> colStart;  // first row where column j may be nonzero
 };
 
 }  // namespace
@@ -279,7 +280,9 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
   }
   const auto rowCount = static_cast<Eigen::Index>(2 * P * cellCount);
   if (sc.rows.rows() != rowCount || sc.rows.cols() != n) sc.rows.resize(rowCount, n);
-  sc.rows.setZero();
+  // Column j is zero above the first row of the element where coordinate j starts; those
+  // rows are never written nor read (the products below start at colStart).
+  sc.colStart.assign(static_cast<std::size_t>(n), 0);
   sc.rhs.resize(rowCount);
   sc.G.assign(m_, 0.0);
   sc.B.assign(m_, Vec2(0, 0));
@@ -323,6 +326,12 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
     const std::size_t started = model_ == RodModel::SuperClothoid ? e + 2
                                 : model_ == RodModel::SuperCircle ? e + 1
                                                                   : e;
+    // The coordinate that starts on this element: its rows begin here.
+    const std::size_t newest = model_ == RodModel::SuperClothoid ? e + 1
+                               : model_ == RodModel::SuperCircle ? e
+                                                                 : e - 1;
+    if (started > 0 && newest < m_ && (model_ != RodModel::SuperClothoid || e > 0))
+      sc.colStart[newest] = row;
     const double gaStart = ja >= 0 ? sc.G[ja] : 0.0;
     const double gbStart = jb >= 0 ? sc.G[jb] : 0.0;
     const int cells = pieces[e];
@@ -391,6 +400,8 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
         }
         put(m, rho);
         sc.rows(row, m + 1) = sw;
+        sc.rows(row + 1, m + 1) = 0.0;
+        sc.rows(row, m + 2) = 0.0;
         sc.rows(row + 1, m + 2) = sw;
         const Vec2 load = sw * (gravity - sc.av[g]) + distributedLoad * (w / sw);
         sc.rhs[row] = load.x();
@@ -418,10 +429,21 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
     thetaDotStart += l * (kd + 0.5 * ad * l);
   }
 
+  // M = B^T B and f = B^T rhs by column dot products over the nonzero rows: predictable
+  // and faster than a blocked GEMM at these sizes (measured in bench_physics).
   out.mass.resize(n, n);
-  out.mass.noalias() = sc.rows.transpose() * sc.rows;
   out.force.resize(n);
-  out.force.noalias() = sc.rows.transpose() * sc.rhs;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index si = sc.colStart[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j <= i; ++j) {
+      const Eigen::Index start = std::max(si, sc.colStart[static_cast<std::size_t>(j)]);
+      const Eigen::Index len = rowCount - start;
+      const double v = sc.rows.col(i).segment(start, len).dot(sc.rows.col(j).segment(start, len));
+      out.mass(i, j) = v;
+      out.mass(j, i) = v;
+    }
+    out.force[i] = sc.rows.col(i).segment(si, rowCount - si).dot(sc.rhs.segment(si, rowCount - si));
+  }
   for (const PointLoad& load : pointLoads) {
     const double s = std::clamp(load.s, 0.0, length());
     if (load.force.x() != 0.0 || load.force.y() != 0.0)

@@ -101,21 +101,34 @@ TEST(RodQuadrature, VelocityProductTermMatchesDifferentiatedJacobian) {
 }
 
 TEST(RodQuadrature, ErrorTableForRuleChoice) {
-  // Not an assertion of speed: prints the error of M for each rule so the default can be
-  // justified (docs/performance/physics.md), and checks the error decreases with points.
-  const Vec2 g(0, -9.81);
-  double previous = 1.0;
-  for (int points : {2, 4, 6, 8, 10}) {
-    double worst = 0.0;
-    for (RodModel model : kModels) {
-      const Rod rod = movingRod(model, 4, QuadratureRule{points, 0.5});
-      const Reference ref = reference(rod, g, 12);
-      worst = std::max(worst, relErr(rod.evaluate(g, 0.0).mass, ref.mass));
+  // Prints the error of M and f for each rule on strongly bent rods (2 elements turning up to
+  // ~3 rad each, so cells split) to justify the default (docs/performance/physics.md), and
+  // checks that the default meets 1e-10 there too.
+  const Vec2 g(0.3, -9.81);
+  for (double turn : {0.5, 1.0, 2.0})
+    for (int points : {4, 5, 6, 8}) {
+      double worstM = 0.0, worstF = 0.0;
+      for (RodModel model : kModels) {
+        Rod rod("r", model, test::curvedShape(model, 2, 1.0, model == RodModel::RigidChain ? 3.0 : 4.0),
+                Material{0.02, 0.3, 0, 0, 0}, test::freeEnd(), QuadratureRule{points, turn});
+        Eigen::VectorXd v(rod.size());
+        for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = 0.7 * std::cos(1.3 * i + 0.2);
+        rod.setState(rod.coordinates(), v);
+        const Reference ref = reference(rod, g, 24);
+        const RodDynamics dyn = rod.evaluate(g, 0.0);
+        Rod still = rod;
+        still.setState(rod.coordinates(), v * 0);
+        worstM = std::max(worstM, relErr(dyn.mass, ref.mass));
+        worstF = std::max(worstF, relErr(still.evaluate(g, 0.0).force, ref.gravity));
+      }
+      std::printf("max turn/cell %.1f rad, %d points: relative error M %.2e, gravity force %.2e\n",
+                  turn, points, worstM, worstF);
+      const QuadratureRule def;
+      if (points == def.points && turn == def.maxTurnPerCell) {
+        EXPECT_LT(worstM, 1e-10);
+        EXPECT_LT(worstF, 1e-10);
+      }
     }
-    std::printf("quadrature points %2d: max relative error of M %.3e\n", points, worst);
-    EXPECT_LT(worst, previous * 1.01 + 1e-15);
-    previous = worst;
-  }
 }
 
 TEST(RodProperties, MassMatrixSymmetricPositiveDefinite) {

@@ -67,9 +67,12 @@ struct LeftEnd {
   EndCoordinate angle;
 };
 
+// Default: 6 points per cell of at most 1 rad of turning; measured worst relative error on
+// M and f 1.8e-12 (tests/physics/rod_test.cpp, ErrorTableForRuleChoice: 5 points / 0.5 rad
+// gives 3e-13 but twice the cells on bent elements, 8 points / 2 rad 1e-12 but 8 per element).
 struct QuadratureRule {
-  int points = 8;                // Gauss-Legendre nodes per cell (1..16)
-  double maxTurnPerCell = 0.5;   // rad; cells split an element where the tangent turns more
+  int points = 6;                // Gauss-Legendre nodes per cell (1..16)
+  double maxTurnPerCell = 1.0;   // rad; cells split an element where the tangent turns more
 };
 
 // A force applied at one abscissa (N, world axes).
