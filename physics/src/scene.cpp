@@ -371,15 +371,27 @@ Rod buildRod(const RodDef& def, std::vector<std::string>* notes) {
 
 World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   World world(scene.gravity);
-  for (const RodDef& def : scene.rods) {
+  // "inverse_statics": {"safety": 1.5, "strict": false} (optional): how an unstable material
+  // is handled (raise EI to safety x threshold, or stop with an error).
+  InverseStaticsOptions staticsOptions;
+  if (scene.raw.is_object() && scene.raw.contains("inverse_statics")) {
+    const JsonView v = JsonView(scene.raw, scene.source).at("inverse_statics");
+    staticsOptions.safety = v.number("safety", staticsOptions.safety);
+    staticsOptions.strict = v.boolean("strict", staticsOptions.strict);
+    if (const std::string why = staticsOptions.validate(); !why.empty()) v.at("safety").fail(why);
+  }
+  for (std::size_t i = 0; i < scene.rods.size(); ++i) {
+    const RodDef& def = scene.rods[i];
     Rod rod = buildRod(def, notes);
     if (def.rest == RestShape::InverseStatics) {
       // Velocities are zeroed by the solve; the initial rigid motion is applied again.
       const Eigen::VectorXd v = rod.velocities();
-      const InverseStaticsResult res = applyInverseStatics(rod, scene.gravity);
-      if (!res.ok) throw std::runtime_error("rod '" + def.name + "': inverse statics: " + res.message);
+      const InverseStaticsResult res = applyInverseStatics(rod, scene.gravity, staticsOptions);
+      if (!res.ok)  // strict, and the material cannot hold the drawing: the user's input
+        throw InputError(scene.source, "$.rods[" + std::to_string(i) + "].material",
+                         "inverse statics: " + res.message);
       rod.setState(rod.coordinates(), v);
-      if (notes && !res.message.empty()) notes->push_back("rod '" + rod.name() + "': " + res.message);
+      if (notes && !res.message.empty()) notes->push_back(res.message);  // names the rod
     }
     world.addRod(std::move(rod));
   }

@@ -1,0 +1,185 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "cli_support.h"
+#include "superclothoid/physics/scene.h"
+#include "support/pipeline.h"
+
+namespace sc {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+const fs::path kSamples = fs::path(SUPERCLOTHOID_SOURCE_DIR) / "samples";
+const char* kSketchSamples[] = {"flowers", "grass", "cat", "statuette"};
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("sc_pipeline_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+json assemble(const fs::path& input, bool gust = true) {
+  app::AnimateOptions options;
+  options.input = input;
+  options.gust = gust;
+  std::vector<std::string> notes;
+  std::vector<app::StageReport> stages;
+  return app::assembleScene(options, notes, stages);
+}
+
+TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
+  // A quarter circle of radius 100 px drawn in a 400 x 300 px sketch (y down), centre
+  // (100, 250), from (200, 250) up to (100, 150): counter-clockwise on screen is clockwise
+  // in the world (y up), so the world curvature is +1 / 0.1 m (turning left in world axes)
+  // ... with the y flip the screen's clockwise-looking arc becomes counter-clockwise.
+  const fs::path dir = tempDir("arc");
+  json sketch = {{"width", 400}, {"height", 300}, {"strokes", json::array()}};
+  json points = json::array();
+  for (int i = 0; i <= 60; ++i) {
+    const double a = (M_PI / 2) * i / 60.0;
+    points.push_back({100 + 100 * std::cos(a), 250 - 100 * std::sin(a)});
+  }
+  sketch["strokes"].push_back({{"name", "arc"}, {"points", points}});
+  std::ofstream(dir / "arc.json") << sketch.dump();
+  const json scene = assemble(dir / "arc.json", /*gust=*/false);
+  ASSERT_EQ(scene["rods"].size(), 1u);
+  const json& curve = scene["rods"][0]["curve"];
+  // pixels_per_meter 1000: r0 = (0.2, (300 - 250) / 1000) m.
+  constexpr double kFitTol = 2e-3;  // 1 px fit tolerance = 1e-3 m, ends a little looser
+  EXPECT_NEAR(curve["r0"][0].get<double>(), 0.2, kFitTol);
+  EXPECT_NEAR(curve["r0"][1].get<double>(), 0.05, kFitTol);
+  double length = 0;
+  for (double l : curve["lengths"]) length += l;
+  EXPECT_NEAR(length, M_PI / 2 * 0.1, 2 * kFitTol);  // a quarter of 2 pi 0.1 m
+  for (double k : curve["kappa"]) EXPECT_NEAR(k, 10.0, 0.5);  // 1 / 0.1 m, counter-clockwise
+  EXPECT_EQ(scene["rods"][0]["rest"], "inverse-statics");
+  EXPECT_FALSE(scene.contains("forces"));  // no gust when asked for none
+}
+
+TEST(Pipeline, ClampAtTheLowestEndReversesATopDownStroke) {
+  const fs::path dir = tempDir("clamp");
+  json sketch = {{"width", 200}, {"height", 400},
+                 {"strokes", {{{"points", {{100, 50}, {105, 150}, {100, 250}, {95, 350}}}}}}};
+  std::ofstream(dir / "sketch.json") << sketch.dump();
+  json scene = {{"sketch", "sketch.json"}, {"defaults", {{"clamp", "lowest"}}}};
+  std::ofstream(dir / "scene.json") << scene.dump();
+  const json out = assemble(dir / "scene.json");
+  // The stroke was drawn top-down; the clamped start is now its bottom end (y = 0.05 m).
+  EXPECT_NEAR(out["rods"][0]["curve"]["r0"][1].get<double>(), 0.05, 2e-3);
+  // A gust is added only for bare sketches unless the scene asks.
+  EXPECT_FALSE(out.contains("forces"));
+}
+
+TEST(Pipeline, BadStrokeReferencesNameTheJsonPath) {
+  const fs::path dir = tempDir("bad");
+  json sketch = {{"strokes", {{{"points", {{0, 0}, {10, 0}}}}}}};
+  std::ofstream(dir / "sketch.json") << sketch.dump();
+  json scene = {{"sketch", "sketch.json"}, {"rods", {{{"stroke", 3}}}}};
+  std::ofstream(dir / "scene.json") << scene.dump();
+  try {
+    assemble(dir / "scene.json");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("$.rods[0].stroke"), std::string::npos) << e.what();
+  }
+  const auto r = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
+                               (dir / "out").string() + " -q");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("stroke index"), std::string::npos) << r.err;
+}
+
+TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
+  // A 0.3 m upright stem with EI / rhoS far below its threshold (~0.03 m^3/s^2).
+  const fs::path dir = tempDir("strict");
+  json sketch = {{"width", 300}, {"height", 400},
+                 {"strokes", {{{"points", {{150, 390}, {160, 290}, {150, 190}, {140, 90}}}}}}};
+  std::ofstream(dir / "sketch.json") << sketch.dump();
+  json scene = {{"sketch", "sketch.json"},
+                {"defaults", {{"material", {{"EI", 1e-7}, {"rhoS", 0.02}}}}}};
+  std::ofstream(dir / "scene.json") << scene.dump();
+  const auto strict = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
+                                    (dir / "out").string() + " --strict --no-video -q");
+  EXPECT_EQ(strict.exitCode, 2);
+  EXPECT_NE(strict.err.find("$.rods[0].material: inverse statics"), std::string::npos)
+      << strict.err;
+  EXPECT_NE(strict.err.find("below the stability threshold"), std::string::npos) << strict.err;
+  // Without --strict, EI is raised (and the output says so).
+  const auto raised = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
+                                    (dir / "out").string() + " --duration 0.2 --no-video -q");
+  EXPECT_EQ(raised.exitCode, 0) << raised.err;
+  EXPECT_NE(raised.out.find("EI raised from 1e-07"), std::string::npos) << raised.out;
+}
+
+// Issue 6: after inverse statics with a stable material, 5 s of simulation from rest move no
+// point by more than 1e-6 L, for every sample (forces off; rods with driven ends and rods
+// whose rest is not inverse statics are skipped: they move by design).
+TEST(Pipeline, EverySampleStandsAsDrawn) {
+  constexpr double kStillTol = 1e-6;  // x L, issue 6
+  for (const char* name : kSketchSamples) {
+    json scene = assemble(kSamples / name / "scene.json", /*gust=*/false);
+    scene.erase("forces");
+    SceneDef def = parseScene(JsonView(scene, name));
+    std::vector<std::string> notes;
+    World world = buildWorld(def, &notes);
+    std::vector<AngleBasisCurve> drawn;
+    for (const Rod& rod : world.rods()) drawn.push_back(rod.curve());
+    world.advanceTo(5.0);
+    for (std::size_t i = 0; i < def.rods.size(); ++i) {
+      const RodDef& rod = def.rods[i];
+      if (rod.rest != RestShape::InverseStatics || rod.leftEnd.angle.mode == EndMode::Driven ||
+          rod.leftEnd.x.mode == EndMode::Driven || rod.leftEnd.y.mode == EndMode::Driven)
+        continue;
+      double worst = 0;
+      for (int k = 0; k <= 40; ++k) {
+        const double s = drawn[i].length() * k / 40.0;
+        worst = std::max(worst, (world.rod(i).position(s) - drawn[i].position(s)).norm());
+      }
+      EXPECT_LE(worst, kStillTol * drawn[i].length()) << name << " rod " << rod.name;
+    }
+  }
+}
+
+TEST(Pipeline, AnimateWritesEveryFrameOfEverySample) {
+  // 4 s at 30 fps: frames at t = 0, 1/30, ..., 4 -> 121 frames.
+  for (const char* name : kSketchSamples) {
+    const fs::path out = tempDir(std::string("animate_") + name);
+    const auto r = test::runTool("animate " + (kSamples / name / "scene.json").string() +
+                                 " -o " + out.string() + " --no-video -q");
+    ASSERT_EQ(r.exitCode, 0) << name << ": " << r.err;
+    int frames = 0;
+    for (const auto& entry : fs::directory_iterator(out))
+      if (entry.path().extension() == ".png") ++frames;
+    EXPECT_EQ(frames, 121) << name;
+    EXPECT_TRUE(fs::exists(out / "frame_0121.png")) << name;
+    EXPECT_FALSE(fs::exists(out / "frame_0122.png")) << name;
+    EXPECT_NE(r.out.find("simulate"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Pipeline, BareSketchGetsAGustAndAVideo) {
+  const fs::path out = tempDir("video");
+  const auto r = test::runTool("animate " + (kSamples / "flowers" / "flowers.svg").string() +
+                               " -o " + out.string() + " --duration 1 -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "frame_0031.png"));  // 1 s at 30 fps
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(out / "animation.mp4"));
+    EXPECT_GT(fs::file_size(out / "animation.mp4"), 1000u);
+  }
+  // Something moved: the gust bends the stems.
+  const json trajectory = json::parse(std::ifstream(out / "trajectory.json"));
+  const auto& first = trajectory["frames"].front()["rods"][0]["points"].back();
+  const auto& later = trajectory["frames"][20]["rods"][0]["points"].back();
+  const double moved = std::hypot(later[0].get<double>() - first[0].get<double>(),
+                                  later[1].get<double>() - first[1].get<double>());
+  EXPECT_GT(moved, 0.005);  // m: the tip of a ~0.4 m stem moves more than 5 mm
+}
+
+}  // namespace
+}  // namespace sc
