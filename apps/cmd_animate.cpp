@@ -58,6 +58,11 @@ const CommandRegistration kAnimate{
           ->capture_default_str()
           ->check(CLI::PositiveNumber)
           ->group("Fit");
+      sub.add_option("--accuracy", o->pipeline.accuracy,
+                     "Target RMS error / L: picks the cheapest model and element count that "
+                     "meets it on the measured front (docs/results/RESULTS.md)")
+          ->check(CLI::PositiveNumber)
+          ->group("Fit");
       sub.add_option("--duration", o->duration, "Simulated seconds (default: scene, 4)")
           ->check(CLI::PositiveNumber)
           ->group("Simulation");

@@ -1,5 +1,7 @@
 #include "pipeline.h"
 
+#include "model_choice.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,18 +46,23 @@ json defaultMaterial() {
 class StrokeRodBuilder {
  public:
   StrokeRodBuilder(const Sketch& sketch, double pixelsPerMeter, double canvasHeight,
-                   double tolerance, std::vector<std::string>& notes)
+                   double tolerance, std::optional<ModelChoice> choice,
+                   std::vector<std::string>& notes)
       : sketch_(sketch),
         ppm_(pixelsPerMeter),
         height_(canvasHeight),
         tolerance_(tolerance),
+        choice_(std::move(choice)),
         notes_(notes) {}
 
   // Appends the rods of stroke `index` (one per piece when split at corners) to `rods`,
   // starting from the `spec` object (model, elements, material, ...).
   void add(std::size_t index, const JsonView& spec, json& rods) {
     const SketchStroke& stroke = sketch_.strokes.at(index);
-    const std::string modelName = spec.string("model", "super-clothoid");
+    // --accuracy picks the model and the least element count, unless the scene says.
+    const bool chosen = choice_ && !spec.has("model") && !spec.has("elements");
+    const std::string modelName =
+        chosen ? std::string(rodModelName(choice_->model)) : spec.string("model", "super-clothoid");
     const auto model = parseRodModel(modelName);
     if (!model) spec.at("model").fail("expected \"super-clothoid\", \"super-circle\" or \"rigid-chain\"");
     FitOptions fit;
@@ -71,7 +78,13 @@ class StrokeRodBuilder {
       spec.at("clamp").fail("expected \"first\", \"last\" or \"lowest\", got \"" + clamp + "\"");
 
     const auto start = Clock::now();
-    const StrokeFit result = fitStroke(stroke.points, fit, stroke.closed);
+    StrokeFit result = fitStroke(stroke.points, fit, stroke.closed);
+    if (chosen && result.status != FitStatus::Skipped && result.pieces.size() == 1 &&
+        result.segments < choice_->elements) {
+      // The dynamics needs more elements than the shape: refit with the chosen count.
+      fit.segments = elementsForRod(*choice_, result.segments);
+      result = fitStroke(stroke.points, fit, stroke.closed);
+    }
     fitSeconds_ += since(start);
     const std::string base = stroke.name.empty() ? "stroke" + std::to_string(index) : stroke.name;
     if (result.status == FitStatus::Skipped) {
@@ -125,6 +138,7 @@ class StrokeRodBuilder {
  private:
   const Sketch& sketch_;
   double ppm_, height_, tolerance_;
+  std::optional<ModelChoice> choice_;
   std::vector<std::string>& notes_;
   int strokes_ = 0, segments_ = 0;
   double rmsWorst_ = 0.0;
@@ -200,10 +214,20 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
   double tolerance = options.tolerance;
   if (const auto fit = root.find("fit")) tolerance = fit->at("tolerance").positiveNumber();
 
+  // --accuracy: the cheapest model and element count meeting the target on the measured
+  // speed-accuracy front (docs/results/RESULTS.md).
+  std::optional<ModelChoice> choice;
+  if (options.accuracy) {
+    if (!(*options.accuracy > 0.0) || !std::isfinite(*options.accuracy))
+      throw InputError("--accuracy", "", "expected a number > 0 (error relative to the rod length)");
+    choice = chooseModel(*options.accuracy);
+    notes.push_back("--accuracy " + std::to_string(*options.accuracy) + ": " + choice->reason);
+  }
+
   // Rods from strokes.
   const auto fitStart = Clock::now();
   if (sketch) {
-    StrokeRodBuilder builder(*sketch, ppm, height, tolerance, notes);
+    StrokeRodBuilder builder(*sketch, ppm, height, tolerance, choice, notes);
     json rods = json::array();
     if (root.has("rods")) {
       for (const JsonView& rod : root.at("rods").elements()) {
