@@ -112,6 +112,11 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
   worker();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  // Frames left over from an earlier, longer render into the same folder would otherwise be
+  // picked up by ffmpeg's frame_%04d.png sequence: remove the run of numbers after ours.
+  for (const char* ext : {"png", "svg", "pdf"})
+    for (int i = total; std::filesystem::remove(outputDir / frameFileName(i, ext), ec); ++i) {
+    }
 
   SequenceResult result;
   result.frames = total;

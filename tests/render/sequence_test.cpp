@@ -75,6 +75,13 @@ TEST(Sequence, WritesNamedFramesOfTheRequestedSizeInParallel) {
     EXPECT_TRUE(std::filesystem::exists(dir / frameFileName(i, "svg"))) << i;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_0017.png"));
+  // A shorter render into the same folder leaves no stale frames behind.
+  options.fps = 5;  // 1 s -> 6 frames
+  options.svg = false;
+  EXPECT_EQ(renderSequence(tr, options, dir).frames, 6);
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame_0006.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_0007.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_0016.svg"));
   const Image first = readPng(dir / "frame_0001.png");
   EXPECT_EQ(first.width, 320);
   EXPECT_EQ(first.height, 200);

@@ -27,7 +27,8 @@ struct SequenceResult {
 std::vector<double> outputTimes(const Trajectory& trajectory, const RenderOptions& options);
 std::string frameFileName(int index, const std::string& extension);  // 0 -> frame_0001.ext
 
-// Validates options; creates outputDir. InputError when the folder cannot be created or
+// Validates options; creates outputDir. Frames numbered after the last one written (left by
+// an earlier, longer render) are removed, so a video never picks them up. InputError when the folder cannot be created or
 // written, or the background is missing; other failures throw std::runtime_error.
 SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions& options,
                               const std::filesystem::path& outputDir,
