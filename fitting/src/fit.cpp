@@ -209,7 +209,7 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
     std::vector<int> found;
     if (!options.detectCorners || pts.size() < 3) return found;
     const double len = cumulativeLength(pts).back();
-    const double window = std::min(std::max({0.03 * len, 10.0 * fit.noiseLevel, 2.0 * options.tolerance}),
+    const double window = std::min(std::max({0.03 * len, 15.0 * fit.noiseLevel, 2.0 * options.tolerance}),
                                    0.2 * len);
     return detectCorners(pts, window, options.cornerAngleDegrees * std::numbers::pi / 180.0, isClosed,
                          fit.noiseLevel);

@@ -25,7 +25,7 @@ double estimateNoise(const std::vector<Vec2>& points);
 // Indices of corner vertices: the turn between the chords of length `window` before and after
 // exceeds `angle`, and stays above 0.8 `angle` with a third of the window (a corner is sharp;
 // a tight smooth bend is not), and the vertex stands more than 4 `noise` off the chord. Ends
-// excluded for open strokes. Non-maximum suppressed.
+// excluded for open strokes. Non-maximum suppressed. (Offset threshold: 5 noise.)
 std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, double angle,
                                bool closed, double noise = 0.0);
 

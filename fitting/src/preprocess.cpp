@@ -134,7 +134,7 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
     const double offset = chord.norm() > 0.0
                               ? std::abs(perp(chord.normalized()).dot(p - a))
                               : (p - a).norm();
-    if (offset <= 4.0 * noise) continue;
+    if (offset <= 5.0 * noise) continue;
     // The vertex itself must turn: a corner sits on a vertex of the polyline.
     turn[k] = narrow;
   }

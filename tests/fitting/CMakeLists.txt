@@ -1,0 +1,13 @@
+# Fitting: Jacobians, synthetic fits with a known truth, pre-processing, sketch readers, CLI.
+superclothoid_test(fitting_tests
+  SOURCES jacobian_test.cpp fit_test.cpp sketch_test.cpp
+  LIBS superclothoid::fitting)
+target_include_directories(fitting_tests PRIVATE ${PROJECT_SOURCE_DIR}/fitting/src)
+
+# The fit command, run as a binary.
+superclothoid_test(fitting_cli_tests SOURCES cli_fit_test.cpp LIBS superclothoid::geometry)
+target_include_directories(fitting_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
+target_compile_definitions(fitting_cli_tests PRIVATE
+  SUPERCLOTHOID_BINARY="$<TARGET_FILE:superclothoid>"
+  SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(fitting_cli_tests superclothoid)
