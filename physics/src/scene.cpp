@@ -9,6 +9,7 @@
 
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/physics/inverse_statics.h"
+#include "superclothoid/physics/scene_contact.h"
 
 namespace sc {
 namespace {
@@ -436,12 +437,14 @@ nlohmann::json SimulationRecord::toJson() const {
                       {"cpu_s", stats.cpuSeconds}, {"min_step", stats.minStep},
                       {"max_step", stats.maxStep}, {"frames", frames.size()},
                       {"notes", notes}};
+  if (!contactStats.is_null()) s["contact"] = contactStats;
   return {{"scene", scene}, {"frames", frames}, {"stats", s}};
 }
 
 SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& options) {
   SimulationRecord out;
   World world = buildWorld(def, &out.notes);
+  const std::shared_ptr<ConstraintContactHook> contact = addSceneConstraintsAndContact(world, def);
   nlohmann::json rods = nlohmann::json::array();
   for (std::size_t i = 0; i < world.rods().size(); ++i) {
     const Rod& rod = world.rods()[i];
@@ -461,6 +464,18 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
                {"duration", def.duration},
                {"rods", rods}};
   if (def.groundY) out.scene["ground"] = {{"y", *def.groundY}};
+  // Obstacles for the renderer (same schema); an inclined ground is drawn as a half-plane.
+  if (def.raw.is_object()) {
+    nlohmann::json obstacles = def.raw.value("obstacles", nlohmann::json::array());
+    const nlohmann::json ground = def.raw.value("ground", nlohmann::json());
+    if (ground.is_object() && ground.contains("normal")) {
+      obstacles.push_back({{"type", "halfplane"},
+                           {"point", {0.0, ground.value("y", 0.0)}},
+                           {"normal", ground["normal"]}});
+      out.scene.erase("ground");
+    }
+    if (!obstacles.empty()) out.scene["obstacles"] = obstacles;
+  }
   if (!def.render.is_null()) out.scene["render"] = def.render;
 
   const std::size_t samples = std::max<std::size_t>(2, options.samples);
@@ -476,6 +491,7 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
     out.frames.push_back(frameJson(world, samples));
   }
   out.stats = world.stats();
+  if (contact) out.contactStats = contact->stats().toJson();
   return out;
 }
 

@@ -99,11 +99,13 @@ struct SimulationRecord {
   nlohmann::json scene;                 // render info
   nlohmann::json frames = nlohmann::json::array();
   WorldStats stats;
+  nlohmann::json contactStats;          // constraint/contact solver statistics (or null)
   std::vector<std::string> notes;
   nlohmann::json toJson() const;
 };
 
 // Simulate the scene from t = 0 to duration, recording a frame at t = 0 and every 1/fps.
+// The scene's constraints, ground, obstacles and contact (scene_contact.h) are installed.
 // Throws std::runtime_error (naming time and rod) when the run cannot continue.
 SimulationRecord simulateScene(const SceneDef& scene, const TrajectoryOptions& options = {});
 
