@@ -126,6 +126,12 @@ std::string percent(double e) {
   return b;
 }
 
+std::string shortNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 std::string ms(double s) {
   if (!std::isfinite(s)) return "n/a";
   char b[32];
@@ -417,8 +423,10 @@ void runCompare(const CompareOptions& options) {
   // ---- 4. fits: segments at equal tolerance, and the Fig. 1 case --------------------------
   std::vector<std::string> skippedSketches;
   std::vector<CorpusStroke> corpus = syntheticCorpus();
+  std::size_t bundledCount = 0;
   if (grid.fitBundled) {
     std::vector<CorpusStroke> bundled = bundledCorpus(options.sketchDir, &skippedSketches);
+    bundledCount = bundled.size();
     corpus.insert(corpus.end(), bundled.begin(), bundled.end());
   } else {
     corpus.resize(std::min<std::size_t>(corpus.size(), 3));
@@ -489,9 +497,13 @@ void runCompare(const CompareOptions& options) {
   }
 
   say("Fig. 1: arcs + super-circle against clothoids + super-clothoid");
+  // The paper's Fig. 1 / Fig. 6 subject is a cat's tail: the bundled cat sketch's tail when
+  // present, else the synthetic curl.
   CorpusStroke fig1Stroke;
   for (const CorpusStroke& s : syntheticCorpus())
     if (s.name == "log-spiral-curl") fig1Stroke = s;
+  for (const CorpusStroke& s : corpus)
+    if (s.corpus == "cat.svg" && s.name == "tail") fig1Stroke = s;
   Fig1Options fig1Options;
   if (options.quick) fig1Options.duration = 0.3;
   Fig1Result fig1;
@@ -792,51 +804,54 @@ void runCompare(const CompareOptions& options) {
         "up), too slow (adaptive steps shrank until the "
      << grid.stabilityBudget << " s CPU budget ran out). Energy is measured above the lowest "
         "possible gravity energy, -rhoS g L^2 / 2.\n\n";
-  md << "| motion | model | stepping | largest dt never diverging (all EI) | diverged at | dissipated at |\n|---|---|---|---|---|---|\n";
-  for (StabilityMotion motion : {StabilityMotion::Swing, StabilityMotion::Unroll, StabilityMotion::Flick})
-    for (RodModel m : allModels())
-      for (bool adaptive : {false, true}) {
+  std::vector<double> sortedSteps = grid.stabilitySteps;
+  std::sort(sortedSteps.begin(), sortedSteps.end());
+  auto isBad = [](const StabilityResult& r) {
+    return r.outcome == StabilityClass::Diverged || r.outcome == StabilityClass::TooSlow;
+  };
+  md << "Largest step (s) up to which no run diverged, over all " << grid.stabilityGravityNumbers.size()
+     << " stiffnesses:\n\n| model | stepping | swing | unroll | flick |\n|---|---|---|---|---|\n";
+  for (RodModel m : allModels())
+    for (bool adaptive : {false, true}) {
+      md << "| " << modelLabel(m) << " | " << (adaptive ? "adaptive" : "fixed");
+      for (StabilityMotion motion : {StabilityMotion::Swing, StabilityMotion::Unroll, StabilityMotion::Flick}) {
         double survive = 0.0;
-        std::vector<double> sorted = grid.stabilitySteps;
-        std::sort(sorted.begin(), sorted.end());
-        std::ostringstream div, dis;
-        int nDiv = 0, nDis = 0, nSlow = 0;
-        for (double dt : sorted) {
-          bool anyBad = false;
+        for (double dt : sortedSteps) {
+          bool bad = false;
           for (const StabilityResult& r : stability)
             if (r.setup.motion == motion && r.setup.model == m && r.setup.adaptive == adaptive &&
-                r.setup.dt == dt) {
-              if (r.outcome == StabilityClass::Diverged || r.outcome == StabilityClass::TooSlow) {
-                anyBad = true;
-              }
-              if (r.outcome == StabilityClass::Diverged) {
-                if (nDiv++) div << ", ";
-                div << sci(dt, 0) << "/" << fixed(r.setup.gravityNumber, 1);
-              }
-              if (r.outcome == StabilityClass::TooSlow) ++nSlow;
-              if (r.outcome == StabilityClass::Dissipated) {
-                if (nDis++) dis << ", ";
-                dis << sci(dt, 0) << "/" << fixed(r.setup.gravityNumber, 1);
-              }
-            }
-          if (!anyBad && (survive == 0.0 || dt > survive)) {
-            bool allBelowOk = true;
-            for (double d2 : sorted)
-              if (d2 < dt)
-                for (const StabilityResult& r : stability)
-                  if (r.setup.motion == motion && r.setup.model == m &&
-                      r.setup.adaptive == adaptive && r.setup.dt == d2 &&
-                      (r.outcome == StabilityClass::Diverged || r.outcome == StabilityClass::TooSlow))
-                    allBelowOk = false;
-            if (allBelowOk) survive = dt;
-          }
+                r.setup.dt == dt && isBad(r))
+              bad = true;
+          if (bad) break;
+          survive = dt;
         }
-        md << "| " << stabilityMotionName(motion) << " | " << modelLabel(m) << " | "
-           << (adaptive ? "adaptive" : "fixed") << " | " << (survive > 0 ? sci(survive, 0) + " s" : std::string("none"))
-           << " | " << (nDiv ? div.str() : std::string("never")) << (nSlow ? " (+" + std::to_string(nSlow) + " too slow)" : "")
-           << " | " << (nDis ? dis.str() : std::string("never")) << " |\n";
+        md << " | " << (survive > 0 ? shortNumber(survive) : std::string("none"));
       }
-  md << "\n(entries are dt/(rhoS g L^3/EI); a larger rhoS g L^3/EI is a softer rod.)\n\n";
+      md << " |\n";
+    }
+  md << "\nEvery run, as counts over the stiffnesses: stable / dissipated / diverged (+ too slow):\n\n";
+  for (StabilityMotion motion : {StabilityMotion::Swing, StabilityMotion::Unroll, StabilityMotion::Flick}) {
+    md << "*" << stabilityMotionName(motion) << "*\n\n| model | stepping |";
+    for (double dt : sortedSteps) md << " " << shortNumber(dt) << " |";
+    md << "\n|---|---|";
+    for (std::size_t i = 0; i < sortedSteps.size(); ++i) md << "---|";
+    md << "\n";
+    for (RodModel m : allModels())
+      for (bool adaptive : {false, true}) {
+        md << "| " << modelLabel(m) << " | " << (adaptive ? "adaptive" : "fixed") << " |";
+        for (double dt : sortedSteps) {
+          int c[4] = {0, 0, 0, 0};
+          for (const StabilityResult& r : stability)
+            if (r.setup.motion == motion && r.setup.model == m && r.setup.adaptive == adaptive &&
+                r.setup.dt == dt)
+              ++c[static_cast<int>(r.outcome)];
+          md << " " << c[0] << "/" << c[1] << "/" << c[2] << (c[3] ? "+" + std::to_string(c[3]) : "") << " |";
+        }
+        md << "\n";
+      }
+    md << "\n";
+  }
+  md << "Which stiffness diverged where is in stability.csv and the heat maps (x: step, y: EI).\n\n";
   for (StabilityMotion motion : {StabilityMotion::Swing, StabilityMotion::Unroll, StabilityMotion::Flick})
     for (bool adaptive : {false, true})
       for (RodModel m : allModels())
@@ -846,7 +861,8 @@ void runCompare(const CompareOptions& options) {
 
   md << "\n## 4. Fits: segments at equal tolerance\n\nEvery stroke of the corpus ("
      << corpus.size() << " strokes: the synthetic corpus"
-     << (grid.fitBundled ? std::string(" and the bundled sketches under ") + options.sketchDir.string()
+     << (grid.fitBundled ? std::string(" and the bundled sketches under ") + options.sketchDir.string() +
+                               " (" + std::to_string(bundledCount) + " strokes found)"
                          : std::string(""))
      << ") fitted by fitStroke with clothoids, arcs and polylines at the same RMS tolerance, "
         "model selection picking the fewest segments (at most "
@@ -881,7 +897,7 @@ void runCompare(const CompareOptions& options) {
     md << ".\n";
   }
 
-  md << "\n## 5. The paper's Fig. 1 case\n\nThe synthetic `" << fig1Stroke.name
+  md << "\n## 5. The paper's Fig. 1 case\n\nThe `" << fig1Stroke.corpus << ": " << fig1Stroke.name
      << "` stroke fitted at " << fig1Options.tolerance << " px RMS with arcs ("
      << fig1.arcs.segments << " segments, RMS " << fixed(fig1.arcs.fitRms, 2) << " px) and with clothoids ("
      << fig1.clothoids.segments << " segments, RMS " << fixed(fig1.clothoids.fitRms, 2)
@@ -929,7 +945,7 @@ void runCompare(const CompareOptions& options) {
   }
   md << "\nHow the element count follows from the fit tolerance: a stroke fitted at a tolerance "
         "(FitOptions::tolerance, px RMS) gets the fewest segments of its model that meet it "
-        "(section 4: a clothoid fit needs fewer than an arc fit, far fewer than a polyline); "
+        "(section 4 counts them per model); "
         "each segment becomes one element, so the fit fixes the rod's N for the drawn shape. "
         "The dynamics may need more: `elementsForRod(choice, fitSegments)` returns max(N of "
         "the choice, N of the fit), never fewer than the fit, so the rod stays as drawn and "

@@ -15,7 +15,7 @@ struct SwingScenario {
   double length = 0.4;           // L, m
   double massPerLength = 0.02;   // rhoS, kg/m
   double gravity = 9.81;         // m/s^2, along -y
-  double gravityNumber = 10.0;   // rhoS g L^3 / EI: 10 is a large swing (tip falls ~0.6 L)
+  double gravityNumber = 10.0;   // rhoS g L^3 / EI: 10 is a large swing (static tip sag 0.7 L)
   double internalDamping = 0.0;  // mu, s
   double duration = 2.0;         // simulated s
   double frameInterval = 0.01;   // s between compared frames
