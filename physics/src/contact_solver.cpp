@@ -20,6 +20,9 @@
 
 namespace sc {
 
+int gaussSeidel(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
+                const Eigen::VectorXd& friction, int sweeps, double tolerance, Eigen::VectorXd& r);
+
 namespace {
 
 struct AcEval {
@@ -144,6 +147,31 @@ int newton(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree, const Eigen::
 
 }  // namespace
 
+// Projected Gauss-Seidel with exact local solves; stops when the residual <= tolerance (checked
+// after each sweep; tolerance < 0: run all sweeps). Returns the sweeps done.
+int gaussSeidel(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
+                const Eigen::VectorXd& friction, int sweeps, double tolerance, Eigen::VectorXd& r) {
+  const Eigen::Index nc = uFree.size() / 2;
+  Eigen::VectorXd u = W * r + uFree;
+  int done = 0;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (Eigen::Index i = 0; i < nc; ++i) {
+      const Eigen::Matrix2d Wl = W.block<2, 2>(2 * i, 2 * i);
+      const Eigen::Vector2d ri = r.segment<2>(2 * i);
+      const Eigen::Vector2d qi = u.segment<2>(2 * i) - Wl * ri;
+      const Eigen::Vector2d rn = localSolve(Wl, qi, friction[i]);
+      const Eigen::Vector2d d = rn - ri;
+      if (d[0] != 0.0 || d[1] != 0.0) {
+        u += W.middleCols<2>(2 * i) * d;
+        r.segment<2>(2 * i) = rn;
+      }
+    }
+    ++done;
+    if (tolerance >= 0.0 && alartCurnierResidual(W, uFree, friction, r) <= tolerance) break;
+  }
+  return done;
+}
+
 double alartCurnierResidual(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                             const Eigen::VectorXd& friction, const Eigen::VectorXd& r) {
   AcEval ev;
@@ -163,6 +191,10 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
   }
   const Eigen::VectorXd rho = rhoOf(W);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+  // A few Gauss-Seidel sweeps first bring Newton near the right active set (many contacts).
+  if (options.warmStartSweeps > 0)
+    sol.gaussSeidelSweeps = gaussSeidel(W, uFree, friction, options.warmStartSweeps,
+                                        options.tolerance, r);
   double residual = 0.0;
   bool stalled = false;
   sol.solver = ContactSolver::Newton;
@@ -182,23 +214,9 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
     r[2 * i + 1] = std::clamp(r[2 * i + 1], -friction[i] * r[2 * i], friction[i] * r[2 * i]);
     if (!std::isfinite(r[2 * i]) || !std::isfinite(r[2 * i + 1])) r[2 * i] = r[2 * i + 1] = 0.0;
   }
-  Eigen::VectorXd u = W * r + uFree;
-  for (int sweep = 0; sweep < options.maxGaussSeidelSweeps; ++sweep) {
-    for (Eigen::Index i = 0; i < nc; ++i) {
-      const Eigen::Matrix2d Wl = W.block<2, 2>(2 * i, 2 * i);
-      const Eigen::Vector2d ri = r.segment<2>(2 * i);
-      const Eigen::Vector2d qi = u.segment<2>(2 * i) - Wl * ri;
-      const Eigen::Vector2d rn = localSolve(Wl, qi, friction[i]);
-      const Eigen::Vector2d d = rn - ri;
-      if (d[0] != 0.0 || d[1] != 0.0) {
-        u += W.middleCols<2>(2 * i) * d;
-        r.segment<2>(2 * i) = rn;
-      }
-    }
-    ++sol.gaussSeidelSweeps;
-    residual = alartCurnierResidual(W, uFree, friction, r);
-    if (residual <= options.gaussSeidelTolerance) break;
-  }
+  sol.gaussSeidelSweeps += gaussSeidel(W, uFree, friction, options.maxGaussSeidelSweeps,
+                                      options.gaussSeidelTolerance, r);
+  residual = alartCurnierResidual(W, uFree, friction, r);
   // A Newton polish from the Gauss-Seidel point often finds the exact active set.
   Eigen::VectorXd polished = r;
   double polishedResidual = 0.0;

@@ -60,6 +60,8 @@ struct Obstacle {
 double obstacleGap(const Obstacle& obstacle, const Vec2& p, Vec2* normal);
 
 struct ContactSolverOptions {
+  int warmStartSweeps = 0;        // Gauss-Seidel sweeps before Newton (10 cuts fallbacks
+                                  // 10-70x on the samples; not yet the default, see report)
   int maxNewtonIterations = 30;
   double tolerance = 1e-12;      // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
   int maxGaussSeidelSweeps = 5000;
@@ -79,7 +81,8 @@ struct ContactSolution {
   double residual = 0.0;     // m/s: max_i |Phi_i(r)| / rho_i (Alart-Curnier)
 };
 
-// Solve with Alart-Curnier Newton, then projected Gauss-Seidel if needed. `friction` has one
+// Solve with Alart-Curnier Newton (started from `warmStartSweeps` Gauss-Seidel sweeps), then
+// projected Gauss-Seidel if Newton stalls. `friction` has one
 // mu per contact. W must be symmetric positive semi-definite.
 ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                                        const Eigen::VectorXd& friction,
