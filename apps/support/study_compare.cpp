@@ -845,7 +845,9 @@ void runCompare(const CompareOptions& options) {
             if (r.setup.motion == motion && r.setup.model == m && r.setup.adaptive == adaptive &&
                 r.setup.dt == dt)
               ++c[static_cast<int>(r.outcome)];
-          md << " " << c[0] << "/" << c[1] << "/" << c[2] << (c[3] ? "+" + std::to_string(c[3]) : "") << " |";
+          md << " " << c[0] << "/" << c[1] << "/" << c[2];
+          if (c[3]) md << "+" << c[3];
+          md << " |";
         }
         md << "\n";
       }
