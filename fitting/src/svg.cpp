@@ -353,7 +353,8 @@ class SvgReader {
     // Sagitta r (1 - cos(d/2)) <= tol.
     const double r = std::max(rx, ry);
     const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    const int n = std::clamp(static_cast<int>(std::ceil(std::abs(dtheta) / step)), 1, kMaxPiecesPerCurve);
+    // Clamp before converting: a huge radius makes step 0 (found by fuzz_svg).
+    const int n = static_cast<int>(std::clamp(std::ceil(std::abs(dtheta) / step), 1.0, double(kMaxPiecesPerCurve)));
     addPoints(static_cast<std::size_t>(n));
     for (int i = 1; i <= n; ++i) {
       const double t = theta1 + dtheta * i / n;
@@ -559,7 +560,7 @@ class SvgReader {
     if (!(rx > 0.0) || !(ry > 0.0)) fail(where, "radius must be > 0");
     const double r = std::max(rx, ry);
     const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    const int n = std::clamp(static_cast<int>(std::ceil(2.0 * std::numbers::pi / step)), 8, kMaxPiecesPerCurve);
+    const int n = static_cast<int>(std::clamp(std::ceil(2.0 * std::numbers::pi / step), 8.0, double(kMaxPiecesPerCurve)));
     addPoints(static_cast<std::size_t>(n) + 1);
     std::vector<Vec2> out;
     for (int i = 0; i <= n; ++i) {

@@ -221,5 +221,13 @@ TEST(Svg, ErrorsNameTheElementAndAttribute) {
   expectSvgError("<svg><path", "XML error");
 }
 
+// Regression (fuzz_svg, UBSan): a huge arc radius made the piece count inf -> int.
+TEST(Svg, HugeRadiiStayBounded) {
+  const Sketch s = svg(R"svg(<path d="M 0 0 A 1e300 1e300 0 0 1 1 0"/><circle r="1e300"/>)svg");
+  ASSERT_EQ(s.strokes.size(), 2u);
+  EXPECT_LT((s.strokes[0].points.back() - Vec2(1, 0)).norm(), kExact);
+  EXPECT_LE(s.strokes[1].points.size(), 4097u);
+}
+
 }  // namespace
 }  // namespace sc
