@@ -177,9 +177,9 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     }
   }
   const double scale = mapping.scale;
-  for (const Obstacle& o : scene.obstacles) {
+  for (const SceneObstacle& o : scene.obstacles) {
     switch (o.type) {
-      case Obstacle::Type::HalfPlane: {
+      case SceneObstacle::Type::HalfPlane: {
         // Free space on the normal's side; flip the normal's y for pixels.
         auto poly = clipInside(canvas, mapping.toPixels(o.a), {o.b.x(), -o.b.y()});
         if (poly.size() >= 3) {
@@ -188,11 +188,11 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
         }
         break;
       }
-      case Obstacle::Type::Segment:
+      case SceneObstacle::Type::Segment:
         d.segments.push_back({mapping.toPixels(o.a), mapping.toPixels(o.b),
                               styleNumber(style, "segment_width", 4.0), obstacleColor});
         break;
-      case Obstacle::Type::Circle:
+      case SceneObstacle::Type::Circle:
         d.discs.push_back({mapping.toPixels(o.a), o.radius * scale, obstacleColor});
         break;
     }

@@ -8,20 +8,20 @@
 namespace sc {
 namespace {
 
-Obstacle parseObstacle(const JsonView& view) {
+SceneObstacle parseObstacle(const JsonView& view) {
   view.requireObject();
-  Obstacle o;
+  SceneObstacle o;
   const std::string type = view.at("type").string();
   if (type == "segment") {
-    o.type = Obstacle::Type::Segment;
+    o.type = SceneObstacle::Type::Segment;
     o.a = view.at("a").vec2();
     o.b = view.at("b").vec2();
   } else if (type == "circle") {
-    o.type = Obstacle::Type::Circle;
+    o.type = SceneObstacle::Type::Circle;
     o.a = view.at("center").vec2();
     o.radius = view.at("radius").positiveNumber();
   } else if (type == "halfplane" || type == "half-plane" || type == "half_plane") {
-    o.type = Obstacle::Type::HalfPlane;
+    o.type = SceneObstacle::Type::HalfPlane;
     o.a = view.at("point").vec2();
     const Vec2 n = view.at("normal").vec2();
     if (n.norm() == 0.0) view.at("normal").fail("expected a non-zero normal");

@@ -39,7 +39,7 @@ TEST(Trajectory, ParsesSceneFramesAndCurves) {
   ASSERT_TRUE(tr.scene.groundY);
   EXPECT_EQ(*tr.scene.groundY, 0.0);
   ASSERT_EQ(tr.scene.obstacles.size(), 3u);
-  EXPECT_EQ(tr.scene.obstacles[2].type, Obstacle::Type::HalfPlane);
+  EXPECT_EQ(tr.scene.obstacles[2].type, SceneObstacle::Type::HalfPlane);
   EXPECT_DOUBLE_EQ(tr.scene.obstacles[2].b.x(), -1.0);  // normalised
   ASSERT_EQ(tr.scene.rods.size(), 1u);
   EXPECT_EQ(*tr.scene.rods[0].tipWidth, 1.0);

@@ -25,7 +25,9 @@
 namespace sc {
 
 // Static obstacles of the scene, world metres.
-struct Obstacle {
+// A static obstacle as drawn (physics has its own sc::Obstacle with friction; the names
+// differ because the tool links both libraries).
+struct SceneObstacle {
   enum class Type { Segment, Circle, HalfPlane };
   Type type = Type::Segment;
   Vec2 a{0.0, 0.0};       // segment start | circle centre | a point of the half-plane boundary
@@ -52,7 +54,7 @@ struct TrajectoryScene {
   Vec2 gravity{0.0, -9.81};           // m / s^2
   std::optional<double> groundY;      // m
   double groundFriction = 0.0;
-  std::vector<Obstacle> obstacles;
+  std::vector<SceneObstacle> obstacles;
   double fps = 30.0;                  // frames per second of the recorded frames
   double duration = 0.0;              // s; 0 = time of the last frame
   std::vector<RodStyle> rods;
