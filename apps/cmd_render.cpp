@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "support/progress.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/render/sequence.h"
 #include "superclothoid/render/trajectory.h"
@@ -34,23 +35,6 @@ struct RenderCommandOptions {
   bool noTaper = false;
 };
 
-// A one-line bar on stderr, redrawn in place; only for terminals.
-class ProgressBar {
- public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
-  void update(int done, int total) {
-    if (!enabled_) return;
-    constexpr int kCells = 40;
-    const int filled = total > 0 ? done * kCells / total : kCells;
-    std::cerr << "\rrender [" << std::string(filled, '#') << std::string(kCells - filled, '.')
-              << "] " << done << "/" << total << std::flush;
-    if (done == total) std::cerr << "\n";
-  }
-
- private:
-  bool enabled_;
-};
-
 int runRender(const RenderCommandOptions& o) {
   RenderOptions options;
   const auto backend = parseRenderBackend(o.backend);
@@ -68,7 +52,7 @@ int runRender(const RenderCommandOptions& o) {
   options.validate();
 
   const Trajectory trajectory = readTrajectoryFile(o.input);
-  ProgressBar bar(!o.quiet && ::isatty(STDERR_FILENO));
+  ProgressBar bar("render", !o.quiet);
   const SequenceResult result = renderSequence(
       trajectory, options, o.outputDir, [&bar](int done, int total) { bar.update(done, total); });
 
