@@ -150,7 +150,10 @@ class StrokeRodBuilder {
 // constant over a window).
 void addGust(json& scene, const json& rod, double strength, const Vec2& direction, double from,
              double to) {
-  const double rhoS = rod.at("material").value("rhoS", 0.02);
+  // The rod's mass per length (the physics default when the scene gives no material).
+  const json material = rod.value("material", json::object());
+  const json rhoSValue = material.is_object() ? material.value("rhoS", json()) : json();
+  const double rhoS = rhoSValue.is_number() ? rhoSValue.get<double>() : MaterialDef{}.rhoS;
   const double g = 9.81;
   const Vec2 dir = direction.normalized();
   constexpr int kWindows = 8;
@@ -210,7 +213,7 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
     if (!scene.contains("width") && sketch->width > 0) scene["width"] = sketch->width;
     if (!scene.contains("height") && sketch->height > 0) scene["height"] = sketch->height;
   }
-  const double height = scene.value("height", sketch ? sketch->height : 0.0);
+  const double height = root.number("height", sketch ? sketch->height : 0.0);
   double tolerance = options.tolerance;
   if (const auto fit = root.find("fit")) tolerance = fit->at("tolerance").positiveNumber();
 
@@ -273,8 +276,8 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
     const double from = g.number("from", 0.3), to = g.number("to", 1.3);
     if (!(to > from)) g.fail("expected \"to\" > \"from\"");
     if (!scene.contains("forces")) scene["forces"] = json::array();
-    for (const json& rod : scene.at("rods"))
-      if (rod.contains("material") && rod.contains("name")) addGust(scene, rod, strength, direction, from, to);
+    for (const json& rod : scene.value("rods", json::array()))
+      if (rod.is_object() && rod.contains("name")) addGust(scene, rod, strength, direction, from, to);
   } else if (!gust.is_boolean()) {
     JsonView(gust, input.string(), "$.gust").fail("expected an object or false");
   }
