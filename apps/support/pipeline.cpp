@@ -13,6 +13,7 @@
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/json_view.h"
+#include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/physics/scene.h"
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/sequence.h"
@@ -46,13 +47,15 @@ json defaultMaterial() {
 class StrokeRodBuilder {
  public:
   StrokeRodBuilder(const Sketch& sketch, double pixelsPerMeter, double canvasHeight,
-                   double tolerance, std::optional<ModelChoice> choice,
-                   std::vector<std::string>& notes)
+                   double tolerance, std::optional<ModelChoice> choice, const Vec2& gravity,
+                   const InverseStaticsOptions& statics, std::vector<std::string>& notes)
       : sketch_(sketch),
         ppm_(pixelsPerMeter),
         height_(canvasHeight),
         tolerance_(tolerance),
         choice_(std::move(choice)),
+        gravity_(gravity),
+        statics_(statics),
         notes_(notes) {}
 
   // Appends the rods of stroke `index` (one per piece when split at corners) to `rods`,
@@ -99,33 +102,100 @@ class StrokeRodBuilder {
     if (stroke.closed || (!result.pieces.empty() && result.pieces.front().closed))
       notes_.push_back("stroke '" + base +
                        "' is closed; simulated as an open rod clamped at its first point");
+    // The pieces in order from the clamped end, mapped to world metres.
     const double k = 1.0 / ppm_;
-    for (std::size_t p = 0; p < result.pieces.size(); ++p) {
-      const CurveRecord& piece = result.pieces[p];
-      AngleBasisCurve curve = piece.curve.mapped(k, true, Vec2(0.0, height_ * k));
-      const bool reverse =
-          clamp == "last" ||
-          (clamp == "lowest" && curve.nodePositions().back().y() < curve.origin().y());
-      if (reverse) curve = curve.reversed();
+    std::vector<AngleBasisCurve> chain;
+    for (const CurveRecord& piece : result.pieces)
+      chain.push_back(piece.curve.mapped(k, true, Vec2(0.0, height_ * k)));
+    const bool reverse =
+        clamp == "last" ||
+        (clamp == "lowest" && chain.back().nodePositions().back().y() < chain.front().origin().y());
+    if (reverse) {
+      std::reverse(chain.begin(), chain.end());
+      for (AngleBasisCurve& c : chain) c = c.reversed();
+    }
+    std::vector<json> pieces;
+    for (std::size_t p = 0; p < chain.size(); ++p) {
       json rod = spec.raw();
       rod.erase("stroke");
       rod.erase("clamp");
       rod.erase("elements");
-      if (!rod.contains("name"))
-        rod["name"] = result.pieces.size() == 1 ? base : base + "." + std::to_string(p);
+      const std::string name = rod.value("name", base);
+      rod["name"] = chain.size() == 1 ? name : name + "." + std::to_string(p);
       rod["model"] = rodModelName(*model);
-      rod["curve"] = toJson(curve);
+      rod["curve"] = toJson(chain[p]);
       if (!rod.contains("material")) rod["material"] = defaultMaterial();
       if (!rod.contains("rest")) rod["rest"] = "inverse-statics";
       if (!rod.contains("color") && stroke.color) rod["color"] = *stroke.color;
       if (!rod.contains("width") && stroke.width) rod["width"] = *stroke.width;
-      if (piece.joinedTo)
-        notes_.push_back("rod '" + rod["name"].get<std::string>() +
-                         "' meets the previous piece at a corner; clamped at the joint "
-                         "(no glue constraint yet)");
-      rods.push_back(std::move(rod));
+      pieces.push_back(std::move(rod));
+    }
+    if (chain.size() > 1) gluePieces(*model, chain, pieces, spec);
+    for (json& rod : pieces) rods.push_back(std::move(rod));
+  }
+
+  // Pieces of a stroke split at corners become rods glued at their joints with the drawn
+  // angle (a rigid corner: "glue" with G1 continuity, constraints.h), the first clamped and
+  // the others hanging on their parents. Composite inverse statics, from the tip piece to the
+  // root: each piece is solved as if clamped at its joint under gravity and the load its
+  // children put on its tip (their weight and the moment of their weight about the joint);
+  // that load is what the glue transmits at rest, so the drawing is an equilibrium of the
+  // glued assembly. The rest curvatures are written explicitly ("rest": [...]). Rigid chains
+  // keep the pieces clamped at the joints (their root-spring clamp shift has no explicit form).
+  void gluePieces(RodModel model, std::vector<AngleBasisCurve> chain, std::vector<json>& pieces,
+                  const JsonView& spec) {
+    const bool inverseStatics = pieces.front().value("rest", json("inverse-statics")) == "inverse-statics";
+    if (model == RodModel::RigidChain || !inverseStatics) {
+      for (std::size_t p = 1; p < pieces.size(); ++p)
+        notes_.push_back("rod '" + pieces[p]["name"].get<std::string>() +
+                         "' meets the previous piece at a corner; clamped at the joint");
+      return;
+    }
+    // The fit leaves pieces within a fraction of its tolerance of each other at a corner;
+    // the glue closes that gap at the first step. Snap each piece onto its parent's end so
+    // that the drawing itself satisfies the constraint.
+    for (std::size_t p = 1; p < chain.size(); ++p) {
+      chain[p].setOrigin(chain[p - 1].nodePositions().back());
+      pieces[p]["curve"] = toJson(chain[p]);
+    }
+    Vec2 tipForce(0.0, 0.0);  // N: the subtree beyond the current joint, acting on it
+    double tipTorque = 0.0;   // N m, counter-clockwise
+    for (std::size_t p = chain.size(); p-- > 0;) {
+      json& rod = pieces[p];
+      const JsonView material(rod["material"], spec.source(), spec.path() + ".material");
+      Material m;
+      m.bendingStiffness = material.number("EI", MaterialDef{}.EI);
+      m.massPerLength = material.number("rhoS", MaterialDef{}.rhoS);
+      Rod probe(rod["name"].get<std::string>(), model, chain[p], m);
+      InverseStaticsOptions options = statics_;
+      if (p + 1 < chain.size()) options.loads = {PointLoad{chain[p].length(), tipForce, tipTorque}};
+      const InverseStaticsResult r = applyInverseStatics(probe, gravity_, options);
+      if (!r.ok) throw InputError(spec.source(), spec.path() + ".material", "inverse statics: " + r.message);
+      notes_.push_back(r.message + (p > 0 ? "; glued to the previous piece at the drawn corner" : ""));
+      if (r.stiffnessRaised) rod["material"]["EI"] = r.stiffness;
+      const Eigen::VectorXd& rest = probe.restCoordinates();
+      rod["rest"] = std::vector<double>(rest.data(), rest.data() + rest.size());
+      // The subtree's load about this piece's base joint.
+      const Vec2 joint = chain[p].origin();
+      const Vec2 end = chain[p].nodePositions().back();
+      const double mass = m.massPerLength * chain[p].length();
+      const Vec2 arm = probe.centerOfMass() - joint;
+      auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+      tipTorque += cross(end - joint, tipForce) + mass * cross(arm, gravity_);
+      tipForce += mass * gravity_;
+      if (p > 0) {
+        rod["left_end"] = {{"position", "free"}, {"angle", "free"}};
+        constraints_.push_back({{"type", "glue"},
+                                {"rod", pieces[p - 1]["name"]},
+                                {"s", "end"},
+                                {"other", rod["name"]},
+                                {"other_s", 0.0},
+                                {"continuity", "G1"}});
+      }
     }
   }
+
+  const json& constraints() const { return constraints_; }
 
   std::string summary(std::size_t rods) const {
     std::ostringstream os;
@@ -139,7 +209,10 @@ class StrokeRodBuilder {
   const Sketch& sketch_;
   double ppm_, height_, tolerance_;
   std::optional<ModelChoice> choice_;
+  Vec2 gravity_;
+  InverseStaticsOptions statics_;
   std::vector<std::string>& notes_;
+  json constraints_ = json::array();
   int strokes_ = 0, segments_ = 0;
   double rmsWorst_ = 0.0;
   double fitSeconds_ = 0.0;
@@ -230,7 +303,17 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
   // Rods from strokes.
   const auto fitStart = Clock::now();
   if (sketch) {
-    StrokeRodBuilder builder(*sketch, ppm, height, tolerance, choice, notes);
+    const Vec2 gravity = root.find("gravity") ? root.at("gravity").vec2() : Vec2(0.0, -9.81);
+    InverseStaticsOptions statics;
+    statics.safety = options.safety;
+    statics.strict = options.strict;
+    if (const auto is = root.find("inverse_statics")) {
+      statics.safety = is->number("safety", statics.safety);
+      statics.strict = is->boolean("strict", statics.strict);
+    }
+    if (const std::string why = statics.validate(); !why.empty())
+      throw InputError(input.string(), "$.inverse_statics.safety", why);
+    StrokeRodBuilder builder(*sketch, ppm, height, tolerance, choice, gravity, statics, notes);
     json rods = json::array();
     if (root.has("rods")) {
       for (const JsonView& rod : root.at("rods").elements()) {
@@ -262,6 +345,10 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
     }
     scene["rods"] = rods;
     scene.erase("defaults");
+    if (!builder.constraints().empty()) {
+      if (!scene.contains("constraints")) scene["constraints"] = json::array();
+      for (const json& c : builder.constraints()) scene["constraints"].push_back(c);
+    }
     stages.push_back({"fit", since(fitStart), builder.summary(rods.size())});
     if (rods.empty()) throw InputError(input.string(), "", "no stroke could be fitted");
   }

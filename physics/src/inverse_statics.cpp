@@ -74,6 +74,14 @@ Motion shifted(const Motion& motion, double shift) {
   return out;
 }
 
+// Gravity and constant loads at the current state at rest, from the simulator's own quadrature.
+Eigen::VectorXd externalForceAtRest(const Rod& rod, const Vec2& gravity,
+                                    const std::vector<PointLoad>& loads) {
+  RodDynamics dynamics;
+  rod.evaluate(gravity, Vec2(0.0, 0.0), loads, 0.0, dynamics);
+  return dynamics.force;
+}
+
 }  // namespace
 
 std::string InverseStaticsOptions::validate() const {
@@ -146,7 +154,7 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
 
   // Forces at the drawn shape at rest, from the same quadrature the simulator uses, so the
   // equilibrium is exact to rounding inside the dynamics.
-  const Eigen::VectorXd gravityForce = rod.evaluate(gravity, 0.0).force;
+  const Eigen::VectorXd gravityForce = externalForceAtRest(rod, gravity, options.loads);
   const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
   const Eigen::MatrixXd& K = rod.stiffness();
   const Eigen::VectorXd drawn = rod.coordinates().head(m);
@@ -172,7 +180,8 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
   }
 
   // Check: the total generalized force on the unknowns vanishes at the drawn shape.
-  const Eigen::VectorXd total = rod.elasticForce(0.0) + rod.evaluate(gravity, 0.0).force;
+  const Eigen::VectorXd total =
+      rod.elasticForce(0.0) + externalForceAtRest(rod, gravity, options.loads);
   double residual = 0.0, scale = 0.0;
   for (const Eigen::Index i : staticUnknowns(rod)) {
     residual = std::max(residual, std::abs(total[i]));

@@ -92,7 +92,8 @@ RestShape parseRest(const JsonView& v) {
   if (s == "as-drawn") return RestShape::AsDrawn;
   if (s == "straight") return RestShape::Straight;
   if (s == "inverse-statics") return RestShape::InverseStatics;
-  v.fail("expected \"as-drawn\", \"straight\" or \"inverse-statics\", got \"" + s + "\"");
+  v.fail("expected \"as-drawn\", \"straight\", \"inverse-statics\" or an array of rest "
+         "curvatures, got \"" + s + "\"");
 }
 
 RodDef parseRod(const JsonView& v, std::size_t index, const SceneDef& scene,
@@ -185,7 +186,14 @@ RodDef parseRod(const JsonView& v, std::size_t index, const SceneDef& scene,
     rod.material.air = optionalNonNegative(*mat, "air", 0.0);
     rod.material.angleDamping = optionalNonNegative(*mat, "angle_damping", 0.0);
   }
-  if (const auto r = v.find("rest")) rod.rest = parseRest(*r);
+  if (const auto r = v.find("rest")) {
+    if (r->isArray()) {
+      rod.rest = RestShape::Explicit;
+      rod.restCoordinates = r->numbers();
+    } else {
+      rod.rest = parseRest(*r);
+    }
+  }
 
   // Drawn base values (for sine centres and relative keyframes).
   Vec2 r0 = rod.curve ? rod.curve->origin() : rod.points.front();
@@ -351,7 +359,7 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
   throw std::invalid_argument("unknown rod model");
 }
 
-Rod buildRod(const RodDef& def, std::vector<std::string>* notes) {
+Rod buildRod(const RodDef& def, std::vector<std::string>* /*notes*/) {
   const AngleBasisCurve shape =
       def.curve ? *def.curve : approximatePolyline(def.points, def.model, std::max<std::size_t>(1, def.elements));
   Rod rod(def.name.empty() ? std::string("rod") : def.name, def.model, shape,
@@ -361,6 +369,14 @@ Rod buildRod(const RodDef& def, std::vector<std::string>* notes) {
     case RestShape::AsDrawn: break;
     case RestShape::Straight: rod.setRestCoordinates(Eigen::VectorXd::Zero(m)); break;
     case RestShape::InverseStatics: break;  // needs gravity: applied by buildWorld
+    case RestShape::Explicit:
+      if (def.restCoordinates.size() != static_cast<std::size_t>(m))
+        throw std::invalid_argument("rod '" + rod.name() + "': \"rest\" has " +
+                                    std::to_string(def.restCoordinates.size()) +
+                                    " values, the rod has " + std::to_string(m) +
+                                    " curvature coordinates");
+      rod.setRestCoordinates(Eigen::Map<const Eigen::VectorXd>(def.restCoordinates.data(), m));
+      break;
   }
   Eigen::VectorXd v = rod.velocities();
   if (!rod.isPrescribed(rod.xIndex())) v[m + 1] = def.initialVelocity.x();

@@ -116,6 +116,46 @@ TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
   EXPECT_NE(raised.out.find("EI raised from 1e-07"), std::string::npos) << raised.out;
 }
 
+// Issue 6, part 3: the pieces of a stroke split at a corner are glued as a rigid joint with
+// the drawn angle, and the glued assembly stands as drawn (composite inverse statics).
+TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
+  const fs::path dir = tempDir("corner");
+  // An "L" drawn upside down: up 240 px, then right 180 px (a 90 degree corner).
+  json sketch = {{"width", 400}, {"height", 400},
+                 {"strokes", {{{"name", "L"},
+                               {"points", {{100, 390}, {102, 330}, {104, 270}, {106, 210},
+                                           {108, 150}, {170, 148}, {230, 146}, {290, 144}}}}}}};
+  std::ofstream(dir / "l.json") << sketch.dump();
+  json scene = assemble(dir / "l.json", /*gust=*/false);
+  ASSERT_EQ(scene["rods"].size(), 2u);
+  ASSERT_EQ(scene["constraints"].size(), 1u);
+  EXPECT_EQ(scene["constraints"][0]["type"], "glue");
+  EXPECT_EQ(scene["rods"][1]["left_end"]["position"], "free");
+  scene["duration"] = 5.0;
+  const SimulationRecord still = simulateScene(parseScene(JsonView(scene, "l.json")));
+  constexpr double kStillTol = 1e-6;  // x L, issue 6
+  for (std::size_t r = 0; r < 2; ++r) {
+    const auto& a = still.frames.front()["rods"][r]["points"];
+    const auto& b = still.frames.back()["rods"][r]["points"];
+    double worst = 0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      worst = std::max(worst, std::hypot(a[k][0].get<double>() - b[k][0].get<double>(),
+                                         a[k][1].get<double>() - b[k][1].get<double>()));
+    EXPECT_LE(worst, kStillTol * 0.18) << "rod " << r;  // the shorter piece is ~0.18 m
+  }
+  // With the gust it swings, and the joint holds: position and drawn corner angle.
+  json windy = assemble(dir / "l.json", /*gust=*/true);
+  windy["duration"] = 1.5;
+  const SimulationRecord swing = simulateScene(parseScene(JsonView(windy, "l.json")));
+  const auto& tip0 = swing.frames.front()["rods"][1]["points"].back();
+  const auto& tip1 = swing.frames[30]["rods"][1]["points"].back();
+  EXPECT_GT(std::hypot(tip1[0].get<double>() - tip0[0].get<double>(),
+                       tip1[1].get<double>() - tip0[1].get<double>()),
+            1e-3);  // m: it moved
+  // The constraint solver projects onto C = 0 every step (constraints.h: ~1e-12 L).
+  EXPECT_LE(swing.contactStats["max_constraint_error"].get<double>(), 1e-9);
+}
+
 // Issue 6: after inverse statics with a stable material, 5 s of simulation from rest move no
 // point by more than 1e-6 L, for every sample (forces off; rods with driven ends and rods
 // whose rest is not inverse statics are skipped: they move by design).

@@ -15,6 +15,7 @@
 // and the paper's sufficient condition is EI / rhoS > -lambda_min(S) / gamma_min(T).
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,10 @@ struct InverseStaticsOptions {
   double safety = 1.5;
   // Instead of raising EI, report failure (the caller stops with an error).
   bool strict = false;
+  // Constant loads the drawn shape must also carry (e.g. the reaction of a piece glued at
+  // the tip: its weight and the moment of its weight). They enter the equilibrium, not the
+  // stability analysis (which is for gravity alone).
+  std::vector<PointLoad> loads;
   std::string validate() const;  // empty when valid
 };
 

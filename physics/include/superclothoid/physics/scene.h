@@ -22,6 +22,8 @@ enum class RestShape {
   Straight,        // c_rest = 0
   InverseStatics,  // c_rest such that the drawn shape is an equilibrium under gravity
                    // (applyInverseStatics, inverse_statics.h; applied by buildWorld)
+  Explicit,        // c_rest given as numbers ("rest": [...], RodDef::restCoordinates), e.g.
+                   // computed by the pipeline for pieces glued at a corner
 };
 
 struct MaterialDef {
@@ -42,6 +44,7 @@ struct RodDef {
   std::vector<Vec2> points;         // a world polyline, approximated by `elements` elements
   MaterialDef material;
   RestShape rest = RestShape::AsDrawn;
+  std::vector<double> restCoordinates;  // RestShape::Explicit: one per curvature coordinate
   LeftEnd leftEnd;
   Vec2 initialVelocity{0.0, 0.0};   // m/s, rigid translation at t = 0
   double initialAngularVelocity = 0.0;  // rad/s, rigid rotation about r0 at t = 0
