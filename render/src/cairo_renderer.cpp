@@ -231,36 +231,48 @@ void CairoRenderer::renderPng(const FrameDrawing& drawing, const std::filesystem
   }
 }
 
-namespace {
-template <class Create>
-void renderVector(const FrameDrawing& drawing, const std::filesystem::path& file, Create create) {
+namespace detail {
+
+void writePicture(const std::filesystem::path& file, PictureFormat format, int width, int height,
+                  const std::function<void(cairo_t*)>& draw, const std::string& what) {
   const std::filesystem::path temp = file.string() + ".tmp";
-  cairo_surface_t* surface = create(temp.c_str(), drawing.width, drawing.height);
+  cairo_surface_t* surface =
+      format == PictureFormat::Svg ? cairo_svg_surface_create(temp.c_str(), width, height)
+      : format == PictureFormat::Pdf ? cairo_pdf_surface_create(temp.c_str(), width, height)
+                                     : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(surface);
-    throw std::runtime_error(file.string() + ": cannot create the file");
+    throw std::runtime_error(file.string() + ": cannot create the " + what);
   }
   cairo_t* cr = cairo_create(surface);
-  detail::drawFrame(cr, drawing);
+  draw(cr);
   cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const cairo_status_t status = cairo_surface_status(surface);
+  cairo_status_t status;
+  if (format == PictureFormat::Png) {
+    status = cairo_surface_write_to_png(surface, temp.c_str());
+  } else {
+    cairo_surface_finish(surface);
+    status = cairo_surface_status(surface);
+  }
   cairo_surface_destroy(surface);
   std::error_code ec;
   if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(temp, file, ec);
   if (status != CAIRO_STATUS_SUCCESS || ec) {
     std::filesystem::remove(temp, ec);
-    throw std::runtime_error(file.string() + ": cannot write the file");
+    throw std::runtime_error(file.string() + ": cannot write the " + what);
   }
 }
-}  // namespace
+
+}  // namespace detail
 
 void CairoRenderer::renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file) {
-  renderVector(drawing, file, cairo_svg_surface_create);
+  detail::writePicture(file, detail::PictureFormat::Svg, drawing.width, drawing.height,
+                       [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
 }
 
 void CairoRenderer::renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file) {
-  renderVector(drawing, file, cairo_pdf_surface_create);
+  detail::writePicture(file, detail::PictureFormat::Pdf, drawing.width, drawing.height,
+                       [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
 }
 
 std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend) {

@@ -3,6 +3,10 @@
 // Cairo context (image, SVG, PDF).
 #include <cairo.h>
 
+#include <filesystem>
+#include <functional>
+#include <string>
+
 #include "superclothoid/render/frame_renderer.h"
 
 namespace sc::detail {
@@ -15,5 +19,12 @@ void drawFrame(cairo_t* cr, const FrameDrawing& drawing, cairo_surface_t* pictur
 // alpha is 255 everywhere: written as 8-bit RGB. Through a temporary file and a rename.
 void writePngBgrx(const std::filesystem::path& file, const unsigned char* data, int stride,
                   int width, int height, int compression);
+
+enum class PictureFormat { Png, Svg, Pdf };
+// Draws a width x height picture with `draw` on a Cairo surface of `format` and writes it to
+// `file` through a temporary file and a rename, so a failure leaves no partial file. Throws
+// std::runtime_error "<file>: cannot write the <what>".
+void writePicture(const std::filesystem::path& file, PictureFormat format, int width, int height,
+                  const std::function<void(cairo_t*)>& draw, const std::string& what);
 
 }  // namespace sc::detail

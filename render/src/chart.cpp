@@ -1,5 +1,7 @@
 #include "superclothoid/render/chart.h"
 
+#include "cairo_util.h"
+
 #include <cairo-svg.h>
 #include <cairo.h>
 
@@ -411,36 +413,13 @@ void Chart::draw(cairo_t* cr, double left, double top, double width, double heig
 }
 
 void Chart::writePng(const std::filesystem::path& file, int width, int height) const {
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
-  draw(cr, 0, 0, width, height);
-  cairo_destroy(cr);
-  const std::filesystem::path temp = file.string() + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, temp.c_str());
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(temp, file, ec);
-  if (status != CAIRO_STATUS_SUCCESS || ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(file.string() + ": cannot write the chart");
-  }
+  detail::writePicture(file, detail::PictureFormat::Png, width, height,
+                       [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
 }
 
 void Chart::writeSvg(const std::filesystem::path& file, int width, int height) const {
-  const std::filesystem::path temp = file.string() + ".tmp";
-  cairo_surface_t* surface = cairo_svg_surface_create(temp.c_str(), width, height);
-  cairo_t* cr = cairo_create(surface);
-  draw(cr, 0, 0, width, height);
-  cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const cairo_status_t status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(temp, file, ec);
-  if (status != CAIRO_STATUS_SUCCESS || ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(file.string() + ": cannot write the chart");
-  }
+  detail::writePicture(file, detail::PictureFormat::Svg, width, height,
+                       [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
 }
 
 }  // namespace sc

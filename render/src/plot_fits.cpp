@@ -10,6 +10,7 @@
 
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/render/chart.h"
+#include "cairo_util.h"
 
 namespace sc {
 namespace {
@@ -29,8 +30,9 @@ Chart drawingChart(const std::vector<std::vector<Vec2>>& strokes, const FitPlotI
   c.title = defaultLabel(fit) + " fit";
   c.equalAspect = true;
   c.y.inverted = true;  // sketch units: y down
-  c.x.label = "x";
-  c.y.label = "y";
+  // assign(n, ch): GCC 12 reports a false -Wrestrict for `= "x"` here (GCC bug 105651).
+  c.x.label.assign(1, 'x');
+  c.y.label.assign(1, 'y');
   bool firstStroke = true;
   for (const auto& stroke : strokes) {
     std::vector<double> xs, ys;
@@ -110,40 +112,26 @@ void plotFits(const std::vector<std::vector<Vec2>>& strokes, const std::vector<F
   if (options.width < 200 || options.height < 200)
     throw InputError("plot options", "width/height", "expected at least 200 x 200 px");
 
-  const std::filesystem::path temp = output.string() + ".tmp";
-  cairo_surface_t* surface =
-      ext == ".svg" ? cairo_svg_surface_create(temp.c_str(), options.width, options.height)
-                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width, options.height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   const double W = options.width, H = options.height;
   const double top = 0.62 * H;  // drawings above, curvature below
   const double panel = W / static_cast<double>(fits.size());
-  Chart curvature;
-  curvature.title = "curvature against arc length";
-  curvature.x.label = "arc length s";
-  curvature.y.label = "curvature";
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    drawingChart(strokes, fits[i], i, options).draw(cr, i * panel, 0, panel, top);
-    addCurvature(curvature, fits[i], i);
-  }
-  curvature.draw(cr, 0, top, W, H - top);
-  cairo_destroy(cr);
-  cairo_status_t status;
-  if (ext == ".svg") {
-    cairo_surface_finish(surface);
-    status = cairo_surface_status(surface);
-  } else {
-    status = cairo_surface_write_to_png(surface, temp.c_str());
-  }
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(temp, output, ec);
-  if (status != CAIRO_STATUS_SUCCESS || ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(output.string() + ": cannot write the picture");
-  }
+  detail::writePicture(
+      output, ext == ".svg" ? detail::PictureFormat::Svg : detail::PictureFormat::Png,
+      options.width, options.height,
+      [&](cairo_t* cr) {
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        Chart curvature;
+        curvature.title = "curvature against arc length";
+        curvature.x.label = "arc length s";
+        curvature.y.label = "curvature";
+        for (std::size_t i = 0; i < fits.size(); ++i) {
+          drawingChart(strokes, fits[i], i, options).draw(cr, i * panel, 0, panel, top);
+          addCurvature(curvature, fits[i], i);
+        }
+        curvature.draw(cr, 0, top, W, H - top);
+      },
+      "picture");
 }
 
 }  // namespace sc
