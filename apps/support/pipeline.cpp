@@ -304,15 +304,10 @@ json assembleScene(const AnimateOptions& options, std::vector<std::string>& note
   const auto fitStart = Clock::now();
   if (sketch) {
     const Vec2 gravity = root.find("gravity") ? root.at("gravity").vec2() : Vec2(0.0, -9.81);
-    InverseStaticsOptions statics;
-    statics.safety = options.safety;
-    statics.strict = options.strict;
-    if (const auto is = root.find("inverse_statics")) {
-      statics.safety = is->number("safety", statics.safety);
-      statics.strict = is->boolean("strict", statics.strict);
-    }
-    if (const std::string why = statics.validate(); !why.empty())
-      throw InputError(input.string(), "$.inverse_statics.safety", why);
+    InverseStaticsOptions defaults;
+    defaults.safety = options.safety;
+    defaults.strict = options.strict;
+    const InverseStaticsOptions statics = parseInverseStaticsOptions(root, defaults);
     StrokeRodBuilder builder(*sketch, ppm, height, tolerance, choice, gravity, statics, notes);
     json rods = json::array();
     if (root.has("rods")) {

@@ -386,17 +386,21 @@ Rod buildRod(const RodDef& def, std::vector<std::string>* /*notes*/) {
   return rod;
 }
 
+InverseStaticsOptions parseInverseStaticsOptions(const JsonView& root,
+                                                 InverseStaticsOptions defaults) {
+  if (const auto v = root.find("inverse_statics")) {
+    defaults.safety = v->number("safety", defaults.safety);
+    defaults.strict = v->boolean("strict", defaults.strict);
+    if (const std::string why = defaults.validate(); !why.empty()) v->at("safety").fail(why);
+  }
+  return defaults;
+}
+
 World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   World world(scene.gravity);
-  // "inverse_statics": {"safety": 1.5, "strict": false} (optional): how an unstable material
-  // is handled (raise EI to safety x threshold, or stop with an error).
-  InverseStaticsOptions staticsOptions;
-  if (scene.raw.is_object() && scene.raw.contains("inverse_statics")) {
-    const JsonView v = JsonView(scene.raw, scene.source).at("inverse_statics");
-    staticsOptions.safety = v.number("safety", staticsOptions.safety);
-    staticsOptions.strict = v.boolean("strict", staticsOptions.strict);
-    if (const std::string why = staticsOptions.validate(); !why.empty()) v.at("safety").fail(why);
-  }
+  const InverseStaticsOptions staticsOptions =
+      scene.raw.is_object() ? parseInverseStaticsOptions(JsonView(scene.raw, scene.source))
+                            : InverseStaticsOptions{};
   for (std::size_t i = 0; i < scene.rods.size(); ++i) {
     const RodDef& def = scene.rods[i];
     Rod rod = buildRod(def, notes);

@@ -12,6 +12,7 @@
 
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/json_view.h"
+#include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/world.h"
 
@@ -77,6 +78,11 @@ struct SceneDef {
   nlohmann::json render;            // the scene's "render" object, passed through
   nlohmann::json raw;               // the whole scene document (for later extensions)
 };
+
+// The scene's optional "inverse_statics": {"safety", "strict"} over `defaults` (how an
+// unstable material is handled); InputError naming the JSON path when invalid.
+InverseStaticsOptions parseInverseStaticsOptions(const JsonView& root,
+                                                 InverseStaticsOptions defaults = {});
 
 // Parse a scene; every error is an InputError naming the file and the JSON path.
 SceneDef parseScene(const JsonView& root);
