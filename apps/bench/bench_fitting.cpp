@@ -63,31 +63,40 @@ void printTable() {
   std::printf("\nCorpus: %zu strokes (120 synthetic G2 splines, 50-300 points, noise 0 / 0.2%% / 0.4%% of\n"
               "the length; plus the strokes of samples/sketches), tolerance 1 px, one thread.\n\n",
               strokes.size());
-  std::printf("| model    | strokes | mean segments | mean RMS (px) | max RMS (px) | median ms/stroke | mean ms/stroke | p90 ms/stroke |\n");
-  std::printf("|----------|--------:|--------------:|--------------:|-------------:|-----------------:|---------------:|--------------:|\n");
+  std::printf("| model    | strokes | mean segments | mean RMS (px) | max RMS (px) | median ms/stroke | median ms, 50-300 pts | mean ms/stroke | p90 ms/stroke | Ceres iterations/stroke |\n");
+  std::printf("|----------|--------:|--------------:|--------------:|-------------:|-----------------:|----------------------:|---------------:|--------------:|------------------------:|\n");
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   for (CurveModel model : {CurveModel::Clothoid, CurveModel::Arcs, CurveModel::Polyline}) {
     FitOptions options;
     options.model = model;
-    std::vector<double> times;
-    double segments = 0, rms = 0, worst = 0;
+    std::vector<double> times, midSized;
+    double segments = 0, rms = 0, worst = 0, iterations = 0;
     int fitted = 0;
     for (const CorpusStroke& s : strokes) {
       const auto start = std::chrono::steady_clock::now();
       const StrokeFit fit = fitStroke(s.points, options, s.closed);
       times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      // The speed bar is over strokes of 50-300 points.
+      if (s.points.size() >= 50 && s.points.size() <= 300) midSized.push_back(times.back());
       if (fit.status == FitStatus::Skipped) continue;
       ++fitted;
       segments += fit.segments;
       rms += fit.rmsError;
       worst = std::max(worst, fit.rmsError);
+      iterations += fit.solverIterations;
     }
     std::vector<double> sorted = times;
     std::sort(sorted.begin(), sorted.end());
     double mean = 0;
     for (double t : times) mean += t;
-    std::printf("| %-8s | %7d | %13.2f | %13.3f | %12.3f | %16.3f | %14.3f | %13.3f |\n",
+    std::printf("| %-8s | %7d | %13.2f | %13.3f | %12.3f | %16.3f | %15.3f (%3zu) | %14.3f | %13.3f | %23.1f |\n",
                 std::string(curveModelName(model)).c_str(), fitted, segments / fitted, rms / fitted, worst,
-                sorted[sorted.size() / 2], mean / static_cast<double>(times.size()), sorted[sorted.size() * 9 / 10]);
+                median(times), median(midSized), midSized.size(), mean / static_cast<double>(times.size()),
+                sorted[sorted.size() * 9 / 10], iterations / fitted);
   }
   std::printf("\n");
 }

@@ -65,70 +65,136 @@ Denoised denoise(const std::vector<Vec2>& pts, double spacing) {
   return out;
 }
 
-// Fit one corner-free piece in its own normalized frame: `points` are fitted (denoised),
-// `raw` are the input points the errors are reported on; `noise` is the noise level of
-// `points` (the model-selection floor).
-PieceFit fitPiece(const std::vector<Vec2>& points, const std::vector<Vec2>& raw,
-                  const FitOptions& options, bool closed, double noise) {
+struct ScanResult {
+  SplineFitResult best;
+  int iterations = 0;
+  bool met = false;           // best meets the target
+  bool reachedNoise = false;  // the noise floor ended the scan
+};
+
+// Fit N = first..last on `points` and keep the fewest segments that meet `target`; below it,
+// with noise, the count the noise justifies.
+//
+// Every N starts from the segmentation's guess (a least-squares fit of the tangent-angle
+// profile: it sees the whole stroke, so it finds the breaks of the truth), with a short
+// fixed-feet phase for robustness. A count whose fit stays far above the target while
+// converging slowly is stopped early (it only has to be shown insufficient).
+//
+// With noise, each extra segment must pay for its two parameters: the score
+// m RMS^2 / sigma^2 + 2 N log m (BIC with the estimated noise variance) picks the count once
+// the fits are near the floor, and two counts in a row that do not improve it end the scan.
+// A spurious segment passes with probability P(chi2_2 > 2 log m), 1.6% for 64 points.
+ScanResult scanSegments(const std::vector<Vec2>& points, const FitOptions& options,
+                        SplineFitSettings settings, double target, double noise, int first,
+                        int last) {
+  ScanResult out;
+  AngleSegmentation segmentation(points, options.model);
+  last = std::min(last, segmentation.maxSegments());
+  first = std::min(first, last);
+  const double m = static_cast<double>(points.size());
+  const bool scored = options.segments == 0 && noise > 0.0;
+  auto score = [&](const SplineFitResult& r) {
+    return m * (r.rms * r.rms) / (noise * noise) +
+           2.0 * static_cast<double>(r.curve.elementCount()) * std::log(m);
+  };
+  // Far above the noise a count that does not help is a poor local fit, not the floor.
+  const double floorBand = 2.0 * std::max(options.noiseFactor, 1.0) * noise;
+  if (options.segments == 0) settings.stopAboveRms = 1.5 * target;
+  double bestScore = 0.0;
+  bool have = false;
+  int sinceBest = 0;
+  for (int n = first; n <= last; ++n) {
+    SplineFitResult r = fitSpline(points, segmentation.initialCurve(n), settings);
+    out.iterations += r.iterations;
+    if (r.rms <= target) {
+      out.best = std::move(r);
+      out.met = true;
+      return out;
+    }
+    if (scored) {
+      const double sc = score(r);
+      const bool nearFloor = r.rms <= floorBand;
+      if (!have || sc < bestScore) {
+        bestScore = sc;
+        out.best = std::move(r);
+        sinceBest = 0;
+      } else if (nearFloor && ++sinceBest >= 2) {
+        out.reachedNoise = true;
+        return out;
+      }
+    } else if (!have || r.rms < out.best.rms) {
+      out.best = std::move(r);
+    }
+    have = true;
+  }
+  return out;
+}
+
+// `count` points for the fit: the two ends, and between them the means of equal runs of
+// consecutive raw points (noise sigma / sqrt(run)), or, when the raw points are too few to
+// average or averaging is not wanted, the raw polyline resampled by arc length (noise
+// sigma). `run` is the number of raw points per mean (1 for resampling).
+std::vector<Vec2> fitSamples(const std::vector<Vec2>& raw, int count, bool average, double* run) {
+  const std::size_t n = raw.size();
+  const std::size_t bins = count > 2 ? static_cast<std::size_t>(count) - 2 : 0;
+  *run = 1.0;
+  // Interpolating a sparse polyline would put points on its chords, off the curve.
+  if (n <= static_cast<std::size_t>(count)) return raw;
+  if (!average || n < 2 * static_cast<std::size_t>(count) || bins == 0) return resample(raw, count);
+  std::vector<Vec2> out;
+  out.reserve(bins + 2);
+  out.push_back(raw.front());
+  const std::size_t interior = n - 2;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const std::size_t from = 1 + b * interior / bins, to = 1 + (b + 1) * interior / bins;
+    Vec2 mean(0, 0);
+    for (std::size_t i = from; i < to; ++i) mean += raw[i];
+    out.push_back(mean / static_cast<double>(to - from));
+  }
+  out.push_back(raw.back());
+  *run = static_cast<double>(interior) / static_cast<double>(bins);
+  return out;
+}
+
+// Fit one corner-free piece in its own normalized frame: `raw` are its input points (the
+// errors are reported on them), `noise` the stroke's estimated noise level (the
+// model-selection floor).
+PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool closed, double noise) {
   PieceFit out;
-  const Vec2 offset = points.front();
-  const std::vector<double> s = cumulativeLength(points);
-  const double scale = std::max(s.back(), 1e-300);
-  std::vector<Vec2> local(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) local[i] = (points[i] - offset) / scale;
+  const Vec2 offset = raw.front();
+  const double scale = std::max(cumulativeLength(raw).back(), 1e-300);
+  std::vector<Vec2> local(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) local[i] = (raw[i] - offset) / scale;
+  // Where the noise sets the floor (noiseFactor sigma above the tolerance) the fit points
+  // average runs of raw points: their noise is then known exactly, sigma / sqrt(run), and the
+  // selection floor and score rest on it. The averaging bias, kappa w^2 / 24 over a run of
+  // length w, is far below sigma there; below the floor it could exceed the tolerance.
+  const bool average = options.noiseFactor * noise > options.tolerance;
   // A forced segment count needs enough points per segment (3 angle samples per clothoid).
   const int resampled = std::max(options.fitPoints, 3 * options.segments + 4);
-  const std::vector<Vec2> fitPoints = resample(local, resampled);
+  double run = 1.0;
+  const std::vector<Vec2> fitPoints = fitSamples(local, resampled, average, &run);
+  const double fitNoise = run > 1.0 ? noise / std::sqrt(run) / scale
+                                    : std::max(noise / scale, estimateNoise(fitPoints));
+  const double target = std::max(options.tolerance / scale, options.noiseFactor * fitNoise);
 
   SplineFitSettings settings;
   settings.model = options.model;
   settings.closed = closed;
   settings.maxIterations = options.maxIterations;
-  AngleSegmentation segmentation(fitPoints, options.model);
-  // The floor is the noise of the points actually fitted: measured on them (denoising
-  // averages clusters of unknown effective size), and at least what averaging can give.
-  const double fitNoise = std::max(noise / scale, estimateNoise(fitPoints));
-  const double target = std::max(options.tolerance / scale, options.noiseFactor * fitNoise);
-
-  int first = 1, last = std::min(options.maxSegments, segmentation.maxSegments());
-  if (options.segments > 0) first = last = std::min(options.segments, segmentation.maxSegments());
+  int first = 1, last = options.maxSegments;
+  if (options.segments > 0) first = last = options.segments;
   // A closed arc spline or polyline needs enough elements to close: 2 arcs, 3 segments.
   if (closed && options.segments == 0) {
     if (options.model == CurveModel::Arcs) first = std::min(2, last);
     if (options.model == CurveModel::Polyline) first = std::min(3, last);
   }
-  bool have = false;
-  SplineFitResult best, previous;
-  const double noiseTarget = options.noiseFactor * fitNoise;
-  bool reachedNoise = false;
-  // previous: the fit with the fewest segments that the later ones have not beaten by 5%.
-  int stalled = 0;
-  for (int n = first; n <= last; ++n) {
-    SplineFitResult r = fitSpline(fitPoints, segmentation.initialCurve(n), settings);
-    out.iterations += r.iterations;
-    if (!have || r.rms < best.rms) best = r;
-    have = true;
-    if (r.rms <= target) {
-      best = r;
-      break;
-    }
-    // Segments that buy less than 5% of RMS near the noise level fit noise (with ~64 points
-    // the noise alone gives ~2% per segment): after two such, keep the earlier count.
-    if (n > first && options.segments == 0 && previous.rms <= 3.0 * noiseTarget &&
-        r.rms > 0.95 * previous.rms) {
-      if (++stalled == 2) {
-        best = previous;
-        reachedNoise = true;
-        break;
-      }
-    } else {
-      previous = r;
-      stalled = 0;
-    }
-    if (n == first) previous = r;
-  }
+
+  const ScanResult scan = scanSegments(fitPoints, options, settings, target, fitNoise, first, last);
+  out.iterations += scan.iterations;
+  const SplineFitResult& best = scan.best;
   out.curve = best.curve.mapped(scale, false, offset);
-  out.metTarget = options.segments > 0 || best.rms <= target || reachedNoise;
+  out.metTarget = options.segments > 0 || scan.met || scan.reachedNoise;
   const std::vector<double> d = pointDistances(out.curve, raw);
   double sum = 0.0;
   for (double v : d) {
@@ -248,8 +314,7 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
                                   smooth.points.begin() + static_cast<std::ptrdiff_t>(b) + 1);
     const std::vector<Vec2> raw(points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[a]),
                                 points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[b]) + 1);
-    const double perCluster = static_cast<double>(raw.size()) / static_cast<double>(piece.size());
-    PieceFit pf = fitPiece(piece, raw, options, closed, fit.noiseLevel / std::sqrt(std::max(perCluster, 1.0)));
+    PieceFit pf = fitPiece(raw, options, closed, fit.noiseLevel);
     allMet = allMet && pf.metTarget;
     CurveRecord record;
     record.closed = closed;

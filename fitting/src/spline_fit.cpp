@@ -7,12 +7,18 @@
 // any curve parameter p is n . dr/dp at fixed s (the envelope theorem; the tangential part of
 // a moving foot drops out), which is the "tangent distance" Gauss-Newton model of curve
 // fitting. The two ends of the stroke are tied to the curve's ends with 2D residuals
-// r(0) - P_0 and r(L) - P_last, as is any point whose foot is clamped at an end.
+// r(0) - P_0 and r(L) - P_last; an interior point whose foot is clamped at an end has the
+// distance |r - P| as residual. One row per interior point, two per end.
+//
+// Cost of an evaluation. A warm foot converges in one Newton step, taken on the clothoid's
+// Taylor expansion (one generalized Fresnel evaluation per point); Ceres' Jacobian call at
+// the parameters of the accepted candidate reuses the candidate's feet.
 //
 // Jacobians are analytic. dr/d(c, theta0, r0) is the column formula of DESIGN.md section 4,
 // int_0^s n G_j ds', evaluated from three tangent moments int t u^k du (k = 0, 1, 2) per
-// element and per point (one 10-point Gauss pass each), the same quantity as
-// AngleBasisCurve::positionJacobian (the tests compare them) but shared by all points.
+// element and per point, the same quantity as AngleBasisCurve::positionJacobian (the tests
+// compare them). The moments at all feet come from one sweep along the curve: 5-point Gauss
+// rules on the short intervals between consecutive feet, one libm sincos per interval.
 // Lengths are parameterized as l_e = exp(v_e), so they stay positive; dr/dl_e is taken at a
 // fixed local abscissa of the point's element (any parametrization gives the same normal
 // component): for a later element it is the end tangent of element e, the change of its shape,
@@ -34,17 +40,15 @@
 namespace sc::fit_detail {
 namespace {
 
-constexpr int kGaussPoints = 10;
-constexpr double kGaussNodes[kGaussPoints] = {
-    0.013046735741414128, 0.067468316655507732, 0.16029521585048778, 0.28330230293537639,
-    0.42556283050918442,  0.57443716949081558,  0.71669769706462361, 0.83970478414951222,
-    0.93253168334449232,  0.98695326425858587};
-constexpr double kGaussWeights[kGaussPoints] = {
-    0.033335672154344069, 0.074725674575290297, 0.10954318125799102, 0.13463335965499818,
-    0.14776211235737644,  0.14776211235737644,  0.13463335965499818, 0.10954318125799102,
-    0.074725674575290297, 0.033335672154344069};
-// Largest tangent turn per Gauss interval (radians): the 10-point rule is then exact to
-// rounding for the smooth moment integrands (as in geometry/src/curve.cpp).
+// 5-point Gauss-Legendre on [0, 1]: with at most kMaxTurnPerInterval of tangent turn per
+// interval the rule integrates t(u) u^k (k <= 2) to ~1e-13 relative (its remainder is the
+// 10th derivative, ~ turn^8, times 4e-13).
+constexpr int kGaussPoints = 5;
+constexpr double kGaussNodes[kGaussPoints] = {0.046910077030668004, 0.23076534494715845, 0.5,
+                                              0.76923465505284155, 0.95308992296933200};
+constexpr double kGaussWeights[kGaussPoints] = {0.11846344252809454, 0.23931433524968324,
+                                                0.28444444444444444, 0.23931433524968324,
+                                                0.11846344252809454};
 constexpr double kMaxTurnPerInterval = 0.5;
 // Weight of the closure penalty residuals relative to a point residual (normalized units).
 constexpr double kClosureWeight = 10.0;
@@ -53,34 +57,89 @@ struct Moments {
   Vec2 t0{0, 0}, t1{0, 0}, t2{0, 0};  // int_0^u t(u') u'^k du'
 };
 
-Moments tangentMoments(const ClothoidElement& el, double u) {
-  Moments m;
-  if (!(u > 0.0)) return m;
-  const double turn = std::abs(el.curvature) * u + 0.5 * std::abs(el.curvatureSlope) * u * u;
-  const int pieces = std::clamp(static_cast<int>(std::ceil(turn / kMaxTurnPerInterval)), 1, 4096);
-  const double h = u / pieces;
+// (cos x, sin x) for |x| <= 0.5 by their Taylor series, to rounding (the first omitted terms
+// are x^15 / 15! and x^16 / 16!, below 3e-17): the offsets of Gauss nodes from the start of
+// an interval, so that an interval costs one libm sincos instead of one per node.
+inline Vec2 smallAngleUnit(double x) {
+  const double x2 = x * x;
+  const double sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+                    x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
+  const double cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+                    x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+  return {cs, sn};
+}
+
+// m += int_a^b t(u) u^k du (k = 0, 1, 2; only k = 0 unless `moments`) on element `el`,
+// a <= b in local abscissa. The fitted points are in order along the curve, so the moments
+// (and positions) at every foot are accumulated in one sweep of short intervals.
+template <bool moments>
+void integrateTangent(const ClothoidElement& el, double a, double b, Moments& m) {
+  if (!(b > a)) return;
+  const double turn = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
+  // Clamped in floating point: a wild trial curve can turn 1e12 rad (found by the fuzzer).
+  const double wanted = std::ceil(turn / kMaxTurnPerInterval);
+  const int pieces = wanted >= 1.0 ? (wanted < 4096.0 ? static_cast<int>(wanted) : 4096) : 1;
+  const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
+    const double x0 = a + p * h;
+    const double base = el.angle(x0);
+    const Vec2 t0 = unitVector(base);
     for (int g = 0; g < kGaussPoints; ++g) {
-      const double x = (p + kGaussNodes[g]) * h;
+      const double x = x0 + kGaussNodes[g] * h;
       const double w = kGaussWeights[g] * h;
-      const Vec2 t = unitVector(el.angle(x));
+      const Vec2 r = smallAngleUnit(el.angle(x) - base);
+      const Vec2 t(t0.x() * r.x() - t0.y() * r.y(), t0.y() * r.x() + t0.x() * r.y());
       m.t0 += w * t;
-      m.t1 += (w * x) * t;
-      m.t2 += (w * x * x) * t;
+      if constexpr (moments) {
+        m.t1 += (w * x) * t;
+        m.t2 += (w * x * x) * t;
+      }
     }
   }
+}
+
+void addMoments(const ClothoidElement& el, double a, double b, Moments& m) {
+  integrateTangent<true>(el, a, b, m);
+}
+
+Moments tangentMoments(const ClothoidElement& el, double u) {
+  Moments m;
+  addMoments(el, 0.0, u, m);
   return m;
+}
+
+// A point of the curve: element, local abscissa, position and unit tangent.
+struct CurvePoint {
+  std::size_t element = 0;
+  double u = 0.0;
+  Vec2 r{0, 0};
+  Vec2 t{1, 0};
+  bool clamped = false;  // at an end of the curve because the projection was clamped there
+  double s(const AngleBasisCurve& c) const { return c.nodeAbscissae()[element] + u; }
+};
+
+CurvePoint pointAt(const AngleBasisCurve& curve, double s) {
+  CurvePoint q;
+  const double total = curve.length();
+  if (s >= total) {
+    q.element = curve.elementCount() - 1;
+    q.u = curve.lengths()[q.element];
+    q.r = curve.nodePositions().back();
+  } else {
+    q.element = curve.elementAt(std::max(s, 0.0));
+    q.u = std::max(s, 0.0) - curve.nodeAbscissae()[q.element];
+    q.r = curve.element(q.element).position(q.u);
+  }
+  q.t = curve.element(q.element).tangent(q.u);
+  return q;
 }
 
 // Per-curve data shared by all point Jacobians.
 class CurveJacobian {
  public:
-  CurveJacobian(const AngleBasisCurve& curve, bool closed) : curve_(curve), closed_(closed) {
-    const std::size_t n = curve.elementCount();
-    full_.resize(n);
-    if (curve.model() != CurveModel::Polyline)
-      for (std::size_t e = 0; e < n; ++e) full_[e] = tangentMoments(curve.element(e), curve.lengths()[e]);
-  }
+  // full[e]: the tangent moments of the whole element e (unused for polylines).
+  CurveJacobian(const AngleBasisCurve& curve, bool closed, const std::vector<Moments>& full)
+      : curve_(curve), closed_(closed), full_(full) {}
 
   std::size_t coordinateParams() const {
     const std::size_t m = curve_.coordinateCount();
@@ -88,8 +147,9 @@ class CurveJacobian {
   }
   std::size_t parameterCount() const { return 3 + coordinateParams() + curve_.elementCount(); }
 
-  // dr/dp at (element e, local u) into jac (2 x P). r is the position there.
-  void position(std::size_t ep, double u, bool atEnd, const Vec2& r,
+  // dr/dp at (element e, local u) into jac (2 x P). r is the position there and `part` the
+  // tangent moments of element e up to u.
+  void position(std::size_t ep, double u, bool atEnd, const Vec2& r, const Moments& part,
                 Eigen::Ref<Eigen::Matrix<double, 2, Eigen::Dynamic>> jac) const {
     const AngleBasisCurve& c = curve_;
     const std::size_t n = c.elementCount();
@@ -108,8 +168,6 @@ class CurveJacobian {
       return static_cast<Eigen::Index>(coord0 + j);
     };
     const ClothoidElement& own = c.element(ep);
-    const Moments part =
-        c.model() == CurveModel::Polyline ? Moments{} : tangentMoments(own, u);
 
     switch (c.model()) {
       case CurveModel::Clothoid: {
@@ -216,11 +274,23 @@ class CurveJacobian {
  private:
   const AngleBasisCurve& curve_;
   bool closed_;
-  std::vector<Moments> full_;
+  const std::vector<Moments>& full_;
 };
 
-// Foot of P on the curve by Newton on t(s) . (r(s) - P) = 0 from s, clamped to [0, L].
-double projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int iterations) {
+std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
+  std::vector<Moments> full(curve.elementCount());
+  if (curve.model() != CurveModel::Polyline)
+    for (std::size_t e = 0; e < full.size(); ++e) full[e] = tangentMoments(curve.element(e), curve.lengths()[e]);
+  return full;
+}
+
+// Foot of P on the curve by Newton on t(s) . (r(s) - P) = 0 from s, clamped to [0, L]. Once
+// the Newton step is below kTaylorStep (a converged warm start: the common case inside a
+// solve) the last step is taken on the local Taylor expansion of the clothoid instead of a new
+// Fresnel evaluation; its error, step^3 (kappa^2 + |kappa'|) / 6, is below rounding.
+constexpr double kTaylorStep = 1e-5;
+
+CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int iterations) {
   const double total = curve.length();
   s = std::clamp(s, 0.0, total);
   if (curve.model() == CurveModel::Polyline) {
@@ -241,26 +311,56 @@ double projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int it
       if (best == s) break;
       s = best;
     }
-    return s;
+    CurvePoint q = pointAt(curve, s);
+    q.clamped = s <= 0.0 || s >= total;
+    return q;
   }
+  CurvePoint q = pointAt(curve, s);
   for (int it = 0; it < iterations; ++it) {
-    const std::size_t e = curve.elementAt(s);
-    const ClothoidElement& el = curve.element(e);
-    const double u = s - curve.nodeAbscissae()[e];
-    const Vec2 d = el.position(u) - p;
-    const Vec2 t = el.tangent(u);
-    const double f = t.dot(d);
-    double fp = 1.0 + el.curvatureAt(u) * perp(t).dot(d);
+    const ClothoidElement& el = curve.element(q.element);
+    const Vec2 d = q.r - p;
+    const double kappa = el.curvatureAt(q.u);
+    const double f = q.t.dot(d);
+    double fp = 1.0 + kappa * perp(q.t).dot(d);
     if (fp < 0.2) fp = 1.0;  // near the centre of curvature: a plain gradient step
-    double step = -f / fp;
-    step = std::clamp(step, -0.25 * total, 0.25 * total);
+    const double step = std::clamp(-f / fp, -0.25 * total, 0.25 * total);
     const double next = std::clamp(s + step, 0.0, total);
-    const bool done = std::abs(next - s) <= 1e-13 * (1.0 + total);
+    const double delta = next - s;
+    if (std::abs(delta) <= 1e-13 * (1.0 + total)) break;
+    const double u = q.u + delta;
+    if (std::abs(delta) <= kTaylorStep * total && u >= 0.0 && u <= el.length) {
+      const Vec2 n = perp(q.t);
+      const double turn = delta * (kappa + 0.5 * el.curvatureSlope * delta);
+      q.r += delta * q.t + (0.5 * delta * delta * kappa) * n;
+      q.t = (1.0 - 0.5 * turn * turn) * q.t + (turn - turn * turn * turn / 6.0) * n;
+      q.u = u;
+      s = next;
+      break;
+    }
     s = next;
-    if (done) break;
+    q = pointAt(curve, s);
   }
-  return s;
+  q.clamped = s <= 0.0 || s >= total;
+  return q;
 }
+
+// Ends a solve that cannot meet its target: after three iterations its RMS (from Ceres' cost,
+// 1/2 sum r^2 over `points` residuals) is still above `rms` while a successful step gains
+// less than `gain` of the cost. Model selection only needs to know that this segment count is
+// not enough; the slow tail of such a solve would cost more than the rest of the fit.
+class HopelessStop final : public ceres::IterationCallback {
+ public:
+  HopelessStop(double rms, std::size_t points, double gain)
+      : cost_(0.5 * rms * rms * static_cast<double>(points)), gain_(gain) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration >= 3 && s.step_is_successful && s.cost > cost_ && s.cost_change < gain_ * s.cost)
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  double cost_, gain_;
+};
 
 class SplineCost final : public ceres::CostFunction {
  public:
@@ -277,9 +377,17 @@ class SplineCost final : public ceres::CostFunction {
         elements_(elements),
         parameters_(parameters),
         turns_(turns),
-        feet_(std::move(feet)) {
-    set_num_residuals(static_cast<int>(2 * points.size() + (closed ? 3 : 0)));
+        feet_(std::move(feet)),
+        foot_(points.size()),
+        part_(points.size()),
+        order_(points.size()) {
+    // Fixed feet: two rows per point. Projected feet: two rows for each end, one (the
+    // distance) for every interior point.
+    const std::size_t rows = fixedFeet ? 2 * points.size() : points.size() + 2;
+    pointRows_ = rows;
+    set_num_residuals(static_cast<int>(rows + (closed ? 3 : 0)));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(parameters));
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -297,96 +405,80 @@ class SplineCost final : public ceres::CostFunction {
       return false;
     }
     const double total = curve.length();
-    const CurveJacobian cj(curve, closed_);
     const std::size_t np = points_.size();
     const double scale = total / std::max(feet_.back(), 1e-300);
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     const bool wantJac = jacobians != nullptr && jacobians[0] != nullptr;
-    Eigen::Map<RowMajor> jac(wantJac ? jacobians[0] : nullptr, num_residuals(),
-                             static_cast<Eigen::Index>(parameters_));
-    Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, static_cast<Eigen::Index>(parameters_));
+
+    // Feet: the ends, then every interior point (fixed fractions of the length, or projected).
+    // Ceres evaluates the residuals of a candidate, then, if it is accepted, the Jacobian at the
+    // same parameters: the feet of the first call serve the second.
+    const bool same = haveFeet_ && std::equal(p.begin(), p.end(), lastParameters_.begin());
+    lastParameters_.assign(p.begin(), p.end());
+    haveFeet_ = true;
+    for (std::size_t i = 0; i < np && !same; ++i) {
+      CurvePoint& q = foot_[i];
+      if (i == 0) q = pointAt(curve, 0.0);
+      else if (i + 1 == np) q = pointAt(curve, total);
+      else if (fixedFeet_) q = pointAt(curve, std::clamp(feet_[i], 0.0, 1.0) * total);
+      else q = projectFoot(curve, points_[i], feet_[i] * scale, 4);
+      if (!fixedFeet_) feet_[i] = i + 1 == np ? total : q.s(curve);
+    }
     for (std::size_t i = 0; i < np; ++i) {
-      double s;
-      if (i == 0) s = 0.0;
-      else if (i + 1 == np) s = total;
-      else if (fixedFeet_) s = std::clamp(feet_[i], 0.0, 1.0) * total;
-      else s = projectFoot(curve, points_[i], feet_[i] * scale, 4);
       if (fixedFeet_) {
-        const std::size_t e = curve.elementAt(s);
-        const bool atEnd = i + 1 == np;
-        const double u = atEnd ? curve.lengths()[e] : s - curve.nodeAbscissae()[e];
-        const ClothoidElement& el = curve.element(e);
-        const Vec2 r = atEnd ? curve.nodePositions().back() : el.position(u);
-        const Eigen::Index row = static_cast<Eigen::Index>(2 * i);
-        residuals[row] = r.x() - points_[i].x();
-        residuals[row + 1] = r.y() - points_[i].y();
-        if (wantJac) {
-          cj.position(e, u, false, r, pj);
-          // At fixed phi the point slides along the curve as lengths change:
-          // ds_local / dl_q = phi - [q before its element].
-          const double phi = i + 1 == np ? 1.0 : std::clamp(feet_[i], 0.0, 1.0);
-          const Vec2 t = el.tangent(u);
-          const std::size_t len0 = parameters_ - elements_;
-          for (std::size_t q = 0; q < elements_; ++q)
-            pj.col(static_cast<Eigen::Index>(len0 + q)) +=
-                curve.lengths()[q] * (phi - (q < e ? 1.0 : 0.0)) * t;
-          jac.row(row) = pj.row(0);
-          jac.row(row + 1) = pj.row(1);
-        }
-        continue;
-      }
-      feet_[i] = s;
-      const bool atStart = s <= 0.0;
-      const bool atEnd = s >= total;
-      const std::size_t e = curve.elementAt(s);
-      const double u = atEnd ? curve.lengths()[e] : s - curve.nodeAbscissae()[e];
-      const ClothoidElement& el = curve.element(e);
-      const Vec2 r = atEnd ? curve.nodePositions().back() : el.position(u);
-      const Vec2 d = r - points_[i];
-      const Eigen::Index row = static_cast<Eigen::Index>(2 * i);
-      if (atStart || atEnd) {
+        const Vec2 d = foot_[i].r - points_[i];
+        residuals[2 * i] = d.x();
+        residuals[2 * i + 1] = d.y();
+      } else if (i == 0 || i + 1 == np) {
+        const Vec2 d = foot_[i].r - points_[i];
+        const std::size_t row = i == 0 ? 0 : np;
         residuals[row] = d.x();
         residuals[row + 1] = d.y();
       } else {
-        const Vec2 nrm = perp(el.tangent(u));
-        residuals[row] = nrm.dot(d);
-        residuals[row + 1] = 0.0;
+        residuals[i + 1] = signedDistance(foot_[i], points_[i]);
       }
-      if (wantJac) {
-        cj.position(e, u, atEnd, r, pj);
-        if (atStart || atEnd) {
+    }
+    if (wantJac) {
+      const std::vector<Moments>& full = sweepMoments(curve);
+      const CurveJacobian cj(curve, closed_, full);
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      Eigen::Map<RowMajor> jac(jacobians[0], num_residuals(), static_cast<Eigen::Index>(parameters_));
+      Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, static_cast<Eigen::Index>(parameters_));
+      const std::size_t len0 = parameters_ - elements_;
+      for (std::size_t i = 0; i < np; ++i) {
+        const CurvePoint& q = foot_[i];
+        const bool atEnd = i + 1 == np;
+        if (fixedFeet_) {
+          cj.position(q.element, q.u, false, q.r, part_[i], pj);
+          // At fixed phi the point slides along the curve as lengths change:
+          // ds_local / dl_q = phi - [q before its element].
+          const double phi = atEnd ? 1.0 : std::clamp(feet_[i], 0.0, 1.0);
+          for (std::size_t e = 0; e < elements_; ++e)
+            pj.col(static_cast<Eigen::Index>(len0 + e)) +=
+                curve.lengths()[e] * (phi - (e < q.element ? 1.0 : 0.0)) * q.t;
+          jac.row(static_cast<Eigen::Index>(2 * i)) = pj.row(0);
+          jac.row(static_cast<Eigen::Index>(2 * i + 1)) = pj.row(1);
+          continue;
+        }
+        cj.position(q.element, q.u, atEnd, q.r, part_[i], pj);
+        if (i == 0 || atEnd) {
+          const Eigen::Index row = static_cast<Eigen::Index>(i == 0 ? 0 : np);
           jac.row(row) = pj.row(0);
           jac.row(row + 1) = pj.row(1);
         } else {
-          const Vec2 nrm = perp(el.tangent(u));
-          jac.row(row) = nrm.transpose() * pj;
-          jac.row(row + 1).setZero();
+          jac.row(static_cast<Eigen::Index>(i + 1)) = distanceDirection(q, points_[i]).transpose() * pj;
         }
       }
+      if (closed_) closureJacobian(curve, cj, full, pj, jac);
     }
     if (closed_) {
-      const Eigen::Index row = static_cast<Eigen::Index>(2 * np);
+      const Eigen::Index row = static_cast<Eigen::Index>(pointRows_);
       const Vec2 gap = curve.nodePositions().back() - curve.origin();
       const double turn = curve.nodeAngle(curve.elementCount()) - curve.startAngle() -
                           2.0 * std::numbers::pi * turns_;
       residuals[row] = kClosureWeight * gap.x();
       residuals[row + 1] = kClosureWeight * gap.y();
       // A polyline's seam is a joint: only its position closes.
-      const bool closeAngle = model_ != CurveModel::Polyline;
-      residuals[row + 2] = closeAngle ? kClosureWeight * turn : 0.0;
-      if (wantJac) {
-        const std::size_t last = curve.elementCount() - 1;
-        cj.position(last, curve.lengths()[last], true, curve.nodePositions().back(), pj);
-        pj.col(0).setZero();  // r(L) - r0 does not move with r0
-        pj.col(2) = perp(gap);
-        jac.row(row) = kClosureWeight * pj.row(0);
-        jac.row(row + 1) = kClosureWeight * pj.row(1);
-        Eigen::RowVectorXd a(static_cast<Eigen::Index>(parameters_));
-        cj.endAngle(a);
-        a[2] = 0.0;
-        jac.row(row + 2) = closeAngle ? Eigen::RowVectorXd(kClosureWeight * a)
-                                      : Eigen::RowVectorXd::Zero(a.size());
-      }
+      residuals[row + 2] = model_ != CurveModel::Polyline ? kClosureWeight * turn : 0.0;
     }
     return true;
   }
@@ -394,14 +486,95 @@ class SplineCost final : public ceres::CostFunction {
   const std::vector<double>& feet() const { return feet_; }
 
  private:
-  bool fixedFeet_;
+  // The residual of an interior point is its distance to the curve, signed by the normal: at
+  // a foot inside the curve d = r - P is normal (n . d = +-|d|); at a foot clamped to an end
+  // it is not, and the distance is |d|. Its gradient is the direction times dr/dp at the fixed
+  // foot (the envelope theorem).
+  static Vec2 distanceDirection(const CurvePoint& q, const Vec2& point) {
+    const Vec2 n = perp(q.t);
+    if (!q.clamped) return n;
+    const Vec2 d = q.r - point;
+    const double len = d.norm();
+    return len > 0.0 ? Vec2(d / len) : n;
+  }
+  static double signedDistance(const CurvePoint& q, const Vec2& point) {
+    return distanceDirection(q, point).dot(q.r - point);
+  }
+
+  // Tangent moments at every foot (part_) and of every element (returned), accumulated along
+  // the curve in one sweep over the feet in order of arc length.
+  const std::vector<Moments>& sweepMoments(const AngleBasisCurve& curve) const {
+    full_.assign(curve.elementCount(), Moments{});
+    if (curve.model() == CurveModel::Polyline) return full_;
+    // Feet are nearly in order (re-projection keeps the previous order): insertion sort.
+    for (std::size_t k = 1; k < order_.size(); ++k) {
+      const std::size_t v = order_[k];
+      std::size_t j = k;
+      while (j > 0 && before(v, order_[j - 1])) {
+        order_[j] = order_[j - 1];
+        --j;
+      }
+      order_[j] = v;
+    }
+    std::size_t k = 0;
+    for (std::size_t e = 0; e < curve.elementCount(); ++e) {
+      const ClothoidElement& el = curve.element(e);
+      Moments acc;
+      double at = 0.0;
+      for (; k < order_.size() && foot_[order_[k]].element == e; ++k) {
+        const CurvePoint& q = foot_[order_[k]];
+        addMoments(el, at, q.u, acc);
+        at = std::max(at, q.u);
+        part_[order_[k]] = acc;
+      }
+      addMoments(el, at, curve.lengths()[e], acc);
+      full_[e] = acc;
+    }
+    return full_;
+  }
+  bool before(std::size_t a, std::size_t b) const {
+    const CurvePoint& p = foot_[a];
+    const CurvePoint& q = foot_[b];
+    return p.element < q.element || (p.element == q.element && p.u < q.u);
+  }
+
+  void closureJacobian(const AngleBasisCurve& curve, const CurveJacobian& cj,
+                       const std::vector<Moments>& full,
+                       Eigen::Matrix<double, 2, Eigen::Dynamic>& pj,
+                       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& jac) const {
+    const Eigen::Index row = static_cast<Eigen::Index>(pointRows_);
+    const Vec2 gap = curve.nodePositions().back() - curve.origin();
+    const bool closeAngle = model_ != CurveModel::Polyline;
+    const std::size_t last = curve.elementCount() - 1;
+    cj.position(last, curve.lengths()[last], true, curve.nodePositions().back(), full[last], pj);
+    pj.col(0).setZero();  // r(L) - r0 does not move with r0
+    pj.col(1).setZero();
+    pj.col(2) = perp(gap);
+    jac.row(row) = kClosureWeight * pj.row(0);
+    jac.row(row + 1) = kClosureWeight * pj.row(1);
+    Eigen::RowVectorXd a(static_cast<Eigen::Index>(parameters_));
+    cj.endAngle(a);
+    a[2] = 0.0;
+    jac.row(row + 2) = closeAngle ? Eigen::RowVectorXd(kClosureWeight * a)
+                                  : Eigen::RowVectorXd::Zero(a.size());
+  }
+
+ bool fixedFeet_;
   const std::vector<Vec2>& points_;
   CurveModel model_;
   bool closed_;
   std::size_t elements_;
   std::size_t parameters_;
   double turns_;
+  std::size_t pointRows_ = 0;
+  // Scratch of one evaluation (Ceres calls Evaluate from one thread here).
   mutable std::vector<double> feet_;
+  mutable std::vector<CurvePoint> foot_;
+  mutable std::vector<Moments> part_;
+  mutable std::vector<std::size_t> order_;
+  mutable std::vector<Moments> full_;
+  mutable std::vector<double> lastParameters_;
+  mutable bool haveFeet_ = false;
 };
 
 // Make the closure of a closed curve exact: minimum-norm Newton steps on
@@ -417,11 +590,12 @@ AngleBasisCurve projectClosure(const AngleBasisCurve& start, double turns) {
     const bool closeAngle = curve.model() != CurveModel::Polyline;
     const Eigen::Vector3d g(gap.x(), gap.y(), closeAngle ? turn : 0.0);
     if (g.norm() < 1e-14) break;
-    const CurveJacobian cj(curve, true);
+    const std::vector<Moments> full = elementMoments(curve);
+    const CurveJacobian cj(curve, true, full);
     const Eigen::Index np = static_cast<Eigen::Index>(cj.parameterCount());
     Eigen::MatrixXd jg = Eigen::MatrixXd::Zero(3, np);
     Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, np);
-    cj.position(elements - 1, curve.lengths().back(), true, curve.nodePositions().back(), pj);
+    cj.position(elements - 1, curve.lengths().back(), true, curve.nodePositions().back(), full.back(), pj);
     jg.topRows(2) = pj;
     Eigen::RowVectorXd a(np);
     cj.endAngle(a);
@@ -473,10 +647,12 @@ AngleBasisCurve unpackParameters(const Eigen::VectorXd& p, CurveModel model, boo
 
 Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& curve, bool closed,
                                                       std::size_t element, double u, bool atEnd) {
-  const CurveJacobian cj(curve, closed);
+  const std::vector<Moments> full = elementMoments(curve);
+  const CurveJacobian cj(curve, closed, full);
   Eigen::Matrix<double, 2, Eigen::Dynamic> jac(2, static_cast<Eigen::Index>(cj.parameterCount()));
   const Vec2 r = curve.element(element).position(u);
-  cj.position(element, u, atEnd, r, jac);
+  const Moments part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(element), u);
+  cj.position(element, u, atEnd, r, part, jac);
   return jac;
 }
 
@@ -493,17 +669,21 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
                        (2.0 * std::numbers::pi));
   }
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
+  // Normal equations: the problems are small (a few dozen rows, ~10 columns) and Jacobi-scaled;
+  // Cholesky of J^T J is ~15% faster than QR of J at the same iterates.
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-12;
+  options.function_tolerance = settings.functionTolerance;
+  options.gradient_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-9;
   ceres::Problem::Options problemOptions;
   problemOptions.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Solver::Summary summary;
   int iterations = 0;
+  HopelessStop hopeless(settings.stopAboveRms, points.size(), 1e-2);
+  if (settings.stopAboveRms > 0.0) options.callbacks.push_back(&hopeless);
 
   // Phase 1: fixed feet (fractions of the length), alternated with re-projection. Robust far
   // from the optimum: the curve must visit the points in order, so it cannot loop or stretch.
@@ -525,7 +705,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     }
     const double total = curve.length();
     for (std::size_t i = 1; i + 1 < points.size(); ++i)
-      phi[i] = projectFoot(curve, points[i], phi[i] * total, 8) / total;
+      phi[i] = projectFoot(curve, points[i], phi[i] * total, 8).s(curve) / total;
     // Feet stay in order (a stroke is drawn in order).
     for (std::size_t i = 1; i < phi.size(); ++i) phi[i] = std::max(phi[i], phi[i - 1]);
   }
@@ -559,9 +739,10 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     const double total = out.curve.length();
     double sum = 0.0, worst = 0.0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      double s = i == 0 ? 0.0 : (i + 1 == points.size() ? total : fractions[i] * total);
-      if (i > 0 && i + 1 < points.size()) s = projectFoot(out.curve, points[i], s, 8);
-      const double d = (out.curve.position(s) - points[i]).norm();
+      const double s = i == 0 ? 0.0 : (i + 1 == points.size() ? total : fractions[i] * total);
+      const CurvePoint q = i > 0 && i + 1 < points.size() ? projectFoot(out.curve, points[i], s, 8)
+                                                          : pointAt(out.curve, s);
+      const double d = (q.r - points[i]).norm();
       sum += d * d;
       worst = std::max(worst, d);
     }
@@ -598,13 +779,20 @@ std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vect
   const double scale = s.back() > 0.0 ? total / s.back() : 0.0;
   double previous = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    // Two starts: the polyline parameter and the previous foot; keep the nearer result.
-    const double a = projectFoot(curve, points[i], s[i] * scale, 12);
-    const double b = projectFoot(curve, points[i], previous, 12);
-    const double da = (curve.position(a) - points[i]).norm();
-    const double db = (curve.position(b) - points[i]).norm();
-    out[i] = std::min(da, db);
-    previous = da <= db ? a : b;
+    // From the previous foot (the points are in order); where the polyline parameter points
+    // elsewhere on the curve, from there too, and keep the nearer foot.
+    CurvePoint q = projectFoot(curve, points[i], previous, 12);
+    double d = (q.r - points[i]).norm();
+    if (std::abs(s[i] * scale - q.s(curve)) > 0.02 * total) {
+      const CurvePoint b = projectFoot(curve, points[i], s[i] * scale, 12);
+      const double db = (b.r - points[i]).norm();
+      if (db < d) {
+        q = b;
+        d = db;
+      }
+    }
+    out[i] = d;
+    previous = q.s(curve);
   }
   return out;
 }

@@ -83,12 +83,7 @@ TEST_P(Noisy, RemovesNoiseWithoutExtraSegments) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SegmentsAndNoise, Noisy,
-                         ::testing::Combine(::testing::Range(1, 7), ::testing::Values(0.005)));
-// KNOWN GAP (run with --gtest_also_run_disabled_tests): at sigma = 0.2% of the length 4 of the
-// 18 strokes miss the bar -- 3 get truth + 2 segments (truths of 1, 1 and 3 segments) and one 6-segment truth is under-fitted (RMS to truth 1.7 px for sigma 0.6 px). The
-// noise floor is estimated on the resampled points and is ~20% noisy at this level.
-INSTANTIATE_TEST_SUITE_P(DISABLED_SegmentsAndLowNoise, Noisy,
-                         ::testing::Combine(::testing::Range(1, 7), ::testing::Values(0.002)));
+                         ::testing::Combine(::testing::Range(1, 7), ::testing::Values(0.002, 0.005)));
 
 // ---- analytic shapes ----------------------------------------------------------------------
 
@@ -288,7 +283,9 @@ TEST(Degenerate, HundredThousandPointsAndHugeCoordinates) {
   const StrokeFit many = fitStroke(test::addNoise(truth.sample(100000), 0.3, rng), FitOptions{});
   EXPECT_TRUE(allFinite(many));
   EXPECT_LE(many.segments, 4);
-  EXPECT_LE(many.rmsError, 0.5);
+  // The fewest segments that meet the tolerance (1 px): with 0.3 px of noise the selection may
+  // stop at a count whose RMS is above the noise, never above the tolerance.
+  EXPECT_LE(many.rmsError, FitOptions{}.tolerance);
 
   std::vector<Vec2> far = truth.sample(300);
   for (Vec2& p : far) p += Vec2(1e7, -1e7);
