@@ -69,11 +69,17 @@ inline Vec2 smallAngleUnit(double x) {
   return {cs, sn};
 }
 
+inline Vec2 rotate(const Vec2& t, const Vec2& by) {
+  return {t.x() * by.x() - t.y() * by.y(), t.y() * by.x() + t.x() * by.y()};
+}
+
 // m += int_a^b t(u) u^k du (k = 0, 1, 2; only k = 0 unless `moments`) on element `el`,
-// a <= b in local abscissa. The fitted points are in order along the curve, so the moments
-// (and positions) at every foot are accumulated in one sweep of short intervals.
+// a <= b in local abscissa; `t` is the unit tangent at a on entry and at b on exit. The
+// fitted points are in order along the curve, so the moments (and positions) at every foot
+// are accumulated in one sweep of short intervals, the tangent carried from one to the next
+// by small rotations (no libm call inside an element; ~1e-16 of drift per interval).
 template <bool moments>
-void integrateTangent(const ClothoidElement& el, double a, double b, Moments& m) {
+void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Moments& m) {
   if (!(b > a)) return;
   const double turn = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
   // Clamped in floating point: a wild trial curve can turn 1e12 rad (found by the fuzzer).
@@ -83,23 +89,23 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Moments& m)
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;
     const double base = el.angle(x0);
-    const Vec2 t0 = unitVector(base);
     for (int g = 0; g < kGaussPoints; ++g) {
       const double x = x0 + kGaussNodes[g] * h;
       const double w = kGaussWeights[g] * h;
-      const Vec2 r = smallAngleUnit(el.angle(x) - base);
-      const Vec2 t(t0.x() * r.x() - t0.y() * r.y(), t0.y() * r.x() + t0.x() * r.y());
-      m.t0 += w * t;
+      const Vec2 tg = rotate(t, smallAngleUnit(el.angle(x) - base));
+      m.t0 += w * tg;
       if constexpr (moments) {
-        m.t1 += (w * x) * t;
-        m.t2 += (w * x * x) * t;
+        m.t1 += (w * x) * tg;
+        m.t2 += (w * x * x) * tg;
       }
     }
+    t = rotate(t, smallAngleUnit(el.angle(p + 1 == pieces ? b : x0 + h) - base));
   }
 }
 
 void addMoments(const ClothoidElement& el, double a, double b, Moments& m) {
-  integrateTangent<true>(el, a, b, m);
+  Vec2 t = el.tangent(a);
+  integrateTangent<true>(el, a, b, t, m);
 }
 
 Moments tangentMoments(const ClothoidElement& el, double u) {
@@ -290,6 +296,8 @@ std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
 // Fresnel evaluation; its error, step^3 (kappa^2 + |kappa'|) / 6, is below rounding.
 constexpr double kTaylorStep = 1e-5;
 
+CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations);
+
 CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int iterations) {
   const double total = curve.length();
   s = std::clamp(s, 0.0, total);
@@ -315,7 +323,13 @@ CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, in
     q.clamped = s <= 0.0 || s >= total;
     return q;
   }
-  CurvePoint q = pointAt(curve, s);
+  return refineFoot(curve, p, pointAt(curve, s), iterations);
+}
+
+// The Newton iteration of projectFoot from the curve point q (element, u, r and t known).
+CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations) {
+  const double total = curve.length();
+  double s = q.s(curve);
   for (int it = 0; it < iterations; ++it) {
     const ClothoidElement& el = curve.element(q.element);
     const Vec2 d = q.r - p;
@@ -379,6 +393,7 @@ class SplineCost final : public ceres::CostFunction {
         turns_(turns),
         feet_(std::move(feet)),
         foot_(points.size()),
+        warm_(points.size(), 0.0),
         part_(points.size()),
         order_(points.size()) {
     // Fixed feet: two rows per point. Projected feet: two rows for each end, one (the
@@ -415,13 +430,19 @@ class SplineCost final : public ceres::CostFunction {
     const bool same = haveFeet_ && std::equal(p.begin(), p.end(), lastParameters_.begin());
     lastParameters_.assign(p.begin(), p.end());
     haveFeet_ = true;
-    for (std::size_t i = 0; i < np && !same; ++i) {
-      CurvePoint& q = foot_[i];
-      if (i == 0) q = pointAt(curve, 0.0);
-      else if (i + 1 == np) q = pointAt(curve, total);
-      else if (fixedFeet_) q = pointAt(curve, std::clamp(feet_[i], 0.0, 1.0) * total);
-      else q = projectFoot(curve, points_[i], feet_[i] * scale, 4);
-      if (!fixedFeet_) feet_[i] = i + 1 == np ? total : q.s(curve);
+    if (!same) {
+      // Curve points at the (fixed or warm) feet by one sweep, then Newton for the projection.
+      for (std::size_t i = 0; i < np; ++i) {
+        const double w = fixedFeet_ ? std::clamp(feet_[i], 0.0, 1.0) * total : feet_[i] * scale;
+        warm_[i] = i == 0 ? 0.0 : (i + 1 == np ? total : std::clamp(w, 0.0, total));
+      }
+      sweepPoints(curve);
+      for (std::size_t i = 1; i + 1 < np && !fixedFeet_; ++i) {
+        foot_[i] = model_ == CurveModel::Polyline ? projectFoot(curve, points_[i], warm_[i], 4)
+                                                  : refineFoot(curve, points_[i], foot_[i], 4);
+        feet_[i] = foot_[i].s(curve);
+      }
+      if (!fixedFeet_) feet_[np - 1] = total;
     }
     for (std::size_t i = 0; i < np; ++i) {
       if (fixedFeet_) {
@@ -501,6 +522,51 @@ class SplineCost final : public ceres::CostFunction {
     return distanceDirection(q, point).dot(q.r - point);
   }
 
+  // foot_[i] = the curve point at abscissa warm_[i], for all i, by one sweep along the curve:
+  // the tangent integrated over the intervals between consecutive abscissae, from each
+  // element's start node (one Gauss pass per interval instead of a Fresnel evaluation).
+  void sweepPoints(const AngleBasisCurve& curve) const {
+    for (std::size_t k = 1; k < order_.size(); ++k) {
+      const std::size_t v = order_[k];
+      std::size_t j = k;
+      while (j > 0 && warm_[v] < warm_[order_[j - 1]]) {
+        order_[j] = order_[j - 1];
+        --j;
+      }
+      order_[j] = v;
+    }
+    const std::size_t n = curve.elementCount();
+    const auto& nodes = curve.nodeAbscissae();
+    std::size_t e = 0;
+    Moments acc;
+    double at = 0.0;
+    Vec2 t = curve.element(0).tangent(0.0);
+    for (const std::size_t i : order_) {
+      while (e + 1 < n && warm_[i] >= nodes[e + 1]) {
+        ++e;
+        acc = Moments{};
+        at = 0.0;
+        t = curve.element(e).tangent(0.0);
+      }
+      const ClothoidElement& el = curve.element(e);
+      const double u = std::clamp(warm_[i] - nodes[e], 0.0, el.length);
+      if (model_ != CurveModel::Polyline && u > at) {
+        integrateTangent<false>(el, at, u, t, acc);
+        at = u;
+      }
+      CurvePoint& q = foot_[i];
+      q.element = e;
+      q.u = at;
+      q.t = t;
+      q.r = model_ == CurveModel::Polyline ? Vec2(el.start + u * t) : Vec2(el.start + acc.t0);
+      if (model_ == CurveModel::Polyline) q.u = u;
+      q.clamped = false;
+    }
+    // The ends exactly (the curve's own nodes).
+    foot_.front() = pointAt(curve, 0.0);
+    foot_.back() = pointAt(curve, curve.length());
+  }
+
   // Tangent moments at every foot (part_) and of every element (returned), accumulated along
   // the curve in one sweep over the feet in order of arc length.
   const std::vector<Moments>& sweepMoments(const AngleBasisCurve& curve) const {
@@ -521,13 +587,16 @@ class SplineCost final : public ceres::CostFunction {
       const ClothoidElement& el = curve.element(e);
       Moments acc;
       double at = 0.0;
+      Vec2 t = el.tangent(0.0);
       for (; k < order_.size() && foot_[order_[k]].element == e; ++k) {
         const CurvePoint& q = foot_[order_[k]];
-        addMoments(el, at, q.u, acc);
-        at = std::max(at, q.u);
+        if (q.u > at) {
+          integrateTangent<true>(el, at, q.u, t, acc);
+          at = q.u;
+        }
         part_[order_[k]] = acc;
       }
-      addMoments(el, at, curve.lengths()[e], acc);
+      integrateTangent<true>(el, at, curve.lengths()[e], t, acc);
       full_[e] = acc;
     }
     return full_;
@@ -570,6 +639,7 @@ class SplineCost final : public ceres::CostFunction {
   // Scratch of one evaluation (Ceres calls Evaluate from one thread here).
   mutable std::vector<double> feet_;
   mutable std::vector<CurvePoint> foot_;
+  mutable std::vector<double> warm_;
   mutable std::vector<Moments> part_;
   mutable std::vector<std::size_t> order_;
   mutable std::vector<Moments> full_;
