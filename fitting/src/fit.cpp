@@ -65,6 +65,11 @@ Denoised denoise(const std::vector<Vec2>& pts, double spacing) {
   return out;
 }
 
+// The coarse scan of strokes below the noise floor: points, and the most segments it tries
+// (enough points per segment for the segmentation to place them).
+constexpr int kScanPoints = 32;
+constexpr int kScanPointsPerSegment = 6;
+
 struct ScanResult {
   SplineFitResult best;
   int iterations = 0;
@@ -130,17 +135,11 @@ ScanResult scanSegments(const std::vector<Vec2>& points, const FitOptions& optio
   return out;
 }
 
-// `count` points for the fit: the two ends, and between them the means of equal runs of
-// consecutive raw points (noise sigma / sqrt(run)), or, when the raw points are too few to
-// average or averaging is not wanted, the raw polyline resampled by arc length (noise
-// sigma). `run` is the number of raw points per mean (1 for resampling).
-std::vector<Vec2> fitSamples(const std::vector<Vec2>& raw, int count, bool average, double* run) {
+// `count` points: the two ends, and between them the means of equal runs of consecutive raw
+// points (noise sigma / sqrt(run) for i.i.d. noise sigma); `run` is the raw points per mean.
+std::vector<Vec2> runMeans(const std::vector<Vec2>& raw, int count, double* run) {
   const std::size_t n = raw.size();
-  const std::size_t bins = count > 2 ? static_cast<std::size_t>(count) - 2 : 0;
-  *run = 1.0;
-  // Interpolating a sparse polyline would put points on its chords, off the curve.
-  if (n <= static_cast<std::size_t>(count)) return raw;
-  if (!average || n < 2 * static_cast<std::size_t>(count) || bins == 0) return resample(raw, count);
+  const std::size_t bins = static_cast<std::size_t>(count) - 2;
   std::vector<Vec2> out;
   out.reserve(bins + 2);
   out.push_back(raw.front());
@@ -161,19 +160,40 @@ std::vector<Vec2> fitSamples(const std::vector<Vec2>& raw, int count, bool avera
 // model-selection floor).
 PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool closed, double noise) {
   PieceFit out;
-  const Vec2 offset = raw.front();
-  const double scale = std::max(cumulativeLength(raw).back(), 1e-300);
-  std::vector<Vec2> local(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) local[i] = (raw[i] - offset) / scale;
-  // Where the noise sets the floor (noiseFactor sigma above the tolerance) the fit points
-  // average runs of raw points: their noise is then known exactly, sigma / sqrt(run), and the
-  // selection floor and score rest on it. The averaging bias, kappa w^2 / 24 over a run of
-  // length w, is far below sigma there; below the floor it could exceed the tolerance.
-  const bool average = options.noiseFactor * noise > options.tolerance;
+  // The fit points. A sparse stroke is fitted on its own points (interpolating would put
+  // points on its chords, off the curve). A dense one is resampled by arc length, or, where
+  // the noise matters, replaced by the means of equal runs of its points: where the noise
+  // sets the floor (noiseFactor sigma above the tolerance), or where it dominates the
+  // polyline's own geometry (the polyline is 1.5 times longer than the means' one). Their
+  // noise is then known exactly, sigma / sqrt(run), and the selection floor and score rest on
+  // it; the averaging bias, kappa w^2 / 24 over a run of length w, is far below sigma there.
   // A forced segment count needs enough points per segment (3 angle samples per clothoid).
-  const int resampled = std::max(options.fitPoints, 3 * options.segments + 4);
+  const int count = std::max(options.fitPoints, 3 * options.segments + 4);
   double run = 1.0;
-  const std::vector<Vec2> fitPoints = fitSamples(local, resampled, average, &run);
+  bool average = false;
+  std::vector<Vec2> samples;
+  if (raw.size() <= static_cast<std::size_t>(count)) {
+    samples = raw;
+  } else {
+    if (raw.size() >= 2 * static_cast<std::size_t>(count)) {
+      samples = runMeans(raw, count, &run);
+      average = options.noiseFactor * noise > options.tolerance ||
+                cumulativeLength(raw).back() > 1.5 * cumulativeLength(samples).back();
+    }
+    if (!average) {
+      run = 1.0;
+      samples = resample(raw, count);
+    }
+  }
+  const Vec2 offset = raw.front();
+  // Normalized by the raw polyline's length (for a noise-dominated stroke longer than the
+  // curve: only a unit).
+  const double scale = std::max(cumulativeLength(raw).back(), 1e-300);
+  auto normalized = [&](std::vector<Vec2> v) {
+    for (Vec2& p : v) p = (p - offset) / scale;
+    return v;
+  };
+  const std::vector<Vec2> fitPoints = normalized(samples);
   const double fitNoise = run > 1.0 ? noise / std::sqrt(run) / scale
                                     : std::max(noise / scale, estimateNoise(fitPoints));
   const double target = std::max(options.tolerance / scale, options.noiseFactor * fitNoise);
@@ -190,8 +210,35 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
     if (options.model == CurveModel::Polyline) first = std::min(3, last);
   }
 
-  const ScanResult scan = scanSegments(fitPoints, options, settings, target, fitNoise, first, last);
-  out.iterations += scan.iterations;
+  // Below the noise floor only the tolerance decides, and whether a count meets it can be
+  // seen on fewer points: scan on a coarse copy, then refine the chosen count on all fit points
+  // from the coarse curve (a few iterations). A count that met the tolerance on the coarse
+  // points but not on all of them continues the scan there.
+  ScanResult scan;
+  bool chosen = false;
+  const bool coarse = !average && options.segments == 0 &&
+                      static_cast<int>(fitPoints.size()) >= 2 * kScanPoints;
+  if (coarse) {
+    const std::vector<Vec2> scanPoints = resample(normalized(raw), kScanPoints);
+    const ScanResult c = scanSegments(scanPoints, options, settings, target, fitNoise, first,
+                                      std::min(last, kScanPoints / kScanPointsPerSegment));
+    out.iterations += c.iterations;
+    if (c.met) {
+      SplineFitSettings refine = settings;
+      refine.alternations = 0;
+      SplineFitResult fine = fitSpline(fitPoints, c.best.curve, refine);
+      out.iterations += fine.iterations;
+      if (fine.rms <= target) {
+        scan.best = std::move(fine);
+        scan.met = chosen = true;
+      }
+    }
+    first = std::max(first, static_cast<int>(c.best.curve.elementCount()));
+  }
+  if (!chosen) {
+    scan = scanSegments(fitPoints, options, settings, target, fitNoise, first, last);
+    out.iterations += scan.iterations;
+  }
   const SplineFitResult& best = scan.best;
   out.curve = best.curve.mapped(scale, false, offset);
   out.metTarget = options.segments > 0 || scan.met || scan.reachedNoise;
