@@ -501,6 +501,15 @@ class SplineCost final : public ceres::CostFunction {
       // A polyline's seam is a joint: only its position closes.
       residuals[row + 2] = model_ != CurveModel::Polyline ? kClosureWeight * turn : 0.0;
     }
+    // A wild trial curve (lengths of e^30, curvatures of 1e12) can overflow; report it as an
+    // invalid point so that Ceres shrinks the step (a non-finite residual reported as valid
+    // makes Ceres log and abandon the solve).
+    const int rows = num_residuals();
+    for (int r = 0; r < rows; ++r)
+      if (!std::isfinite(residuals[r])) return false;
+    if (wantJac)
+      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(rows * parameters_); ++k)
+        if (!std::isfinite(jacobians[0][k])) return false;
     return true;
   }
 
