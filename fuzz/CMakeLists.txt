@@ -25,7 +25,10 @@ target_include_directories(fuzz_code PUBLIC ${ROOT}/geometry/include ${ROOT}/fit
                            PRIVATE ${ROOT}/fitting/src)
 target_link_libraries(fuzz_code PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres pugixml::pugixml)
 # The library code is instrumented for coverage and address checks, not linked with main().
-target_compile_options(fuzz_code PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+# Undefined behaviour aborts (counts as a crash) instead of printing and going on: an int
+# overflow in the fitter went unnoticed as a mere log line that way.
+target_compile_options(fuzz_code PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                       -fno-sanitize-recover=undefined)
 
 foreach(target fuzz_svg fuzz_sketch_json)
   add_executable(${target} ${target}.cpp)
