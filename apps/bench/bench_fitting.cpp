@@ -21,7 +21,10 @@ using namespace sc;
 struct CorpusStroke {
   std::vector<Vec2> points;
   bool closed = false;
+  int kind = 3;  // 0, 1, 2: synthetic with noise 0 / 0.2% / 0.4% of the length; 3: sketch
 };
+constexpr const char* kKindNames[] = {"synthetic, no noise", "synthetic, noise 0.2%",
+                                      "synthetic, noise 0.4%", "bundled sketches"};
 
 std::vector<CorpusStroke> corpus() {
   static std::vector<CorpusStroke> strokes = [] {
@@ -41,7 +44,7 @@ std::vector<CorpusStroke> corpus() {
       std::normal_distribution<double> noise(0.0, sigma > 0 ? sigma : 1.0);
       if (sigma > 0)
         for (Vec2& p : points) p += Vec2(noise(rng), noise(rng));
-      out.push_back({points, false});
+      out.push_back({points, false, k % 3});
     }
     // The bundled sketches, found from this source file (apps/bench/ -> samples/sketches/).
     const std::filesystem::path dir =
@@ -49,7 +52,7 @@ std::vector<CorpusStroke> corpus() {
     if (std::filesystem::exists(dir))
       for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         try {
-          for (const SketchStroke& s : readSketch(entry.path()).strokes) out.push_back({s.points, s.closed});
+          for (const SketchStroke& s : readSketch(entry.path()).strokes) out.push_back({s.points, s.closed, 3});
         } catch (const std::exception&) {
         }
       }
@@ -70,6 +73,7 @@ void printTable() {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
+  std::vector<double> byKind[4];
   for (CurveModel model : {CurveModel::Clothoid, CurveModel::Arcs, CurveModel::Polyline}) {
     FitOptions options;
     options.model = model;
@@ -89,6 +93,8 @@ void printTable() {
       worst = std::max(worst, fit.rmsError);
       iterations += fit.solverIterations;
     }
+    if (model == CurveModel::Clothoid)
+      for (std::size_t i = 0; i < strokes.size(); ++i) byKind[strokes[i].kind].push_back(times[i]);
     std::vector<double> sorted = times;
     std::sort(sorted.begin(), sorted.end());
     double mean = 0;
@@ -98,6 +104,9 @@ void printTable() {
                 median(times), median(midSized), midSized.size(), mean / static_cast<double>(times.size()),
                 sorted[sorted.size() * 9 / 10], iterations / fitted);
   }
+  std::printf("\nClothoids by kind of stroke (all sizes):\n\n| strokes | count | median ms/stroke |\n|---|--:|--:|\n");
+  for (int k = 0; k < 4; ++k)
+    std::printf("| %s | %zu | %.3f |\n", kKindNames[k], byKind[k].size(), median(byKind[k]));
   std::printf("\n");
 }
 
