@@ -504,12 +504,15 @@ class SplineCost final : public ceres::CostFunction {
     // A wild trial curve (lengths of e^30, curvatures of 1e12) can overflow; report it as an
     // invalid point so that Ceres shrinks the step (a non-finite residual reported as valid
     // makes Ceres log and abandon the solve).
+    // A Jacobian call that fails after its candidate's residuals succeeded makes Ceres log an
+    // error and stop, so an overflowing Jacobian entry (the point's moments of a wild curve)
+    // is zeroed instead: the step from it is poor, and the trust region rejects it.
     const int rows = num_residuals();
     for (int r = 0; r < rows; ++r)
       if (!std::isfinite(residuals[r])) return false;
     if (wantJac)
       for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(rows * parameters_); ++k)
-        if (!std::isfinite(jacobians[0][k])) return false;
+        if (!std::isfinite(jacobians[0][k])) jacobians[0][k] = 0.0;
     return true;
   }
 
@@ -735,6 +738,14 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& cur
   return jac;
 }
 
+// Whether `cost` can be evaluated at p. Ceres logs an error (to stderr, from a library) when
+// the starting point of a solve cannot be evaluated, so such a solve is not started.
+bool evaluates(const ceres::CostFunction& cost, const Eigen::VectorXd& p) {
+  std::vector<double> r(static_cast<std::size_t>(cost.num_residuals()));
+  const double* blocks[1] = {p.data()};
+  return cost.Evaluate(blocks, r.data(), nullptr);
+}
+
 SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve& initial,
                           const SplineFitSettings& settings) {
   SplineFitResult result{initial, 0.0, 0.0, 0, true};
@@ -771,6 +782,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   for (int outer = 0; outer < settings.alternations; ++outer) {
     SplineCost fixed(points, settings.model, settings.closed, elements,
                      static_cast<std::size_t>(p.size()), turns, phi, true);
+    if (!evaluates(fixed, p)) break;
     ceres::Problem problem(problemOptions);
     problem.AddResidualBlock(&fixed, nullptr, p.data());
     options.max_num_iterations = settings.alternationIterations;
@@ -796,7 +808,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // Gauss-Newton): fast final convergence to the point-to-curve optimum.
   SplineCost cost(points, settings.model, settings.closed, elements,
                   static_cast<std::size_t>(p.size()), turns, feet);
-  {
+  if (evaluates(cost, p)) {
     ceres::Problem problem(problemOptions);
     problem.AddResidualBlock(&cost, nullptr, p.data());
     options.max_num_iterations = settings.maxIterations;

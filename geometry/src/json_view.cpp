@@ -49,6 +49,19 @@ JsonView::Document JsonView::parseString(const std::string& text, std::string so
     const auto pos = what.find("syntax error");
     if (pos != std::string::npos) what = what.substr(pos);
     throw InputError(doc.source, lineColumn(text, offset), "invalid JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {
+    // A number beyond double range ("1e656", found by the fuzzer): nlohmann reports it as
+    // out_of_range with the token but no position; locate the token in the text.
+    std::string what = e.what();
+    const auto id = what.find("] ");
+    if (id != std::string::npos) what = what.substr(id + 2);
+    std::string where;
+    const auto open = what.find('\''), close = what.rfind('\'');
+    if (open != std::string::npos && close > open + 1) {
+      const auto at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) where = lineColumn(text, at);
+    }
+    throw InputError(doc.source, where, "invalid JSON: " + what);
   }
   return doc;
 }

@@ -79,6 +79,20 @@ TEST(CurvesFile, ErrorsNameFilePathAndExpectation) {
       << errorOf("{\"curves\": [\n  {,}]}");
 }
 
+// Found by the JSON fuzzer: a number beyond double range escaped as nlohmann's out_of_range
+// (the tool printed the library's exception text; the fuzz target aborted).
+TEST(CurvesFile, NumberBeyondDoubleRangeIsAnInputErrorAtItsPosition) {
+  const std::string text = "{\"strokes\": [{\"points\": [[1, 2],\n [1e656, 0]]}]}";
+  try {
+    (void)JsonView::parseString(text, "big.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), "big.json");
+    EXPECT_EQ(e.where(), "line 2, column 3");
+    EXPECT_NE(std::string(e.what()).find("1e656"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CurvesFile, MissingFileIsAnInputError) {
   EXPECT_THROW(readCurvesFile("/nonexistent/curves.json"), InputError);
 }
