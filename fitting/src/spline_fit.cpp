@@ -779,6 +779,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // from the optimum: the curve must visit the points in order, so it cannot loop or stretch.
   std::vector<double> phi = feet;
   for (double& f : phi) f /= std::max(feet.back(), 1e-300);
+  bool startEvaluates = false;
   for (int outer = 0; outer < settings.alternations; ++outer) {
     SplineCost fixed(points, settings.model, settings.closed, elements,
                      static_cast<std::size_t>(p.size()), turns, phi, true);
@@ -787,6 +788,8 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     problem.AddResidualBlock(&fixed, nullptr, p.data());
     options.max_num_iterations = settings.alternationIterations;
     ceres::Solve(options, &problem, &summary);
+    // Its result is a curve of finite points, which the projected cost evaluates too.
+    startEvaluates = summary.termination_type != ceres::FAILURE;
     iterations += static_cast<int>(summary.iterations.size());
     AngleBasisCurve curve;
     try {
@@ -808,7 +811,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // Gauss-Newton): fast final convergence to the point-to-curve optimum.
   SplineCost cost(points, settings.model, settings.closed, elements,
                   static_cast<std::size_t>(p.size()), turns, feet);
-  if (evaluates(cost, p)) {
+  if (startEvaluates || evaluates(cost, p)) {
     ceres::Problem problem(problemOptions);
     problem.AddResidualBlock(&cost, nullptr, p.data());
     options.max_num_iterations = settings.maxIterations;
