@@ -764,6 +764,10 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
+  // Ceres logs an error (to stderr, whatever logging_type says) when it gives up after a few
+  // consecutive steps it cannot evaluate; a wild step of this fit (a length of e^30) is simply
+  // rejected and the trust region shrinks, until the iteration limit.
+  options.max_num_consecutive_invalid_steps = 1000;
   options.minimizer_progress_to_stdout = false;
   options.function_tolerance = settings.functionTolerance;
   options.gradient_tolerance = 1e-12;
