@@ -108,6 +108,12 @@ ScanResult scanSegments(const std::vector<Vec2>& points, const FitOptions& optio
   double bestScore = 0.0;
   bool have = false;
   int sinceBest = 0;
+  // Counts that do not lower the RMS by 1% four times in a row, far above the target, are
+  // chasing what no spline follows (an outlier spike, a scribble): the scan ends there, short
+  // of the target, instead of fitting every count up to `last`.
+  double lowest = 0.0;
+  int stalled = 0;
+  constexpr int kStalledCounts = 4;
   for (int n = first; n <= last; ++n) {
     SplineFitResult r = fitSpline(points, segmentation.initialCurve(n), settings);
     out.iterations += r.iterations;
@@ -116,6 +122,15 @@ ScanResult scanSegments(const std::vector<Vec2>& points, const FitOptions& optio
       out.met = true;
       return out;
     }
+    if (have && !(r.rms < 0.99 * lowest)) {
+      if (++stalled >= kStalledCounts && !(r.rms <= floorBand)) {
+        if (!scored && r.rms < out.best.rms) out.best = std::move(r);
+        return out;
+      }
+    } else {
+      stalled = 0;
+    }
+    lowest = have ? std::min(lowest, r.rms) : r.rms;
     if (scored) {
       const double sc = score(r);
       const bool nearFloor = r.rms <= floorBand;
