@@ -184,6 +184,7 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
   // it; the averaging bias, kappa w^2 / 24 over a run of length w, is far below sigma there.
   // A forced segment count needs enough points per segment (3 angle samples per clothoid).
   const int count = std::max(options.fitPoints, 3 * options.segments + 4);
+  const double rawLength = cumulativeLength(raw).back();
   double run = 1.0;
   bool average = false;
   std::vector<Vec2> samples;
@@ -193,7 +194,7 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
     if (raw.size() >= 2 * static_cast<std::size_t>(count)) {
       samples = runMeans(raw, count, &run);
       average = options.noiseFactor * noise > options.tolerance ||
-                cumulativeLength(raw).back() > 1.5 * cumulativeLength(samples).back();
+                rawLength > 1.5 * cumulativeLength(samples).back();
     }
     if (!average) {
       run = 1.0;
@@ -203,7 +204,7 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
   const Vec2 offset = raw.front();
   // Normalized by the raw polyline's length (for a noise-dominated stroke longer than the
   // curve: only a unit).
-  const double scale = std::max(cumulativeLength(raw).back(), 1e-300);
+  const double scale = std::max(rawLength, 1e-300);
   auto normalized = [&](std::vector<Vec2> v) {
     for (Vec2& p : v) p = (p - offset) / scale;
     return v;
@@ -372,8 +373,6 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
   std::size_t count = 0;
   bool allMet = true;
   for (const auto& [a, b] : ranges) {
-    const std::vector<Vec2> piece(smooth.points.begin() + static_cast<std::ptrdiff_t>(a),
-                                  smooth.points.begin() + static_cast<std::ptrdiff_t>(b) + 1);
     const std::vector<Vec2> raw(points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[a]),
                                 points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[b]) + 1);
     PieceFit pf = fitPiece(raw, options, closed, fit.noiseLevel);

@@ -103,15 +103,26 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Mo
   }
 }
 
-void addMoments(const ClothoidElement& el, double a, double b, Moments& m) {
-  Vec2 t = el.tangent(a);
-  integrateTangent<true>(el, a, b, t, m);
-}
-
 Moments tangentMoments(const ClothoidElement& el, double u) {
   Moments m;
-  addMoments(el, 0.0, u, m);
+  Vec2 t = el.tangent(0.0);
+  integrateTangent<true>(el, 0.0, u, t, m);
   return m;
+}
+
+// Sorts `order` by `less` by insertion: the feet are nearly in order from one evaluation to
+// the next (re-projection keeps the previous order), so this is linear in practice.
+template <class Less>
+void sortNearlySorted(std::vector<std::size_t>& order, Less less) {
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const std::size_t v = order[k];
+    std::size_t j = k;
+    while (j > 0 && less(v, order[j - 1])) {
+      order[j] = order[j - 1];
+      --j;
+    }
+    order[j] = v;
+  }
 }
 
 // A point of the curve: element, local abscissa, position and unit tangent.
@@ -538,15 +549,7 @@ class SplineCost final : public ceres::CostFunction {
   // the tangent integrated over the intervals between consecutive abscissae, from each
   // element's start node (one Gauss pass per interval instead of a Fresnel evaluation).
   void sweepPoints(const AngleBasisCurve& curve) const {
-    for (std::size_t k = 1; k < order_.size(); ++k) {
-      const std::size_t v = order_[k];
-      std::size_t j = k;
-      while (j > 0 && warm_[v] < warm_[order_[j - 1]]) {
-        order_[j] = order_[j - 1];
-        --j;
-      }
-      order_[j] = v;
-    }
+    sortNearlySorted(order_, [this](std::size_t a, std::size_t b) { return warm_[a] < warm_[b]; });
     const std::size_t n = curve.elementCount();
     const auto& nodes = curve.nodeAbscissae();
     std::size_t e = 0;
@@ -566,12 +569,13 @@ class SplineCost final : public ceres::CostFunction {
         integrateTangent<false>(el, at, u, t, acc);
         at = u;
       }
+      // A polyline element is straight: no integration, the point is on its chord.
+      const bool straight = model_ == CurveModel::Polyline;
       CurvePoint& q = foot_[i];
       q.element = e;
-      q.u = at;
+      q.u = straight ? u : at;
       q.t = t;
-      q.r = model_ == CurveModel::Polyline ? Vec2(el.start + u * t) : Vec2(el.start + acc.t0);
-      if (model_ == CurveModel::Polyline) q.u = u;
+      q.r = straight ? Vec2(el.start + u * t) : Vec2(el.start + acc.t0);
       q.clamped = false;
     }
     // The ends exactly (the curve's own nodes).
@@ -584,16 +588,7 @@ class SplineCost final : public ceres::CostFunction {
   const std::vector<Moments>& sweepMoments(const AngleBasisCurve& curve) const {
     full_.assign(curve.elementCount(), Moments{});
     if (curve.model() == CurveModel::Polyline) return full_;
-    // Feet are nearly in order (re-projection keeps the previous order): insertion sort.
-    for (std::size_t k = 1; k < order_.size(); ++k) {
-      const std::size_t v = order_[k];
-      std::size_t j = k;
-      while (j > 0 && before(v, order_[j - 1])) {
-        order_[j] = order_[j - 1];
-        --j;
-      }
-      order_[j] = v;
-    }
+    sortNearlySorted(order_, [this](std::size_t a, std::size_t b) { return before(a, b); });
     std::size_t k = 0;
     for (std::size_t e = 0; e < curve.elementCount(); ++e) {
       const ClothoidElement& el = curve.element(e);
