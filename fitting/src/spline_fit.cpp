@@ -40,16 +40,44 @@
 namespace sc::fit_detail {
 namespace {
 
-// 5-point Gauss-Legendre on [0, 1]: with at most kMaxTurnPerInterval of tangent turn per
-// interval the rule integrates t(u) u^k (k <= 2) to ~1e-13 relative (its remainder is the
-// 10th derivative, ~ turn^8, times 4e-13).
-constexpr int kGaussPoints = 5;
-constexpr double kGaussNodes[kGaussPoints] = {0.046910077030668004, 0.23076534494715845, 0.5,
-                                              0.76923465505284155, 0.95308992296933200};
-constexpr double kGaussWeights[kGaussPoints] = {0.11846344252809454, 0.23931433524968324,
-                                                0.28444444444444444, 0.23931433524968324,
-                                                0.11846344252809454};
-constexpr double kMaxTurnPerInterval = 0.5;
+// Gauss-Legendre rules on [0, 1] for the tangent integrals int t(u) u^k du (k <= 2). The
+// n-point rule's relative error on t = exp(i theta) over an interval that turns by `turn` is
+// c_n turn^(2n), c_n = (n!)^4 / ((2n + 1) ((2n)!)^3): c_2 = 2.3e-4, c_3 = 5.0e-7,
+// c_4 = 5.6e-10, c_5 = 3.9e-13. Each rule is used up to the turn where that is ~3e-16, so
+// the cheapest one that is exact to rounding integrates each interval (most intervals
+// between consecutive feet turn by 0.01-0.1, most Newton moves of a foot by < 1e-3).
+template <int Nodes>
+struct Gauss;
+template <>
+struct Gauss<2> {
+  static constexpr double maxTurn = 1e-3;
+  static constexpr double nodes[2] = {0.21132486540518713, 0.78867513459481287};
+  static constexpr double weights[2] = {0.5, 0.5};
+};
+template <>
+struct Gauss<3> {
+  static constexpr double maxTurn = 0.03;
+  static constexpr double nodes[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+  static constexpr double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+};
+template <>
+struct Gauss<4> {
+  static constexpr double maxTurn = 0.15;
+  static constexpr double nodes[4] = {0.069431844202973712, 0.33000947820757187,
+                                      0.66999052179242813, 0.93056815579702629};
+  static constexpr double weights[4] = {0.17392742256872693, 0.32607257743127307,
+                                        0.32607257743127307, 0.17392742256872693};
+};
+template <>
+struct Gauss<5> {
+  static constexpr double maxTurn = 0.5;
+  static constexpr double nodes[5] = {0.046910077030668004, 0.23076534494715845, 0.5,
+                                      0.76923465505284155, 0.95308992296933200};
+  static constexpr double weights[5] = {0.11846344252809454, 0.23931433524968324,
+                                        0.28444444444444444, 0.23931433524968324,
+                                        0.11846344252809454};
+};
+constexpr double kMaxTurnPerInterval = Gauss<5>::maxTurn;
 // Weight of the closure penalty residuals relative to a point residual (normalized units).
 constexpr double kClosureWeight = 10.0;
 
@@ -57,27 +85,67 @@ struct Moments {
   Vec2 t0{0, 0}, t1{0, 0}, t2{0, 0};  // int_0^u t(u') u'^k du'
 };
 
-// (cos x, sin x) for |x| <= 0.5 by their Taylor series, to rounding (the first omitted terms
-// are x^15 / 15! and x^16 / 16!, below 3e-17): the offsets of Gauss nodes from the start of
-// an interval, so that an interval costs one libm sincos instead of one per node.
+// (cos x, sin x) for |x| <= Gauss<Nodes>::maxTurn by their Taylor series, cut where the
+// first omitted term is below 3e-17 (|x| <= 0.5: x^15 / 15!, x^16 / 16!; 0.15: x^11 / 11!,
+// x^12 / 12!; 0.03: x^9 / 9!, x^8 / 8! < 2e-17; 1e-3: x^7 / 7!, x^6 / 6!): the angle offsets
+// of Gauss nodes from the start of an interval, so that an interval costs no libm call.
+template <int Nodes>
 inline Vec2 smallAngleUnit(double x) {
   const double x2 = x * x;
-  const double sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
-                    x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
-  const double cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
-                    x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
-  return {cs, sn};
+  if constexpr (Nodes == 2) {
+    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0)), x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0)))};
+  } else if constexpr (Nodes == 3) {
+    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0))),
+            x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))))};
+  } else if constexpr (Nodes == 4) {
+    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+                  x2 * (-1.0 / 3628800.0))))),
+            x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0)))))};
+  } else {
+    const double sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+                      x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
+    const double cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+                      x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+    return {cs, sn};
+  }
 }
 
 inline Vec2 rotate(const Vec2& t, const Vec2& by) {
   return {t.x() * by.x() - t.y() * by.y(), t.y() * by.x() + t.x() * by.y()};
 }
 
+// One interval [x0, x0 + h] of element `el` (h of either sign) by the Nodes-point rule:
+// m += int t u^k du (k = 0 only unless `moments`); `t` is the unit tangent at x0 on entry and
+// at x0 + h on exit, carried by a small rotation (~1e-16 of drift per interval).
+template <int Nodes, bool moments>
+inline void gaussInterval(const ClothoidElement& el, double x0, double h, Vec2& t, Moments& m) {
+  const double base = el.angle(x0);
+  for (int g = 0; g < Nodes; ++g) {
+    const double x = x0 + Gauss<Nodes>::nodes[g] * h;
+    const double w = Gauss<Nodes>::weights[g] * h;
+    const Vec2 tg = rotate(t, smallAngleUnit<Nodes>(el.angle(x) - base));
+    m.t0 += w * tg;
+    if constexpr (moments) {
+      m.t1 += (w * x) * tg;
+      m.t2 += (w * x * x) * tg;
+    }
+  }
+  t = rotate(t, smallAngleUnit<Nodes>(el.angle(x0 + h) - base));
+}
+
+// The same with the cheapest rule exact for an interval that turns by at most `turn` (<= 0.5).
+template <bool moments>
+inline void tangentInterval(const ClothoidElement& el, double x0, double h, double turn, Vec2& t, Moments& m) {
+  if (turn <= Gauss<2>::maxTurn) gaussInterval<2, moments>(el, x0, h, t, m);
+  else if (turn <= Gauss<3>::maxTurn) gaussInterval<3, moments>(el, x0, h, t, m);
+  else if (turn <= Gauss<4>::maxTurn) gaussInterval<4, moments>(el, x0, h, t, m);
+  else gaussInterval<5, moments>(el, x0, h, t, m);
+}
+
 // m += int_a^b t(u) u^k du (k = 0, 1, 2; only k = 0 unless `moments`) on element `el`,
 // a <= b in local abscissa; `t` is the unit tangent at a on entry and at b on exit. The
 // fitted points are in order along the curve, so the moments (and positions) at every foot
-// are accumulated in one sweep of short intervals, the tangent carried from one to the next
-// by small rotations (no libm call inside an element; ~1e-16 of drift per interval).
+// are accumulated in one sweep of short intervals (no libm call inside an element).
 template <bool moments>
 void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Moments& m) {
   if (!(b > a)) return;
@@ -88,18 +156,7 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Mo
   const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;
-    const double base = el.angle(x0);
-    for (int g = 0; g < kGaussPoints; ++g) {
-      const double x = x0 + kGaussNodes[g] * h;
-      const double w = kGaussWeights[g] * h;
-      const Vec2 tg = rotate(t, smallAngleUnit(el.angle(x) - base));
-      m.t0 += w * tg;
-      if constexpr (moments) {
-        m.t1 += (w * x) * tg;
-        m.t2 += (w * x * x) * tg;
-      }
-    }
-    t = rotate(t, smallAngleUnit(el.angle(p + 1 == pieces ? b : x0 + h) - base));
+    tangentInterval<moments>(el, x0, p + 1 == pieces ? b - x0 : h, turn / pieces, t, m);
   }
 }
 
@@ -156,7 +213,15 @@ class CurveJacobian {
  public:
   // full[e]: the tangent moments of the whole element e (unused for polylines).
   CurveJacobian(const AngleBasisCurve& curve, bool closed, const std::vector<Moments>& full)
-      : curve_(curve), closed_(closed), full_(full) {}
+      : curve_(curve), closed_(closed), full_(full) {
+    // The element end tangents (start tangents for polylines) that every later point uses:
+    // one sincos per element instead of one per element and point.
+    tangents_.reserve(curve.elementCount());
+    for (std::size_t e = 0; e < curve.elementCount(); ++e) {
+      const ClothoidElement& el = curve.element(e);
+      tangents_.push_back(el.tangent(curve.model() == CurveModel::Polyline ? 0.0 : el.length));
+    }
+  }
 
   std::size_t coordinateParams() const {
     const std::size_t m = curve_.coordinateCount();
@@ -216,8 +281,7 @@ class CurveJacobian {
           const double dk = k[e + 1] - k[e];
           Vec2 d(0, 0);
           if (e < ep) {
-            const ClothoidElement& el = c.element(e);
-            d = el.tangent(l) - (dk / (2.0 * l * l)) * perp(full_[e].t2) +
+            d = tangents_[e] - (dk / (2.0 * l * l)) * perp(full_[e].t2) +
                 (0.5 * (k[e] + k[e + 1])) * perp(r - nodes[e + 1]);
           } else {
             d = -(dk / (2.0 * l * l)) * perp(part.t2);
@@ -236,7 +300,7 @@ class CurveJacobian {
         for (std::size_t e = 0; e <= ep; ++e) {
           Vec2 d(0, 0);
           if (e < ep) {
-            d = c.element(e).tangent(lengths[e]) + k[e] * perp(r - nodes[e + 1]);
+            d = tangents_[e] + k[e] * perp(r - nodes[e + 1]);
           } else if (atEnd) {
             d = own.tangent(u);
           }
@@ -249,7 +313,7 @@ class CurveJacobian {
           if (ep >= j + 1) jac.col(coordCol(j)) = perp(r - nodes[j + 1]);
         for (std::size_t e = 0; e <= ep; ++e) {
           Vec2 d(0, 0);
-          if (e < ep) d = c.element(e).tangent(0.0);
+          if (e < ep) d = tangents_[e];
           else if (atEnd) d = own.tangent(u);
           jac.col(static_cast<Eigen::Index>(len0 + e)) = lengths[e] * d;
         }
@@ -292,6 +356,7 @@ class CurveJacobian {
   const AngleBasisCurve& curve_;
   bool closed_;
   const std::vector<Moments>& full_;
+  std::vector<Vec2> tangents_;  // element e's end tangent (polyline: its direction)
 };
 
 std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
@@ -337,6 +402,21 @@ CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, in
   return refineFoot(curve, p, pointAt(curve, s), iterations);
 }
 
+// Moves q by delta along its own element by one Gauss rule from q (the tangent rotated by the
+// angle increments, no libm call), when the move stays inside the element and turns by at
+// most kMaxTurnPerInterval (the rules' bound); false otherwise, q unchanged. The Newton steps of a projection are mostly such short moves.
+bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q) {
+  const double u = q.u + delta;
+  if (!(u >= 0.0 && u <= el.length)) return false;
+  const double turn = std::max(std::abs(el.curvatureAt(q.u)), std::abs(el.curvatureAt(u))) * std::abs(delta);
+  if (!(turn <= kMaxTurnPerInterval)) return false;
+  Moments m;
+  tangentInterval<false>(el, q.u, delta, turn, q.t, m);
+  q.r += m.t0;
+  q.u = u;
+  return true;
+}
+
 // The Newton iteration of projectFoot from the curve point q (element, u, r and t known).
 CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations) {
   const double total = curve.length();
@@ -363,7 +443,7 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
       break;
     }
     s = next;
-    q = pointAt(curve, s);
+    if (!stepWithin(el, delta, q)) q = pointAt(curve, s);
   }
   q.clamped = s <= 0.0 || s >= total;
   return q;
@@ -870,11 +950,13 @@ std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vect
   const std::vector<double> s = cumulativeLength(points);
   const double total = curve.length();
   const double scale = s.back() > 0.0 ? total / s.back() : 0.0;
-  double previous = 0.0;
+  CurvePoint previous = pointAt(curve, 0.0);
   for (std::size_t i = 0; i < points.size(); ++i) {
     // From the previous foot (the points are in order); where the polyline parameter points
     // elsewhere on the curve, from there too, and keep the nearer foot.
-    CurvePoint q = projectFoot(curve, points[i], previous, 12);
+    CurvePoint q = curve.model() == CurveModel::Polyline
+                       ? projectFoot(curve, points[i], previous.s(curve), 12)
+                       : refineFoot(curve, points[i], previous, 12);
     double d = (q.r - points[i]).norm();
     if (std::abs(s[i] * scale - q.s(curve)) > 0.02 * total) {
       const CurvePoint b = projectFoot(curve, points[i], s[i] * scale, 12);
@@ -885,7 +967,7 @@ std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vect
       }
     }
     out[i] = d;
-    previous = q.s(curve);
+    previous = q;
   }
   return out;
 }
