@@ -83,6 +83,12 @@ constexpr double kClosureWeight = 10.0;
 
 struct Moments {
   Vec2 t0{0, 0}, t1{0, 0}, t2{0, 0};  // int_0^u t(u') u'^k du'
+  Moments& operator+=(const Moments& o) {
+    t0 += o.t0;
+    t1 += o.t1;
+    t2 += o.t2;
+    return *this;
+  }
 };
 
 // (cos x, sin x) for |x| <= Gauss<Nodes>::maxTurn by their Taylor series, cut where the
@@ -366,13 +372,13 @@ std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
   return full;
 }
 
-// Foot of P on the curve by Newton on t(s) . (r(s) - P) = 0 from s, clamped to [0, L]. Once
-// the Newton step is below kTaylorStep (a converged warm start: the common case inside a
-// solve) the last step is taken on the local Taylor expansion of the clothoid instead of a new
-// Fresnel evaluation; its error, step^3 (kappa^2 + |kappa'|) / 6, is below rounding.
-constexpr double kTaylorStep = 1e-5;
+// Foot of P on the curve by Newton on t(s) . (r(s) - P) = 0 from s, clamped to [0, L]. A
+// Newton step below kConvergedStep of the length ends the iteration: the next one would be
+// ~ step^2 kappa, and the distance is stationary at the foot (its error is second order).
+constexpr double kConvergedStep = 1e-5;
 
-CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations);
+CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations,
+                      Moments* part = nullptr);
 
 CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int iterations) {
   const double total = curve.length();
@@ -404,23 +410,31 @@ CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, in
 
 // Moves q by delta along its own element by one Gauss rule from q (the tangent rotated by the
 // angle increments, no libm call), when the move stays inside the element and turns by at
-// most kMaxTurnPerInterval (the rules' bound); false otherwise, q unchanged. The Newton steps of a projection are mostly such short moves.
-bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q) {
+// most kMaxTurnPerInterval (the rules' bound); false otherwise, q unchanged. `part` (the
+// moments of q's element up to q) moves with it when `moments`. The Newton steps of a
+// projection are mostly such short moves.
+template <bool moments>
+bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q, Moments& part) {
   const double u = q.u + delta;
   if (!(u >= 0.0 && u <= el.length)) return false;
   const double turn = std::max(std::abs(el.curvatureAt(q.u)), std::abs(el.curvatureAt(u))) * std::abs(delta);
   if (!(turn <= kMaxTurnPerInterval)) return false;
   Moments m;
-  tangentInterval<false>(el, q.u, delta, turn, q.t, m);
+  tangentInterval<moments>(el, q.u, delta, turn, q.t, m);
   q.r += m.t0;
   q.u = u;
+  if constexpr (moments) part += m;
   return true;
 }
 
 // The Newton iteration of projectFoot from the curve point q (element, u, r and t known).
-CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations) {
+// With `part` (the tangent moments of q's element up to q), they are kept up to date.
+CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations,
+                      Moments* part) {
   const double total = curve.length();
   double s = q.s(curve);
+  Moments unused;
+  bool jumped = false;  // q was re-evaluated elsewhere on the curve: `part` must be recomputed
   for (int it = 0; it < iterations; ++it) {
     const ClothoidElement& el = curve.element(q.element);
     const Vec2 d = q.r - p;
@@ -432,19 +446,17 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
     const double next = std::clamp(s + step, 0.0, total);
     const double delta = next - s;
     if (std::abs(delta) <= 1e-13 * (1.0 + total)) break;
-    const double u = q.u + delta;
-    if (std::abs(delta) <= kTaylorStep * total && u >= 0.0 && u <= el.length) {
-      const Vec2 n = perp(q.t);
-      const double turn = delta * (kappa + 0.5 * el.curvatureSlope * delta);
-      q.r += delta * q.t + (0.5 * delta * delta * kappa) * n;
-      q.t = (1.0 - 0.5 * turn * turn) * q.t + (turn - turn * turn * turn / 6.0) * n;
-      q.u = u;
-      s = next;
-      break;
-    }
     s = next;
-    if (!stepWithin(el, delta, q)) q = pointAt(curve, s);
+    const bool moved = part != nullptr && !jumped ? stepWithin<true>(el, delta, q, *part)
+                                                  : stepWithin<false>(el, delta, q, unused);
+    if (!moved) {
+      q = pointAt(curve, s);
+      jumped = true;
+    }
+    if (std::abs(delta) <= kConvergedStep * total) break;
   }
+  if (part != nullptr && jumped)
+    *part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(q.element), q.u);
   q.clamped = s <= 0.0 || s >= total;
   return q;
 }
@@ -530,7 +542,7 @@ class SplineCost final : public ceres::CostFunction {
       sweepPoints(curve);
       for (std::size_t i = 1; i + 1 < np && !fixedFeet_; ++i) {
         foot_[i] = model_ == CurveModel::Polyline ? projectFoot(curve, points_[i], warm_[i], 4)
-                                                  : refineFoot(curve, points_[i], foot_[i], 4);
+                                                  : refineFoot(curve, points_[i], foot_[i], 4, &part_[i]);
         feet_[i] = foot_[i].s(curve);
       }
       if (!fixedFeet_) feet_[np - 1] = total;
@@ -550,7 +562,7 @@ class SplineCost final : public ceres::CostFunction {
       }
     }
     if (wantJac) {
-      const std::vector<Moments>& full = sweepMoments(curve);
+      const std::vector<Moments>& full = full_;
       const CurveJacobian cj(curve, closed_, full);
       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
       Eigen::Map<RowMajor> jac(jacobians[0], num_residuals(), static_cast<Eigen::Index>(parameters_));
@@ -625,73 +637,55 @@ class SplineCost final : public ceres::CostFunction {
     return distanceDirection(q, point).dot(q.r - point);
   }
 
-  // foot_[i] = the curve point at abscissa warm_[i], for all i, by one sweep along the curve:
-  // the tangent integrated over the intervals between consecutive abscissae, from each
-  // element's start node (one Gauss pass per interval instead of a Fresnel evaluation).
+  // foot_[i] = the curve point at abscissa warm_[i] and part_[i] its element's tangent
+  // moments up to it, for all i, and full_[e] the moments of every element, by one sweep
+  // along the curve: the tangent integrated over the intervals between consecutive abscissae
+  // from each element's start node (one Gauss pass per interval instead of a Fresnel
+  // evaluation). Projection then moves each foot and its moments a little (refineFoot).
   void sweepPoints(const AngleBasisCurve& curve) const {
     sortNearlySorted(order_, [this](std::size_t a, std::size_t b) { return warm_[a] < warm_[b]; });
     const std::size_t n = curve.elementCount();
     const auto& nodes = curve.nodeAbscissae();
+    // A polyline element is straight: no integration, the point is on its chord (and the
+    // Jacobian does not use moments).
+    const bool straight = model_ == CurveModel::Polyline;
+    full_.assign(n, Moments{});
     std::size_t e = 0;
     Moments acc;
     double at = 0.0;
     Vec2 t = curve.element(0).tangent(0.0);
+    auto nextElement = [&] {
+      if (!straight) integrateTangent<true>(curve.element(e), at, curve.lengths()[e], t, acc);
+      full_[e] = acc;
+      ++e;
+      acc = Moments{};
+      at = 0.0;
+      t = curve.element(e).tangent(0.0);
+    };
     for (const std::size_t i : order_) {
-      while (e + 1 < n && warm_[i] >= nodes[e + 1]) {
-        ++e;
-        acc = Moments{};
-        at = 0.0;
-        t = curve.element(e).tangent(0.0);
-      }
+      while (e + 1 < n && warm_[i] >= nodes[e + 1]) nextElement();
       const ClothoidElement& el = curve.element(e);
       const double u = std::clamp(warm_[i] - nodes[e], 0.0, el.length);
-      if (model_ != CurveModel::Polyline && u > at) {
-        integrateTangent<false>(el, at, u, t, acc);
+      if (!straight && u > at) {
+        integrateTangent<true>(el, at, u, t, acc);
         at = u;
       }
-      // A polyline element is straight: no integration, the point is on its chord.
-      const bool straight = model_ == CurveModel::Polyline;
       CurvePoint& q = foot_[i];
       q.element = e;
       q.u = straight ? u : at;
       q.t = t;
       q.r = straight ? Vec2(el.start + u * t) : Vec2(el.start + acc.t0);
       q.clamped = false;
+      part_[i] = acc;
     }
+    while (e + 1 < n) nextElement();
+    if (!straight) integrateTangent<true>(curve.element(e), at, curve.lengths()[e], t, acc);
+    full_[e] = acc;
     // The ends exactly (the curve's own nodes).
     foot_.front() = pointAt(curve, 0.0);
     foot_.back() = pointAt(curve, curve.length());
-  }
-
-  // Tangent moments at every foot (part_) and of every element (returned), accumulated along
-  // the curve in one sweep over the feet in order of arc length.
-  const std::vector<Moments>& sweepMoments(const AngleBasisCurve& curve) const {
-    full_.assign(curve.elementCount(), Moments{});
-    if (curve.model() == CurveModel::Polyline) return full_;
-    sortNearlySorted(order_, [this](std::size_t a, std::size_t b) { return before(a, b); });
-    std::size_t k = 0;
-    for (std::size_t e = 0; e < curve.elementCount(); ++e) {
-      const ClothoidElement& el = curve.element(e);
-      Moments acc;
-      double at = 0.0;
-      Vec2 t = el.tangent(0.0);
-      for (; k < order_.size() && foot_[order_[k]].element == e; ++k) {
-        const CurvePoint& q = foot_[order_[k]];
-        if (q.u > at) {
-          integrateTangent<true>(el, at, q.u, t, acc);
-          at = q.u;
-        }
-        part_[order_[k]] = acc;
-      }
-      integrateTangent<true>(el, at, curve.lengths()[e], t, acc);
-      full_[e] = acc;
-    }
-    return full_;
-  }
-  bool before(std::size_t a, std::size_t b) const {
-    const CurvePoint& p = foot_[a];
-    const CurvePoint& q = foot_[b];
-    return p.element < q.element || (p.element == q.element && p.u < q.u);
+    part_.front() = Moments{};
+    part_.back() = full_.back();
   }
 
   void closureJacobian(const AngleBasisCurve& curve, const CurveJacobian& cj,
