@@ -96,47 +96,62 @@ struct Moments {
 // x^12 / 12!; 0.03: x^9 / 9!, x^8 / 8! < 2e-17; 1e-3: x^7 / 7!, x^6 / 6!): the angle offsets
 // of Gauss nodes from the start of an interval, so that an interval costs no libm call.
 template <int Nodes>
-inline Vec2 smallAngleUnit(double x) {
+inline void smallAngleUnit(double x, double& cs, double& sn) {
   const double x2 = x * x;
   if constexpr (Nodes == 2) {
-    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0)), x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0)))};
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0)));
   } else if constexpr (Nodes == 3) {
-    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0))),
-            x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))))};
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0)));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))));
   } else if constexpr (Nodes == 4) {
-    return {1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
-                  x2 * (-1.0 / 3628800.0))))),
-            x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0)))))};
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+         x2 * (-1.0 / 3628800.0)))));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0)))));
   } else {
-    const double sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
-                      x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
-    const double cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
-                      x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
-    return {cs, sn};
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+         x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+         x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
   }
-}
-
-inline Vec2 rotate(const Vec2& t, const Vec2& by) {
-  return {t.x() * by.x() - t.y() * by.y(), t.y() * by.x() + t.x() * by.y()};
 }
 
 // One interval [x0, x0 + h] of element `el` (h of either sign) by the Nodes-point rule:
 // m += int t u^k du (k = 0 only unless `moments`); `t` is the unit tangent at x0 on entry and
-// at x0 + h on exit, carried by a small rotation (~1e-16 of drift per interval).
+// at x0 + h on exit, carried by a small rotation (~1e-16 of drift per interval). The angle
+// offsets are taken from x0 (d (kappa(x0) + kappa' d / 2), no cancellation against the
+// absolute angle). Scalar arithmetic: 2-vector temporaries here cost store-forwarding stalls.
 template <int Nodes, bool moments>
 inline void gaussInterval(const ClothoidElement& el, double x0, double h, Vec2& t, Moments& m) {
-  const double base = el.angle(x0);
+  const double k0 = el.curvatureAt(x0);
+  const double halfSlope = 0.5 * el.curvatureSlope;
+  const double tx = t.x(), ty = t.y();
+  double s0x = 0.0, s0y = 0.0, s1x = 0.0, s1y = 0.0, s2x = 0.0, s2y = 0.0;
   for (int g = 0; g < Nodes; ++g) {
-    const double x = x0 + Gauss<Nodes>::nodes[g] * h;
+    const double d = Gauss<Nodes>::nodes[g] * h;
     const double w = Gauss<Nodes>::weights[g] * h;
-    const Vec2 tg = rotate(t, smallAngleUnit<Nodes>(el.angle(x) - base));
-    m.t0 += w * tg;
+    double c, sn;
+    smallAngleUnit<Nodes>(d * (k0 + halfSlope * d), c, sn);
+    const double gx = tx * c - ty * sn, gy = ty * c + tx * sn;
+    s0x += w * gx;
+    s0y += w * gy;
     if constexpr (moments) {
-      m.t1 += (w * x) * tg;
-      m.t2 += (w * x * x) * tg;
+      const double wx = w * (x0 + d);
+      s1x += wx * gx;
+      s1y += wx * gy;
+      const double wxx = wx * (x0 + d);
+      s2x += wxx * gx;
+      s2y += wxx * gy;
     }
   }
-  t = rotate(t, smallAngleUnit<Nodes>(el.angle(x0 + h) - base));
+  m.t0 += Vec2(s0x, s0y);
+  if constexpr (moments) {
+    m.t1 += Vec2(s1x, s1y);
+    m.t2 += Vec2(s2x, s2y);
+  }
+  double c, sn;
+  smallAngleUnit<Nodes>(h * (k0 + halfSlope * h), c, sn);
+  t = Vec2(tx * c - ty * sn, ty * c + tx * sn);
 }
 
 // The same with the cheapest rule exact for an interval that turns by at most `turn` (<= 0.5).
