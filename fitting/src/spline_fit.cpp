@@ -30,6 +30,7 @@
 // (to ~1e-13) by a minimum-norm Newton projection onto r(L) = r0, theta(L) = theta0 + 2 pi k.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <Eigen/Dense>
@@ -393,7 +394,8 @@ std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
 constexpr double kConvergedStep = 1e-5;
 
 CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations,
-                      Moments* part = nullptr);
+                      Moments* part = nullptr, const std::vector<Moments>* full = nullptr,
+                      bool* partStale = nullptr);
 
 CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, int iterations) {
   const double total = curve.length();
@@ -442,10 +444,49 @@ bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q, Moments&
   return true;
 }
 
+// Moves q by delta into the element after or before its own, through the node between them
+// (its position and tangent are the elements' own), when the rest of the move is a short one
+// (stepWithin); false otherwise, q unchanged. With `part`, the moments of the new element up
+// to the new q replace it; moving back needs the previous element's whole moments `full`.
+bool crossNode(const AngleBasisCurve& curve, double delta, CurvePoint& q, Moments* part,
+               const std::vector<Moments>* full) {
+  const ClothoidElement& own = curve.element(q.element);
+  const double u = q.u + delta;
+  CurvePoint at;
+  Moments m;
+  double rest = 0.0;
+  if (u > own.length && q.element + 1 < curve.elementCount()) {
+    at.element = q.element + 1;
+    at.u = 0.0;
+    at.r = curve.element(at.element).start;
+    at.t = curve.element(at.element).tangent(0.0);
+    rest = u - own.length;
+  } else if (u < 0.0 && q.element > 0 && (part == nullptr || full != nullptr)) {
+    at.element = q.element - 1;
+    const ClothoidElement& previous = curve.element(at.element);
+    at.u = previous.length;
+    at.r = own.start;
+    at.t = previous.tangent(previous.length);
+    if (part != nullptr) m = (*full)[at.element];
+    rest = u;
+  } else {
+    return false;
+  }
+  const ClothoidElement& el = curve.element(at.element);
+  if (!(part != nullptr ? stepWithin<true>(el, rest, at, m) : stepWithin<false>(el, rest, at, m))) return false;
+  q = at;
+  if (part != nullptr) *part = m;
+  return true;
+}
+
 // The Newton iteration of projectFoot from the curve point q (element, u, r and t known).
-// With `part` (the tangent moments of q's element up to q), they are kept up to date.
+// With `part` (the tangent moments of q's element up to q), they are kept up to date; `full`
+// (the moments of every element) lets a foot move back across a node without recomputing.
+// A foot that had to be evaluated afresh elsewhere leaves `part` to be recomputed: then
+// *partStale is set (the moments are needed only if the step is accepted, and the feet of a
+// wild trial curve jump around elements that turn by thousands of radians).
 CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations,
-                      Moments* part) {
+                      Moments* part, const std::vector<Moments>* full, bool* partStale) {
   const double total = curve.length();
   double s = q.s(curve);
   Moments unused;
@@ -462,16 +503,20 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
     const double delta = next - s;
     if (std::abs(delta) <= 1e-13 * (1.0 + total)) break;
     s = next;
-    const bool moved = part != nullptr && !jumped ? stepWithin<true>(el, delta, q, *part)
-                                                  : stepWithin<false>(el, delta, q, unused);
+    Moments* moments = jumped ? nullptr : part;
+    const bool moved = (moments != nullptr ? stepWithin<true>(el, delta, q, *moments)
+                                           : stepWithin<false>(el, delta, q, unused)) ||
+                       crossNode(curve, delta, q, moments, full);
     if (!moved) {
       q = pointAt(curve, s);
       jumped = true;
     }
     if (std::abs(delta) <= kConvergedStep * total) break;
   }
-  if (part != nullptr && jumped)
-    *part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(q.element), q.u);
+  if (part != nullptr && jumped) {
+    if (partStale != nullptr) *partStale = true;
+    else *part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(q.element), q.u);
+  }
   q.clamped = s <= 0.0 || s >= total;
   return q;
 }
@@ -513,6 +558,7 @@ class SplineCost final : public ceres::CostFunction {
         foot_(points.size()),
         warm_(points.size(), 0.0),
         part_(points.size()),
+        stale_(new bool[points.size()]()),
         order_(points.size()) {
     // Fixed feet: two rows per point. Projected feet: two rows for each end, one (the
     // distance) for every interior point.
@@ -557,7 +603,7 @@ class SplineCost final : public ceres::CostFunction {
       sweepPoints(curve);
       for (std::size_t i = 1; i + 1 < np && !fixedFeet_; ++i) {
         foot_[i] = model_ == CurveModel::Polyline ? projectFoot(curve, points_[i], warm_[i], 4)
-                                                  : refineFoot(curve, points_[i], foot_[i], 4, &part_[i]);
+                                                  : refineFoot(curve, points_[i], foot_[i], 4, &part_[i], &full_, &stale_[i]);
         feet_[i] = foot_[i].s(curve);
       }
       if (!fixedFeet_) feet_[np - 1] = total;
@@ -577,6 +623,11 @@ class SplineCost final : public ceres::CostFunction {
       }
     }
     if (wantJac) {
+      for (std::size_t i = 0; i < np; ++i)
+        if (stale_[i]) {
+          part_[i] = tangentMoments(curve.element(foot_[i].element), foot_[i].u);
+          stale_[i] = false;
+        }
       const std::vector<Moments>& full = full_;
       const CurveJacobian cj(curve, closed_, full);
       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -692,6 +743,7 @@ class SplineCost final : public ceres::CostFunction {
       q.r = straight ? Vec2(el.start + u * t) : Vec2(el.start + acc.t0);
       q.clamped = false;
       part_[i] = acc;
+      stale_[i] = false;
     }
     while (e + 1 < n) nextElement();
     if (!straight) integrateTangent<true>(curve.element(e), at, curve.lengths()[e], t, acc);
@@ -737,6 +789,7 @@ class SplineCost final : public ceres::CostFunction {
   mutable std::vector<CurvePoint> foot_;
   mutable std::vector<double> warm_;
   mutable std::vector<Moments> part_;
+  std::unique_ptr<bool[]> stale_;  // part_[i] must be recomputed (refineFoot)
   mutable std::vector<std::size_t> order_;
   mutable std::vector<Moments> full_;
   mutable std::vector<double> lastParameters_;
@@ -856,6 +909,9 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   options.function_tolerance = settings.functionTolerance;
   options.gradient_tolerance = 1e-12;
   options.parameter_tolerance = 1e-9;
+  if (const char* e = std::getenv("SC_NONMONO")) options.use_nonmonotonic_steps = e[0] == '1';
+  if (const char* e = std::getenv("SC_TR")) options.initial_trust_region_radius = std::atof(e);
+  if (const char* e = std::getenv("SC_FTOL")) options.function_tolerance = std::atof(e);
   ceres::Problem::Options problemOptions;
   problemOptions.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Solver::Summary summary;
@@ -874,7 +930,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     if (!evaluates(fixed, p)) break;
     ceres::Problem problem(problemOptions);
     problem.AddResidualBlock(&fixed, nullptr, p.data());
-    options.max_num_iterations = settings.alternationIterations;
+    options.max_num_iterations = std::getenv("SC_P1") ? std::atoi(std::getenv("SC_P1")) : settings.alternationIterations;
     ceres::Solve(options, &problem, &summary);
     // Its result is a curve of finite points, which the projected cost evaluates too.
     startEvaluates = summary.termination_type != ceres::FAILURE;
