@@ -168,13 +168,18 @@ inline void tangentInterval(const ClothoidElement& el, double x0, double h, doub
 // a <= b in local abscissa; `t` is the unit tangent at a on entry and at b on exit. The
 // fitted points are in order along the curve, so the moments (and positions) at every foot
 // are accumulated in one sweep of short intervals (no libm call inside an element).
+constexpr int kMaxPieces = 4096;
+// The most an element may turn (rad) for integrateTangent to be accurate: a trial curve
+// that turns more (a wild step can make it 1e12 rad: found by the fuzzer) is not evaluated.
+constexpr double kMaxElementTurn = kMaxPieces * kMaxTurnPerInterval;
+
 template <bool moments>
 void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Moments& m) {
   if (!(b > a)) return;
   const double turn = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
-  // Clamped in floating point: a wild trial curve can turn 1e12 rad (found by the fuzzer).
+  // Clamped in floating point (tangentMoments of a foot of a wild curve).
   const double wanted = std::ceil(turn / kMaxTurnPerInterval);
-  const int pieces = wanted >= 1.0 ? (wanted < 4096.0 ? static_cast<int>(wanted) : 4096) : 1;
+  const int pieces = wanted >= 1.0 ? (wanted < kMaxPieces ? static_cast<int>(wanted) : kMaxPieces) : 1;
   const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;
@@ -582,6 +587,11 @@ class SplineCost final : public ceres::CostFunction {
       curve = unpackParameters(p, model_, closed_, elements_);
     } catch (const std::exception&) {
       return false;
+    }
+    for (std::size_t e = 0; e < elements_; ++e) {
+      const ClothoidElement& el = curve.element(e);
+      if (!(std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length))) * el.length <= kMaxElementTurn))
+        return false;
     }
     const double total = curve.length();
     const std::size_t np = points_.size();
