@@ -30,11 +30,12 @@
 // (to ~1e-13) by a minimum-norm Newton projection onto r(L) = r0, theta(L) = theta0 + 2 pi k.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 
 #include <Eigen/Dense>
-#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
 
 #include "fit_internal.h"
 
@@ -526,25 +527,7 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
   return q;
 }
 
-// Ends a solve that cannot meet its target: after three iterations its RMS (from Ceres' cost,
-// 1/2 sum r^2 over `points` residuals) is still above `rms` while a successful step gains
-// less than `gain` of the cost. Model selection only needs to know that this segment count is
-// not enough; the slow tail of such a solve would cost more than the rest of the fit.
-class HopelessStop final : public ceres::IterationCallback {
- public:
-  HopelessStop(double rms, std::size_t points, double gain)
-      : cost_(0.5 * rms * rms * static_cast<double>(points)), gain_(gain) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (s.iteration >= 3 && s.step_is_successful && s.cost > cost_ && s.cost_change < gain_ * s.cost)
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  double cost_, gain_;
-};
-
-class SplineCost final : public ceres::CostFunction {
+class SplineCost {
  public:
   // fixedFeet: the feet are fractions phi_i of the curve length, fixed during the solve, and
   // the residuals are the 2D differences r(phi_i L) - P_i (a smooth, well-posed problem used
@@ -569,14 +552,17 @@ class SplineCost final : public ceres::CostFunction {
     // distance) for every interior point.
     const std::size_t rows = fixedFeet ? 2 * points.size() : points.size() + 2;
     pointRows_ = rows;
-    set_num_residuals(static_cast<int>(rows + (closed ? 3 : 0)));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(parameters));
+    rows_ = static_cast<int>(rows + (closed ? 3 : 0));
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const Eigen::Map<const Eigen::VectorXd> p(parameters[0], static_cast<Eigen::Index>(parameters_));
+  int NumResiduals() const { return rows_; }
+  int NumParameters() const { return static_cast<int>(parameters_); }
+
+  // Residuals at the parameters `parameters` and, unless `jacobian` is null, their Jacobian
+  // (NumResiduals x NumParameters, column-major). False: not a curve that can be evaluated.
+  bool evaluate(const double* parameters, double* residuals, double* jacobian) const {
+    const Eigen::Map<const Eigen::VectorXd> p(parameters, static_cast<Eigen::Index>(parameters_));
     for (Eigen::Index i = 0; i < p.size(); ++i)
       if (!std::isfinite(p[i])) return false;
     // Lengths beyond e^30 or below e^-30 of the normalized stroke are not a curve.
@@ -596,7 +582,7 @@ class SplineCost final : public ceres::CostFunction {
     const double total = curve.length();
     const std::size_t np = points_.size();
     const double scale = total / std::max(feet_.back(), 1e-300);
-    const bool wantJac = jacobians != nullptr && jacobians[0] != nullptr;
+    const bool wantJac = jacobian != nullptr;
 
     // Feet: the ends, then every interior point (fixed fractions of the length, or projected).
     // Ceres evaluates the residuals of a candidate, then, if it is accepted, the Jacobian at the
@@ -640,8 +626,7 @@ class SplineCost final : public ceres::CostFunction {
         }
       const std::vector<Moments>& full = full_;
       const CurveJacobian cj(curve, closed_, full);
-      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      Eigen::Map<RowMajor> jac(jacobians[0], num_residuals(), static_cast<Eigen::Index>(parameters_));
+      Eigen::Map<Eigen::MatrixXd> jac(jacobian, rows_, static_cast<Eigen::Index>(parameters_));
       Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, static_cast<Eigen::Index>(parameters_));
       const std::size_t len0 = parameters_ - elements_;
       for (std::size_t i = 0; i < np; ++i) {
@@ -680,18 +665,15 @@ class SplineCost final : public ceres::CostFunction {
       // A polyline's seam is a joint: only its position closes.
       residuals[row + 2] = model_ != CurveModel::Polyline ? kClosureWeight * turn : 0.0;
     }
-    // A wild trial curve (lengths of e^30, curvatures of 1e12) can overflow; report it as an
-    // invalid point so that Ceres shrinks the step (a non-finite residual reported as valid
-    // makes Ceres log and abandon the solve).
-    // A Jacobian call that fails after its candidate's residuals succeeded makes Ceres log an
-    // error and stop, so an overflowing Jacobian entry (the point's moments of a wild curve)
-    // is zeroed instead: the step from it is poor, and the trust region rejects it.
-    const int rows = num_residuals();
-    for (int r = 0; r < rows; ++r)
+    // A wild trial curve (lengths of e^30, curvatures of 1e12) can overflow: it is invalid
+    // (the solver shrinks the step). The Jacobian is computed only at accepted points, whose
+    // residuals were finite, so an overflowing entry there (the point's moments of a wild
+    // curve) is zeroed instead: the step from it is poor, and the damping rejects it.
+    for (int r = 0; r < rows_; ++r)
       if (!std::isfinite(residuals[r])) return false;
     if (wantJac)
-      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(rows * parameters_); ++k)
-        if (!std::isfinite(jacobians[0][k])) jacobians[0][k] = 0.0;
+      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(rows_ * parameters_); ++k)
+        if (!std::isfinite(jacobian[k])) jacobian[k] = 0.0;
     return true;
   }
 
@@ -768,7 +750,7 @@ class SplineCost final : public ceres::CostFunction {
   void closureJacobian(const AngleBasisCurve& curve, const CurveJacobian& cj,
                        const std::vector<Moments>& full,
                        Eigen::Matrix<double, 2, Eigen::Dynamic>& pj,
-                       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& jac) const {
+                       Eigen::Map<Eigen::MatrixXd>& jac) const {
     const Eigen::Index row = static_cast<Eigen::Index>(pointRows_);
     const Vec2 gap = curve.nodePositions().back() - curve.origin();
     const bool closeAngle = model_ != CurveModel::Polyline;
@@ -794,6 +776,7 @@ class SplineCost final : public ceres::CostFunction {
   std::size_t parameters_;
   double turns_;
   std::size_t pointRows_ = 0;
+  int rows_ = 0;
   // Scratch of one evaluation (Ceres calls Evaluate from one thread here).
   mutable std::vector<double> feet_;
   mutable std::vector<CurvePoint> foot_;
@@ -885,12 +868,92 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& cur
   return jac;
 }
 
-// Whether `cost` can be evaluated at p. Ceres logs an error (to stderr, from a library) when
-// the starting point of a solve cannot be evaluated, so such a solve is not started.
-bool evaluates(const ceres::CostFunction& cost, const Eigen::VectorXd& p) {
-  std::vector<double> r(static_cast<std::size_t>(cost.num_residuals()));
-  const double* blocks[1] = {p.data()};
-  return cost.Evaluate(blocks, r.data(), nullptr);
+// Whether `cost` can be evaluated at p (a solve starts only from such a point).
+bool evaluates(const SplineCost& cost, const Eigen::VectorXd& p) {
+  std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
+  return cost.evaluate(p.data(), r.data(), nullptr);
+}
+
+// Levenberg-Marquardt by Ceres' TinySolver (ceres/tiny_solver.h): the same step, damping
+// schedule and Jacobi scaling as ceres::Solve with DENSE_NORMAL_CHOLESKY, without the
+// machinery of ceres::Problem, which costs as much as the evaluations themselves at this size
+// (32-64 points, ~10 parameters, a dozen solves per stroke). TinySolver has no iteration
+// callbacks and an absolute function tolerance only; this adapter adds both. TinySolver
+// evaluates the Jacobian exactly at the start and at every accepted point, so the adapter sees
+// each accepted cost there, and ends the solve by returning a zero Jacobian: its zero gradient
+// is TinySolver's GRADIENT_TOO_SMALL termination, at the accepted point. TinySolver ignores
+// a failed evaluation of a trial point; the adapter gives it infinite residuals instead, so
+// that its step is rejected and the damping grows.
+class SolverAdapter {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
+  enum class Stop { None, Converged, Hopeless };
+
+  // Converged: an accepted step gains at most `functionTolerance` of the cost. Hopeless (a
+  // solve that cannot meet its target; hopelessCost 0: never): from the third step on, an
+  // accepted step leaves the cost above `hopelessCost` and gains less than 1% of it. Model
+  // selection only needs to know that such a segment count is not enough; the slow tail of
+  // its solve would cost more than the rest of the fit.
+  SolverAdapter(const SplineCost& cost, double functionTolerance, double hopelessCost)
+      : cost_(cost), functionTolerance_(functionTolerance), hopelessCost_(hopelessCost) {}
+
+  int NumResiduals() const { return cost_.NumResiduals(); }
+  int NumParameters() const { return cost_.NumParameters(); }
+  Stop stop() const { return stop_; }
+
+  bool operator()(const double* p, double* residuals, double* jacobian) const {
+    const int rows = cost_.NumResiduals();
+    if (jacobian == nullptr) {  // a trial point
+      ++trials_;
+      if (!cost_.evaluate(p, residuals, nullptr))
+        std::fill_n(residuals, rows, std::numeric_limits<double>::infinity());
+      return true;
+    }
+    if (!cost_.evaluate(p, residuals, jacobian)) return false;
+    double cost = 0.0;
+    for (int r = 0; r < rows; ++r) cost += 0.5 * residuals[r] * residuals[r];
+    if (accepted_ > 0) {
+      const double gain = last_ - cost;
+      if (gain <= functionTolerance_ * last_) stop_ = Stop::Converged;
+      else if (hopelessCost_ > 0.0 && trials_ >= 3 && cost > hopelessCost_ && gain < kHopelessGain * cost)
+        stop_ = Stop::Hopeless;
+      if (stop_ != Stop::None) std::fill_n(jacobian, static_cast<std::size_t>(rows) * NumParameters(), 0.0);
+    }
+    last_ = cost;
+    ++accepted_;
+    return true;
+  }
+
+ private:
+  static constexpr double kHopelessGain = 1e-2;
+  const SplineCost& cost_;
+  double functionTolerance_, hopelessCost_;
+  mutable int trials_ = 0, accepted_ = 0;
+  mutable double last_ = 0.0;
+  mutable Stop stop_ = Stop::None;
+};
+
+struct SolveOutcome {
+  int iterations = 0;  // Levenberg-Marquardt steps tried
+  bool converged = false;
+};
+
+// Minimizes `cost` from p (which must evaluate) for at most maxIterations steps.
+SolveOutcome solve(const SplineCost& cost, Eigen::VectorXd& p, int maxIterations,
+                   double functionTolerance, double hopelessCost) {
+  using Solver = ceres::TinySolver<SolverAdapter>;
+  const SolverAdapter adapter(cost, functionTolerance, hopelessCost);
+  Solver solver;
+  solver.options.max_num_iterations = maxIterations + 1;  // its loop counts from 1
+  solver.options.gradient_tolerance = 1e-12;
+  solver.options.parameter_tolerance = 1e-9;
+  solver.options.function_tolerance = 0.0;  // relative, in the adapter
+  const Solver::Summary& summary = solver.Solve(adapter, &p);
+  SolveOutcome out;
+  out.iterations = summary.iterations;
+  out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && adapter.stop() != SolverAdapter::Stop::Hopeless;
+  return out;
 }
 
 SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve& initial,
@@ -905,29 +968,10 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     turns = std::round((initial.nodeAngle(elements) - initial.startAngle()) /
                        (2.0 * std::numbers::pi));
   }
-  ceres::Solver::Options options;
-  // Normal equations: the problems are small (a few dozen rows, ~10 columns) and Jacobi-scaled;
-  // Cholesky of J^T J is ~15% faster than QR of J at the same iterates.
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  // Ceres logs an error (to stderr, whatever logging_type says) when it gives up after a few
-  // consecutive steps it cannot evaluate; a wild step of this fit (a length of e^30) is simply
-  // rejected and the trust region shrinks, until the iteration limit.
-  options.max_num_consecutive_invalid_steps = 1000;
-  options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = settings.functionTolerance;
-  options.gradient_tolerance = 1e-12;
-  options.parameter_tolerance = 1e-9;
-  if (const char* e = std::getenv("SC_NONMONO")) options.use_nonmonotonic_steps = e[0] == '1';
-  if (const char* e = std::getenv("SC_TR")) options.initial_trust_region_radius = std::atof(e);
-  if (const char* e = std::getenv("SC_FTOL")) options.function_tolerance = std::atof(e);
-  ceres::Problem::Options problemOptions;
-  problemOptions.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Solver::Summary summary;
   int iterations = 0;
-  HopelessStop hopeless(settings.stopAboveRms, points.size(), 1e-2);
-  if (settings.stopAboveRms > 0.0) options.callbacks.push_back(&hopeless);
+  bool converged = false;
+  // The hopeless rule's cost: 1/2 sum r^2 over the points' residuals at RMS stopAboveRms.
+  const double hopelessCost = 0.5 * settings.stopAboveRms * settings.stopAboveRms * static_cast<double>(points.size());
 
   // Phase 1: fixed feet (fractions of the length), alternated with re-projection. Robust far
   // from the optimum: the curve must visit the points in order, so it cannot loop or stretch.
@@ -938,13 +982,9 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     SplineCost fixed(points, settings.model, settings.closed, elements,
                      static_cast<std::size_t>(p.size()), turns, phi, true);
     if (!evaluates(fixed, p)) break;
-    ceres::Problem problem(problemOptions);
-    problem.AddResidualBlock(&fixed, nullptr, p.data());
-    options.max_num_iterations = std::getenv("SC_P1") ? std::atoi(std::getenv("SC_P1")) : settings.alternationIterations;
-    ceres::Solve(options, &problem, &summary);
+    iterations += solve(fixed, p, settings.alternationIterations, settings.functionTolerance, hopelessCost).iterations;
     // Its result is a curve of finite points, which the projected cost evaluates too.
-    startEvaluates = summary.termination_type != ceres::FAILURE;
-    iterations += static_cast<int>(summary.iterations.size());
+    startEvaluates = true;
     AngleBasisCurve curve;
     try {
       curve = unpackParameters(p, settings.model, settings.closed, elements);
@@ -966,14 +1006,12 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   SplineCost cost(points, settings.model, settings.closed, elements,
                   static_cast<std::size_t>(p.size()), turns, feet);
   if (startEvaluates || evaluates(cost, p)) {
-    ceres::Problem problem(problemOptions);
-    problem.AddResidualBlock(&cost, nullptr, p.data());
-    options.max_num_iterations = settings.maxIterations;
-    ceres::Solve(options, &problem, &summary);
-    iterations += static_cast<int>(summary.iterations.size());
+    const SolveOutcome outcome = solve(cost, p, settings.maxIterations, settings.functionTolerance, hopelessCost);
+    iterations += outcome.iterations;
+    converged = outcome.converged;
   }
   result.iterations = iterations;
-  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.converged = converged;
 
   // Errors on the fitted points, feet projected from fractions of the length.
   auto finish = [&](const Eigen::VectorXd& params, const std::vector<double>& fractions,
