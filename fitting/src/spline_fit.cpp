@@ -244,10 +244,38 @@ class CurveJacobian {
       : curve_(curve), closed_(closed), full_(full) {
     // The element end tangents (start tangents for polylines) that every later point uses:
     // one sincos per element instead of one per element and point.
-    tangents_.reserve(curve.elementCount());
-    for (std::size_t e = 0; e < curve.elementCount(); ++e) {
+    const std::size_t n = curve.elementCount();
+    tangents_.reserve(n);
+    for (std::size_t e = 0; e < n; ++e) {
       const ClothoidElement& el = curve.element(e);
       tangents_.push_back(el.tangent(curve.model() == CurveModel::Polyline ? 0.0 : el.length));
+    }
+    // The columns of an element e before the point's own are affine in the point's position
+    // r: a + b perp(r), for the element's first coordinate (the rising side of the previous
+    // element, the falling side of this one, the rotation about the node of everything after
+    // it) and for its log length (its end tangent, its change of shape, the rotation). The
+    // constants a, b are the same for all points.
+    if (curve.model() == CurveModel::Polyline) return;
+    const auto& lengths = curve.lengths();
+    const auto& k = curve.coordinates();
+    const auto& nodes = curve.nodePositions();
+    coordAffine_.resize(n);
+    lengthAffine_.resize(n);
+    for (std::size_t e = 0; e < n; ++e) {
+      const double l = lengths[e];
+      const Moments& f = full[e];
+      if (curve.model() == CurveModel::Clothoid) {
+        const double g = 0.5 * ((e > 0 ? lengths[e - 1] : 0.0) + l);
+        Vec2 a = perp(base(e) * f.t0 + f.t1 - f.t2 / (2.0 * l)) - g * perp(nodes[e + 1]);
+        if (e > 0) a += riseFull(e - 1);
+        coordAffine_[e] = {a, g};
+        const double mean = 0.5 * (k[e] + k[e + 1]);
+        const Vec2 d = tangents_[e] - ((k[e + 1] - k[e]) / (2.0 * l * l)) * perp(f.t2) - mean * perp(nodes[e + 1]);
+        lengthAffine_[e] = {l * d, l * mean};
+      } else {
+        coordAffine_[e] = {perp(f.t1) - l * perp(nodes[e + 1]), l};
+        lengthAffine_[e] = {l * (tangents_[e] - k[e] * perp(nodes[e + 1])), l * k[e]};
+      }
     }
   }
 
@@ -262,7 +290,6 @@ class CurveJacobian {
   void position(std::size_t ep, double u, bool atEnd, const Vec2& r, const Moments& part,
                 Eigen::Ref<Eigen::Matrix<double, 2, Eigen::Dynamic>> jac) const {
     const AngleBasisCurve& c = curve_;
-    const std::size_t n = c.elementCount();
     const std::size_t m = c.coordinateCount();
     const auto& lengths = c.lengths();
     const auto& k = c.coordinates();
@@ -281,59 +308,29 @@ class CurveJacobian {
 
     switch (c.model()) {
       case CurveModel::Clothoid: {
-        auto ginf = [&](std::size_t j) {
-          return 0.5 * ((j > 0 ? lengths[j - 1] : 0.0) + (j < n ? lengths[j] : 0.0));
-        };
-        auto base = [&](std::size_t j) { return j > 0 ? 0.5 * lengths[j - 1] : 0.0; };
-        // R int over element e of t G_j for j = e (falling side) and j = e + 1 (rising side).
-        auto fallFull = [&](std::size_t e) {
-          const Moments& f = full_[e];
-          return perp(base(e) * f.t0 + f.t1 - f.t2 / (2.0 * lengths[e]));
-        };
-        auto riseFull = [&](std::size_t e) { return perp(full_[e].t2 / (2.0 * lengths[e])); };
-        for (std::size_t j = 0; j <= std::min(ep + 1, m - 1); ++j) {
-          Vec2 col(0, 0);
-          if (j < ep) {
-            if (j >= 1) col += riseFull(j - 1);
-            col += fallFull(j) + ginf(j) * perp(r - nodes[j + 1]);
-          } else if (j == ep) {
-            if (j >= 1) col += riseFull(j - 1);
-            col += perp(base(j) * part.t0 + part.t1 - part.t2 / (2.0 * lengths[j]));
-          } else {  // j == ep + 1
-            col += perp(part.t2 / (2.0 * lengths[ep]));
-          }
-          jac.col(coordCol(j)) += col;
-        }
-        for (std::size_t e = 0; e <= ep; ++e) {
-          const double l = lengths[e];
-          const double dk = k[e + 1] - k[e];
-          Vec2 d(0, 0);
-          if (e < ep) {
-            d = tangents_[e] - (dk / (2.0 * l * l)) * perp(full_[e].t2) +
-                (0.5 * (k[e] + k[e + 1])) * perp(r - nodes[e + 1]);
-          } else {
-            d = -(dk / (2.0 * l * l)) * perp(part.t2);
-            if (atEnd) d += own.tangent(u);
-          }
-          jac.col(static_cast<Eigen::Index>(len0 + e)) = l * d;
-        }
+        const Vec2 pr = perp(r);
+        for (std::size_t j = 0; j < ep; ++j) jac.col(coordCol(j)) = coordAffine_[j].at(pr);
+        // The point's own element: the falling side of its first node, the rising side of its
+        // second (and the rising side of the previous element into the first).
+        Vec2 first = perp(base(ep) * part.t0 + part.t1 - part.t2 / (2.0 * lengths[ep]));
+        if (ep > 0) first += riseFull(ep - 1);
+        jac.col(coordCol(ep)) = first;
+        jac.col(coordCol(ep + 1)) += perp(part.t2 / (2.0 * lengths[ep]));  // c_N may be c_0
+        for (std::size_t e = 0; e < ep; ++e)
+          jac.col(static_cast<Eigen::Index>(len0 + e)) = lengthAffine_[e].at(pr);
+        const double l = lengths[ep];
+        Vec2 d = -((k[ep + 1] - k[ep]) / (2.0 * l * l)) * perp(part.t2);
+        if (atEnd) d += own.tangent(u);
+        jac.col(static_cast<Eigen::Index>(len0 + ep)) = l * d;
         break;
       }
       case CurveModel::Arcs: {
-        for (std::size_t j = 0; j <= ep; ++j) {
-          Vec2 col = j < ep ? Vec2(perp(full_[j].t1) + lengths[j] * perp(r - nodes[j + 1]))
-                            : Vec2(perp(part.t1));
-          jac.col(coordCol(j)) = col;
-        }
-        for (std::size_t e = 0; e <= ep; ++e) {
-          Vec2 d(0, 0);
-          if (e < ep) {
-            d = tangents_[e] + k[e] * perp(r - nodes[e + 1]);
-          } else if (atEnd) {
-            d = own.tangent(u);
-          }
-          jac.col(static_cast<Eigen::Index>(len0 + e)) = lengths[e] * d;
-        }
+        const Vec2 pr = perp(r);
+        for (std::size_t j = 0; j < ep; ++j) jac.col(coordCol(j)) = coordAffine_[j].at(pr);
+        jac.col(coordCol(ep)) = perp(part.t1);
+        for (std::size_t e = 0; e < ep; ++e)
+          jac.col(static_cast<Eigen::Index>(len0 + e)) = lengthAffine_[e].at(pr);
+        if (atEnd) jac.col(static_cast<Eigen::Index>(len0 + ep)) = lengths[ep] * own.tangent(u);
         break;
       }
       case CurveModel::Polyline: {
@@ -381,10 +378,21 @@ class CurveJacobian {
   }
 
  private:
+  // R int over element e of t G_j for the coordinate at its end (the rising side).
+  Vec2 riseFull(std::size_t e) const { return perp(full_[e].t2 / (2.0 * curve_.lengths()[e])); }
+  // Half the length of the element before node j (the offset of G_j's falling side).
+  double base(std::size_t j) const { return j > 0 ? 0.5 * curve_.lengths()[j - 1] : 0.0; }
+
+  struct Affine {
+    Vec2 a{0, 0};
+    double b = 0.0;
+    Vec2 at(const Vec2& perpR) const { return a + b * perpR; }
+  };
   const AngleBasisCurve& curve_;
   bool closed_;
   const std::vector<Moments>& full_;
   std::vector<Vec2> tangents_;  // element e's end tangent (polyline: its direction)
+  std::vector<Affine> coordAffine_, lengthAffine_;
 };
 
 std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
