@@ -402,9 +402,12 @@ std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
   return full;
 }
 
-// Foot of P on the curve by Newton on t(s) . (r(s) - P) = 0 from s, clamped to [0, L]. A
-// Newton step below kConvergedStep of the length ends the iteration: the next one would be
-// ~ step^2 kappa, and the distance is stationary at the foot (its error is second order).
+// Foot of P on the curve by Newton on f(s) = t(s) . (r(s) - P) = 0 from s, clamped to
+// [0, L]. The iteration ends once the foot's remaining error, bounded by Newton's quadratic
+// term step^2 |f'' / 2 f'| <= step^2 (|kappa| + |kappa'| (|d| + |step|)) (d = r - P; the
+// bound holds near the curve, |kappa d| < 1/2, the rest is clamped), is below kConvergedStep
+// of the length: the signed distance is stationary at the foot (its error is
+// error^2 |kappa| / 2, ~1e-10 here), and so one step usually suffices inside a solve.
 constexpr double kConvergedStep = 1e-5;
 
 CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q, int iterations,
@@ -525,7 +528,10 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
       q = pointAt(curve, s);
       jumped = true;
     }
-    if (std::abs(delta) <= kConvergedStep * total) break;
+    const ClothoidElement& now = curve.element(q.element);
+    const double remaining = delta * delta * (std::abs(now.curvatureAt(q.u)) +
+                                              std::abs(now.curvatureSlope) * (d.norm() + std::abs(delta)));
+    if (remaining <= kConvergedStep * total) break;
   }
   if (part != nullptr && jumped) {
     if (partStale != nullptr) *partStale = true;
