@@ -230,7 +230,7 @@ CurvePoint pointAt(const AngleBasisCurve& curve, double s) {
   } else {
     q.element = curve.elementAt(std::max(s, 0.0));
     q.u = std::max(s, 0.0) - curve.nodeAbscissae()[q.element];
-    q.r = curve.element(q.element).position(q.u);
+    q.r = q.u > 0.0 ? curve.element(q.element).position(q.u) : curve.element(q.element).start;
   }
   q.t = curve.element(q.element).tangent(q.u);
   return q;
@@ -539,6 +539,43 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
   }
   q.clamped = s <= 0.0 || s >= total;
   return q;
+}
+
+// The feet of points[i] (i = 1 .. n - 2; the ends are left default) projected from the
+// abscissae s[i]: the starting curve points by one sweep along the curve where s increases
+// (one Gauss interval per point instead of a Fresnel evaluation), then Newton.
+std::vector<CurvePoint> projectFeet(const AngleBasisCurve& curve, const std::vector<Vec2>& points,
+                                    const std::vector<double>& s, int iterations) {
+  std::vector<CurvePoint> out(points.size());
+  const double total = curve.length();
+  if (curve.model() == CurveModel::Polyline) {
+    for (std::size_t i = 1; i + 1 < points.size(); ++i) out[i] = projectFoot(curve, points[i], s[i], iterations);
+    return out;
+  }
+  const auto& nodes = curve.nodeAbscissae();
+  const std::size_t n = curve.elementCount();
+  CurvePoint at = pointAt(curve, 0.0);
+  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+    const double si = std::clamp(s[i], 0.0, total);
+    CurvePoint start;
+    if (si < at.s(curve)) {
+      start = pointAt(curve, si);  // out of order: on its own
+    } else {
+      while (at.element + 1 < n && si >= nodes[at.element + 1]) {
+        const ClothoidElement& next = curve.element(at.element + 1);
+        at = CurvePoint{at.element + 1, 0.0, next.start, next.tangent(0.0)};
+      }
+      const ClothoidElement& el = curve.element(at.element);
+      const double u = std::min(si - nodes[at.element], el.length);
+      Moments m;
+      integrateTangent<false>(el, at.u, u, at.t, m);
+      at.r += m.t0;
+      at.u = std::max(at.u, u);
+      start = at;
+    }
+    out[i] = refineFoot(curve, points[i], start, iterations);
+  }
+  return out;
 }
 
 class SplineCost {
@@ -1006,8 +1043,10 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
       break;
     }
     const double total = curve.length();
-    for (std::size_t i = 1; i + 1 < points.size(); ++i)
-      phi[i] = projectFoot(curve, points[i], phi[i] * total, 8).s(curve) / total;
+    std::vector<double> s(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) s[i] = phi[i] * total;
+    const std::vector<CurvePoint> projected = projectFeet(curve, points, s, 8);
+    for (std::size_t i = 1; i + 1 < points.size(); ++i) phi[i] = projected[i].s(curve) / total;
     // Feet stay in order (a stroke is drawn in order).
     for (std::size_t i = 1; i < phi.size(); ++i) phi[i] = std::max(phi[i], phi[i - 1]);
   }
@@ -1037,11 +1076,12 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     }
     if (settings.closed) out.curve = projectClosure(out.curve, turns);
     const double total = out.curve.length();
+    std::vector<double> s(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) s[i] = fractions[i] * total;
+    const std::vector<CurvePoint> projected = projectFeet(out.curve, points, s, 8);
     double sum = 0.0, worst = 0.0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      const double s = i == 0 ? 0.0 : (i + 1 == points.size() ? total : fractions[i] * total);
-      const CurvePoint q = i > 0 && i + 1 < points.size() ? projectFoot(out.curve, points[i], s, 8)
-                                                          : pointAt(out.curve, s);
+      const CurvePoint q = i > 0 && i + 1 < points.size() ? projected[i] : pointAt(out.curve, i == 0 ? 0.0 : total);
       const double d = (q.r - points[i]).norm();
       sum += d * d;
       worst = std::max(worst, d);
