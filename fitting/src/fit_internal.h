@@ -100,7 +100,7 @@ struct SplineEvaluation {
   Eigen::MatrixXd jacobian;  // rows = residuals, columns = parameters
 };
 Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed);
-AngleBasisCurve unpackParameters(const Eigen::VectorXd& p, CurveModel model, bool closed,
+AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
                                  std::size_t elements);
 // Jacobian of r(s) with respect to p at the foot described by (element, local u), computed by
 // the moments of the tangent (the geometry library's positionJacobian, specialized so that all

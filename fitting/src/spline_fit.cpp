@@ -678,7 +678,8 @@ class SplineCost {
       const std::vector<Moments>& full = full_;
       const CurveJacobian cj(curve, closed_, full);
       Eigen::Map<Eigen::MatrixXd> jac(jacobian, rows_, static_cast<Eigen::Index>(parameters_));
-      Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, static_cast<Eigen::Index>(parameters_));
+      Eigen::Matrix<double, 2, Eigen::Dynamic>& pj = pointJacobian_;
+      pj.resize(2, static_cast<Eigen::Index>(parameters_));
       const std::size_t len0 = parameters_ - elements_;
       for (std::size_t i = 0; i < np; ++i) {
         const CurvePoint& q = foot_[i];
@@ -701,7 +702,8 @@ class SplineCost {
           jac.row(row) = pj.row(0);
           jac.row(row + 1) = pj.row(1);
         } else {
-          jac.row(static_cast<Eigen::Index>(i + 1)) = distanceDirection(q, points_[i]).transpose() * pj;
+          const Vec2 n = distanceDirection(q, points_[i]);
+          jac.row(static_cast<Eigen::Index>(i + 1)) = n.x() * pj.row(0) + n.y() * pj.row(1);
         }
       }
       if (closed_) closureJacobian(curve, cj, full, pj, jac);
@@ -837,6 +839,7 @@ class SplineCost {
   mutable std::vector<std::size_t> order_;
   mutable std::vector<Moments> full_;
   mutable std::vector<double> lastParameters_;
+  mutable Eigen::Matrix<double, 2, Eigen::Dynamic> pointJacobian_;
   mutable bool haveFeet_ = false;
 };
 
@@ -894,7 +897,7 @@ Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed) {
   return p;
 }
 
-AngleBasisCurve unpackParameters(const Eigen::VectorXd& p, CurveModel model, bool closed,
+AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
                                  std::size_t elements) {
   std::size_t m = coordinateCount(model, elements);
   const bool shared = closed && model == CurveModel::Clothoid;
