@@ -38,48 +38,12 @@
 #include <ceres/tiny_solver.h>
 
 #include "fit_internal.h"
+#include "tangent_quadrature.h"
 
 namespace sc::fit_detail {
 namespace {
 
-// Gauss-Legendre rules on [0, 1] for the tangent integrals int t(u) u^k du (k <= 2). The
-// n-point rule's relative error on t = exp(i theta) over an interval that turns by `turn` is
-// c_n turn^(2n), c_n = (n!)^4 / ((2n + 1) ((2n)!)^3): c_2 = 2.3e-4, c_3 = 5.0e-7,
-// c_4 = 5.6e-10, c_5 = 3.9e-13. Each rule is used up to the turn where that is ~3e-16, so
-// the cheapest one that is exact to rounding integrates each interval (most intervals
-// between consecutive feet turn by 0.01-0.1, most Newton moves of a foot by < 1e-3).
-template <int Nodes>
-struct Gauss;
-template <>
-struct Gauss<2> {
-  static constexpr double maxTurn = 1e-3;
-  static constexpr double nodes[2] = {0.21132486540518713, 0.78867513459481287};
-  static constexpr double weights[2] = {0.5, 0.5};
-};
-template <>
-struct Gauss<3> {
-  static constexpr double maxTurn = 0.03;
-  static constexpr double nodes[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-  static constexpr double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
-};
-template <>
-struct Gauss<4> {
-  static constexpr double maxTurn = 0.15;
-  static constexpr double nodes[4] = {0.069431844202973712, 0.33000947820757187,
-                                      0.66999052179242813, 0.93056815579702629};
-  static constexpr double weights[4] = {0.17392742256872693, 0.32607257743127307,
-                                        0.32607257743127307, 0.17392742256872693};
-};
-template <>
-struct Gauss<5> {
-  static constexpr double maxTurn = 0.5;
-  static constexpr double nodes[5] = {0.046910077030668004, 0.23076534494715845, 0.5,
-                                      0.76923465505284155, 0.95308992296933200};
-  static constexpr double weights[5] = {0.11846344252809454, 0.23931433524968324,
-                                        0.28444444444444444, 0.23931433524968324,
-                                        0.11846344252809454};
-};
-constexpr double kMaxTurnPerInterval = Gauss<5>::maxTurn;
+constexpr double kMaxTauPerInterval = Gauss<5>::maxTau;
 // Weight of the closure penalty residuals relative to a point residual (normalized units).
 constexpr double kClosureWeight = 10.0;
 
@@ -92,31 +56,6 @@ struct Moments {
     return *this;
   }
 };
-
-// (cos x, sin x) for |x| <= Gauss<Nodes>::maxTurn by their Taylor series, cut where the
-// first omitted term is below 3e-17 (|x| <= 0.5: x^15 / 15!, x^16 / 16!; 0.15: x^11 / 11!,
-// x^12 / 12!; 0.03: x^9 / 9!, x^8 / 8! < 2e-17; 1e-3: x^7 / 7!, x^6 / 6!): the angle offsets
-// of Gauss nodes from the start of an interval, so that an interval costs no libm call.
-template <int Nodes>
-inline void smallAngleUnit(double x, double& cs, double& sn) {
-  const double x2 = x * x;
-  if constexpr (Nodes == 2) {
-    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0));
-    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0)));
-  } else if constexpr (Nodes == 3) {
-    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0)));
-    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))));
-  } else if constexpr (Nodes == 4) {
-    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
-         x2 * (-1.0 / 3628800.0)))));
-    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0)))));
-  } else {
-    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
-         x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
-    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
-         x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
-  }
-}
 
 // One interval [x0, x0 + h] of element `el` (h of either sign) by the Nodes-point rule:
 // m += int t u^k du (k = 0 only unless `moments`); `t` is the unit tangent at x0 on entry and
@@ -156,12 +95,15 @@ inline void gaussInterval(const ClothoidElement& el, double x0, double h, Vec2& 
   t = Vec2(tx * c - ty * sn, ty * c + tx * sn);
 }
 
-// The same with the cheapest rule exact for an interval that turns by at most `turn` (<= 0.5).
+// The same with the cheapest rule accurate on the interval (gaussFits: kappaH is its largest
+// |curvature| times |h|, rootSlopeH sqrt|curvature slope| times |h|; the 5-point rule when
+// none of the others fits, which needs quadratureTau <= 0.5).
 template <bool moments>
-inline void tangentInterval(const ClothoidElement& el, double x0, double h, double turn, Vec2& t, Moments& m) {
-  if (turn <= Gauss<2>::maxTurn) gaussInterval<2, moments>(el, x0, h, t, m);
-  else if (turn <= Gauss<3>::maxTurn) gaussInterval<3, moments>(el, x0, h, t, m);
-  else if (turn <= Gauss<4>::maxTurn) gaussInterval<4, moments>(el, x0, h, t, m);
+inline void tangentInterval(const ClothoidElement& el, double x0, double h, double kappaH,
+                            double rootSlopeH, Vec2& t, Moments& m) {
+  if (gaussFits<2>(kappaH, rootSlopeH)) gaussInterval<2, moments>(el, x0, h, t, m);
+  else if (gaussFits<3>(kappaH, rootSlopeH)) gaussInterval<3, moments>(el, x0, h, t, m);
+  else if (gaussFits<4>(kappaH, rootSlopeH)) gaussInterval<4, moments>(el, x0, h, t, m);
   else gaussInterval<5, moments>(el, x0, h, t, m);
 }
 
@@ -170,21 +112,24 @@ inline void tangentInterval(const ClothoidElement& el, double x0, double h, doub
 // fitted points are in order along the curve, so the moments (and positions) at every foot
 // are accumulated in one sweep of short intervals (no libm call inside an element).
 constexpr int kMaxPieces = 4096;
-// The most an element may turn (rad) for integrateTangent to be accurate: a trial curve
-// that turns more (a wild step can make it 1e12 rad: found by the fuzzer) is not evaluated.
-constexpr double kMaxElementTurn = kMaxPieces * kMaxTurnPerInterval;
+// The largest quadratureTau of an element for integrateTangent to be accurate (an element that
+// turns by ~2000 rad): a trial curve with a larger one (a wild step can make an element turn
+// by 1e12 rad: found by the fuzzer) is not evaluated.
+constexpr double kMaxElementTau = kMaxPieces * kMaxTauPerInterval;
 
 template <bool moments>
 void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Moments& m) {
   if (!(b > a)) return;
-  const double turn = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
+  const double kappaH = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
+  const double rootSlopeH = std::sqrt(std::abs(el.curvatureSlope)) * (b - a);
+  const double tau = kappaH + Gauss<5>::slopeFactor * rootSlopeH;
   // Clamped in floating point (tangentMoments of a foot of a wild curve).
-  const double wanted = std::ceil(turn / kMaxTurnPerInterval);
+  const double wanted = std::ceil(tau / kMaxTauPerInterval);
   const int pieces = wanted >= 1.0 ? (wanted < kMaxPieces ? static_cast<int>(wanted) : kMaxPieces) : 1;
   const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;
-    tangentInterval<moments>(el, x0, p + 1 == pieces ? b - x0 : h, turn / pieces, t, m);
+    tangentInterval<moments>(el, x0, p + 1 == pieces ? b - x0 : h, kappaH / pieces, rootSlopeH / pieces, t, m);
   }
 }
 
@@ -443,18 +388,19 @@ CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, in
 }
 
 // Moves q by delta along its own element by one Gauss rule from q (the tangent rotated by the
-// angle increments, no libm call), when the move stays inside the element and turns by at
-// most kMaxTurnPerInterval (the rules' bound); false otherwise, q unchanged. `part` (the
+// angle increments, no libm call), when the move stays inside the element and is short (its
+// quadratureTau at most kMaxTauPerInterval, the rules' bound); false otherwise, q unchanged. `part` (the
 // moments of q's element up to q) moves with it when `moments`. The Newton steps of a
 // projection are mostly such short moves.
 template <bool moments>
 bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q, Moments& part) {
   const double u = q.u + delta;
   if (!(u >= 0.0 && u <= el.length)) return false;
-  const double turn = std::max(std::abs(el.curvatureAt(q.u)), std::abs(el.curvatureAt(u))) * std::abs(delta);
-  if (!(turn <= kMaxTurnPerInterval)) return false;
+  const double kappaH = std::max(std::abs(el.curvatureAt(q.u)), std::abs(el.curvatureAt(u))) * std::abs(delta);
+  const double rootSlopeH = std::sqrt(std::abs(el.curvatureSlope)) * std::abs(delta);
+  if (!gaussFits<5>(kappaH, rootSlopeH)) return false;
   Moments m;
-  tangentInterval<moments>(el, q.u, delta, turn, q.t, m);
+  tangentInterval<moments>(el, q.u, delta, kappaH, rootSlopeH, q.t, m);
   q.r += m.t0;
   q.u = u;
   if constexpr (moments) part += m;
@@ -627,8 +573,8 @@ class SplineCost {
     }
     for (std::size_t e = 0; e < elements_; ++e) {
       const ClothoidElement& el = curve.element(e);
-      if (!(std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length))) * el.length <= kMaxElementTurn))
-        return false;
+      const double kappa = std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length)));
+      if (!(quadratureTau(kappa, el.curvatureSlope, el.length) <= kMaxElementTau)) return false;
     }
     const double total = curve.length();
     const std::size_t np = points_.size();

@@ -1,0 +1,97 @@
+#pragma once
+// Gauss-Legendre rules for the tangent of a clothoid, t(u) = (cos theta(u), sin theta(u)) with
+// theta quadratic in u, and the rotations between their nodes: integrals of t (positions) and
+// of t u^k (the Jacobian moments) without a libm call inside an interval.
+
+#include <cmath>
+
+namespace sc::fit_detail {
+
+// Gauss-Legendre rules on [0, 1] for the tangent integrals int t(u) u^k du (k <= 2). On an
+// interval of length h where |curvature| <= kappa and the curvature slope is kappa', the
+// n-point rule's relative error on t = exp(i theta) is below c_n tau^(2n), with
+// c_n = (n!)^4 / ((2n + 1) ((2n)!)^3) (c_2 = 2.3e-4, c_3 = 5.0e-7, c_4 = 5.6e-10,
+// c_5 = 3.9e-13) and tau = (kappa + s_n sqrt|kappa'|) h: h^(2n) times the 2n-th derivative
+// of exp(i theta) is at most tau^(2n), (kappa h)^(2n) from the linear part of the angle,
+// (2n - 1)!! (kappa' h^2)^n from its quadratic part, which s_n = ((2n - 1)!!)^(1/(2n))
+// covers (Gauss<n>::slopeFactor), and the mixed terms. Each rule is used up to the tau where
+// that bound is 1e-12 (Gauss<n>::maxTau; the 5-point rule to 0.5, 4e-16): the cheapest rule
+// accurate to 1e-12 integrates an interval (gaussFits; the fitter's positions then carry
+// ~1e-12 of the stroke length, 1e-9 px); a longer interval is split.
+template <int Nodes>
+struct Gauss;
+template <>
+struct Gauss<2> {
+  static constexpr double maxTau = 8e-3;
+  static constexpr double slopeFactor = 1.32;
+  static constexpr double nodes[2] = {0.21132486540518713, 0.78867513459481287};
+  static constexpr double weights[2] = {0.5, 0.5};
+};
+template <>
+struct Gauss<3> {
+  static constexpr double maxTau = 0.089;
+  static constexpr double slopeFactor = 1.58;
+  static constexpr double nodes[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+  static constexpr double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+};
+template <>
+struct Gauss<4> {
+  static constexpr double maxTau = 0.44;
+  static constexpr double slopeFactor = 1.79;
+  static constexpr double nodes[4] = {0.069431844202973712, 0.33000947820757187,
+                                      0.66999052179242813, 0.93056815579702629};
+  static constexpr double weights[4] = {0.17392742256872693, 0.32607257743127307,
+                                        0.32607257743127307, 0.17392742256872693};
+};
+template <>
+struct Gauss<5> {
+  static constexpr double maxTau = 0.5;
+  static constexpr double slopeFactor = 1.99;
+  static constexpr double nodes[5] = {0.046910077030668004, 0.23076534494715845, 0.5,
+                                      0.76923465505284155, 0.95308992296933200};
+  static constexpr double weights[5] = {0.11846344252809454, 0.23931433524968324,
+                                        0.28444444444444444, 0.23931433524968324,
+                                        0.11846344252809454};
+};
+
+// Whether the Nodes-point rule is accurate on an interval with kappaH = (largest |curvature|
+// on it) x length and rootSlopeH = sqrt|curvature slope| x length.
+template <int Nodes>
+inline bool gaussFits(double kappaH, double rootSlopeH) {
+  return kappaH + Gauss<Nodes>::slopeFactor * rootSlopeH <= Gauss<Nodes>::maxTau;
+}
+
+// The 5-point rule's tau of an interval of length h (above), kappa = the largest |curvature|
+// on it: an interval needs ceil(tau / 0.5) pieces.
+inline double quadratureTau(double kappa, double slope, double h) {
+  return (kappa + Gauss<5>::slopeFactor * std::sqrt(std::abs(slope))) * std::abs(h);
+}
+
+// (cos x, sin x) for |x| <= Gauss<Nodes>::maxTau (the angle offsets within an interval are
+// below its tau) by their Taylor series, cut where the
+// first omitted term is below 2e-13 (|x| <= 0.5: x^15 / 15!, x^16 / 16!; 0.44: x^13 / 13!,
+// x^12 / 12!; 0.089: x^9 / 9!, x^10 / 10!; 8e-3: x^7 / 7!, x^6 / 6!): the angle offsets of
+// Gauss nodes from the start of an interval, so that an interval costs no libm call.
+template <int Nodes>
+inline void smallAngleUnit(double x, double& cs, double& sn) {
+  const double x2 = x * x;
+  if constexpr (Nodes == 2) {
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0)));
+  } else if constexpr (Nodes == 3) {
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0))));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))));
+  } else if constexpr (Nodes == 4) {
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+         x2 * (-1.0 / 3628800.0)))));
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+         x2 * (-1.0 / 39916800.0))))));
+  } else {
+    sn = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 +
+         x2 * (-1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0)))))));
+    cs = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 +
+         x2 * (-1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+  }
+}
+
+}  // namespace sc::fit_detail
