@@ -1,7 +1,9 @@
 // Fitting speed and quality over a corpus of strokes: synthetic G2 clothoid splines (1-6
 // segments, noise-free and noisy, 50-300 points) and the strokes of the bundled sketches.
 // Prints a table per model (segments, RMS, time per stroke: median and mean); the numbers go
-// to docs/performance/fitting.md. Run: build/apps/bench/bench_fitting
+// to docs/performance/fitting.md. Each stroke's time is the median of kPasses fits of it
+// (the fit is deterministic; the passes only filter this machine's noise).
+// Run: build/apps/bench/bench_fitting
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -61,11 +63,14 @@ std::vector<CorpusStroke> corpus() {
   return strokes;
 }
 
+constexpr int kPasses = 5;
+
 void printTable() {
   const auto strokes = corpus();
   std::printf("\nCorpus: %zu strokes (120 synthetic G2 splines, 50-300 points, noise 0 / 0.2%% / 0.4%% of\n"
-              "the length; plus the strokes of samples/sketches), tolerance 1 px, one thread.\n\n",
-              strokes.size());
+              "the length; plus the strokes of samples/sketches), tolerance 1 px, one thread; a stroke's\n"
+              "time is the median of %d fits.\n\n",
+              strokes.size(), kPasses);
   std::printf("| model    | strokes | mean segments | mean RMS (px) | max RMS (px) | median ms/stroke | median ms, 50-300 pts | mean ms/stroke | p90 ms/stroke | Ceres iterations/stroke |\n");
   std::printf("|----------|--------:|--------------:|--------------:|-------------:|-----------------:|----------------------:|---------------:|--------------:|------------------------:|\n");
   auto median = [](std::vector<double> v) {
@@ -81,9 +86,14 @@ void printTable() {
     double segments = 0, rms = 0, worst = 0, iterations = 0;
     int fitted = 0;
     for (const CorpusStroke& s : strokes) {
-      const auto start = std::chrono::steady_clock::now();
-      const StrokeFit fit = fitStroke(s.points, options, s.closed);
-      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      StrokeFit fit;
+      std::vector<double> passes;
+      for (int pass = 0; pass < kPasses; ++pass) {
+        const auto start = std::chrono::steady_clock::now();
+        fit = fitStroke(s.points, options, s.closed);
+        passes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      }
+      times.push_back(median(passes));
       // The speed bar is over strokes of 50-300 points.
       if (s.points.size() >= 50 && s.points.size() <= 300) midSized.push_back(times.back());
       if (fit.status == FitStatus::Skipped) continue;
