@@ -102,6 +102,9 @@ struct SplineEvaluation {
 Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed);
 AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
                                  std::size_t elements);
+// The lengths and coordinates of p (unpackParameters without the curve), into reused vectors.
+void unpackShape(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
+                 std::size_t elements, std::vector<double>& lengths, std::vector<double>& coords);
 // Jacobian of r(s) with respect to p at the foot described by (element, local u), computed by
 // the moments of the tangent (the geometry library's positionJacobian, specialized so that all
 // points share one pass). atEnd: the point is the curve's end (moves with the last length).

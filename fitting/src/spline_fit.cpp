@@ -544,7 +544,9 @@ class SplineCost {
         warm_(points.size(), 0.0),
         part_(points.size()),
         stale_(new bool[points.size()]()),
-        order_(points.size()) {
+        order_(points.size()),
+        curve_(model, Vec2(0, 0), 0.0, std::vector<double>(elements, 1.0),
+               std::vector<double>(coordinateCount(model, elements), 0.0)) {
     // Fixed feet: two rows per point. Projected feet: two rows for each end, one (the
     // distance) for every interior point.
     const std::size_t rows = fixedFeet ? 2 * points.size() : points.size() + 2;
@@ -565,12 +567,14 @@ class SplineCost {
     // Lengths beyond e^30 or below e^-30 of the normalized stroke are not a curve.
     for (std::size_t e = 0; e < elements_; ++e)
       if (std::abs(p[static_cast<Eigen::Index>(parameters_ - elements_ + e)]) > 30.0) return false;
-    AngleBasisCurve curve;
+    // The curve object is reused from evaluation to evaluation (no allocation).
+    unpackShape(p, model_, closed_, elements_, lengthScratch_, coordinateScratch_);
     try {
-      curve = unpackParameters(p, model_, closed_, elements_);
+      curve_.assign(Vec2(p[0], p[1]), p[2], lengthScratch_, coordinateScratch_);
     } catch (const std::exception&) {
       return false;
     }
+    const AngleBasisCurve& curve = curve_;
     for (std::size_t e = 0; e < elements_; ++e) {
       const ClothoidElement& el = curve.element(e);
       const double kappa = std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length)));
@@ -786,6 +790,8 @@ class SplineCost {
   mutable std::vector<Moments> full_;
   mutable std::vector<double> lastParameters_;
   mutable Eigen::Matrix<double, 2, Eigen::Dynamic> pointJacobian_;
+  mutable AngleBasisCurve curve_;  // the curve of the last evaluation
+  mutable std::vector<double> lengthScratch_, coordinateScratch_;
   mutable bool haveFeet_ = false;
 };
 
@@ -843,17 +849,23 @@ Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed) {
   return p;
 }
 
-AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
-                                 std::size_t elements) {
+void unpackShape(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
+                 std::size_t elements, std::vector<double>& lengths, std::vector<double>& coords) {
   std::size_t m = coordinateCount(model, elements);
   const bool shared = closed && model == CurveModel::Clothoid;
   const std::size_t stored = shared ? m - 1 : m;
-  std::vector<double> coords(m);
+  coords.resize(m);
   for (std::size_t j = 0; j < stored; ++j) coords[j] = p[static_cast<Eigen::Index>(3 + j)];
   if (shared) coords[m - 1] = coords[0];
-  std::vector<double> lengths(elements);
+  lengths.resize(elements);
   for (std::size_t e = 0; e < elements; ++e)
     lengths[e] = std::exp(p[static_cast<Eigen::Index>(3 + stored + e)]);
+}
+
+AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
+                                 std::size_t elements) {
+  std::vector<double> lengths, coords;
+  unpackShape(p, model, closed, elements, lengths, coords);
   return AngleBasisCurve(model, Vec2(p[0], p[1]), p[2], std::move(lengths), std::move(coords));
 }
 

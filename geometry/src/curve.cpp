@@ -65,19 +65,38 @@ AngleBasisCurve::AngleBasisCurve(CurveModel model, Vec2 origin, double startAngl
       startAngle_(startAngle),
       lengths_(std::move(lengths)),
       coordinates_(std::move(coordinates)) {
-  if (lengths_.empty()) throw std::invalid_argument("a curve needs at least one element");
-  for (double l : lengths_) {
+  validate(model_, lengths_, coordinates_.size());
+  rebuild();
+}
+
+void AngleBasisCurve::assign(Vec2 origin, double startAngle, std::span<const double> lengths,
+                             std::span<const double> coordinates) {
+  validate(model_, lengths, coordinates.size());  // before any change: throws leave *this as it was
+  for (double c : coordinates) requireFinite(c, "a curve coordinate");
+  requireFinite(origin.x(), "r0.x");
+  requireFinite(origin.y(), "r0.y");
+  requireFinite(startAngle, "theta0");
+  origin_ = origin;
+  startAngle_ = startAngle;
+  lengths_.assign(lengths.begin(), lengths.end());
+  coordinates_.assign(coordinates.begin(), coordinates.end());
+  rebuild();
+}
+
+void AngleBasisCurve::validate(CurveModel model, std::span<const double> lengths,
+                               std::size_t coordinateCount) {
+  if (lengths.empty()) throw std::invalid_argument("a curve needs at least one element");
+  for (double l : lengths) {
     if (!std::isfinite(l) || !(l > 0.0))
       throw std::invalid_argument("element lengths must be finite and > 0, got " +
                                   std::to_string(l));
   }
-  const std::size_t expected = sc::coordinateCount(model_, lengths_.size());
-  if (coordinates_.size() != expected)
-    throw std::invalid_argument(std::string(curveModelName(model_)) + " with " +
-                                std::to_string(lengths_.size()) + " elements needs " +
+  const std::size_t expected = sc::coordinateCount(model, lengths.size());
+  if (coordinateCount != expected)
+    throw std::invalid_argument(std::string(curveModelName(model)) + " with " +
+                                std::to_string(lengths.size()) + " elements needs " +
                                 std::to_string(expected) + " coordinates, got " +
-                                std::to_string(coordinates_.size()));
-  rebuild();
+                                std::to_string(coordinateCount));
 }
 
 void AngleBasisCurve::setCoordinates(std::vector<double> coordinates) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +112,36 @@ TEST_P(CurveModels, ReversedTracesTheSameCurveBackwards) {
 INSTANTIATE_TEST_SUITE_P(All, CurveModels,
                          ::testing::Values(CurveModel::Clothoid, CurveModel::Arcs,
                                            CurveModel::Polyline));
+
+// assign replaces the whole state in place: the same nodes as a newly constructed curve
+// (bit for bit: the same arithmetic), any element count; invalid input throws and leaves
+// the curve as it was.
+TEST_P(CurveModels, AssignEqualsConstructionAndRejectsLikeIt) {
+  std::mt19937 rng(5);
+  AngleBasisCurve reused = randomCurve(GetParam(), 3, rng);
+  for (std::size_t elements : {1u, 4u, 2u}) {
+    const AngleBasisCurve fresh = randomCurve(GetParam(), elements, rng);
+    reused.assign(fresh.origin(), fresh.startAngle(), fresh.lengths(), fresh.coordinates());
+    ASSERT_EQ(reused.elementCount(), elements);
+    for (std::size_t j = 0; j <= elements; ++j) {
+      EXPECT_EQ(reused.nodePosition(j), fresh.nodePosition(j));
+      EXPECT_EQ(reused.nodeAngle(j), fresh.nodeAngle(j));
+    }
+  }
+  const AngleBasisCurve before = reused;
+  const std::vector<double> badLength(reused.elementCount(), -1.0);
+  EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, badLength, reused.coordinates()), std::invalid_argument);
+  const std::vector<double> wrongCount(reused.coordinateCount() + 1, 0.0);
+  EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, reused.lengths(), wrongCount), std::invalid_argument);
+  std::vector<double> notFinite = reused.coordinates();
+  if (!notFinite.empty()) {
+    notFinite[0] = std::nan("");
+    EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, reused.lengths(), notFinite), std::invalid_argument);
+  }
+  EXPECT_EQ(reused.lengths(), before.lengths());
+  EXPECT_EQ(reused.coordinates(), before.coordinates());
+  EXPECT_EQ(reused.nodePositions().back(), before.nodePositions().back());
+}
 
 TEST(AngleBasisCurve, ConstantCurvatureIsACircleForEveryBasis) {
   // Radius 0.5, three quarters of a turn, as clothoid (equal nodal curvatures) and arcs.

@@ -11,6 +11,7 @@
 // its state, so fitting and physics speak one language.
 
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -58,6 +59,11 @@ class AngleBasisCurve {
   void setCoordinates(std::vector<double> coordinates);
   void setOrigin(const Vec2& origin);
   void setStartAngle(double startAngle);
+  // Replace the whole state of the same model (any element count), reusing the storage: the
+  // constructor's validation (a throw leaves the curve unchanged); for callers that rebuild a
+  // curve many times (a solver).
+  void assign(Vec2 origin, double startAngle, std::span<const double> lengths,
+              std::span<const double> coordinates);
   // q = (c, theta0, x0, y0) as one vector, and back.
   Eigen::VectorXd generalizedCoordinates() const;
   void setGeneralizedCoordinates(const Eigen::VectorXd& q);
@@ -110,6 +116,7 @@ class AngleBasisCurve {
   AngleBasisCurve reversed() const;
 
  private:
+  static void validate(CurveModel model, std::span<const double> lengths, std::size_t coordinateCount);
   void rebuild();
 
   CurveModel model_ = CurveModel::Clothoid;
