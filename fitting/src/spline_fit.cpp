@@ -949,6 +949,7 @@ class SolverAdapter {
 struct SolveOutcome {
   int iterations = 0;  // Levenberg-Marquardt steps tried
   bool converged = false;
+  double initialCost = 0.0, finalCost = 0.0;  // 1/2 sum r^2
 };
 
 // Minimizes `cost` from p (which must evaluate) for at most maxIterations steps.
@@ -964,6 +965,8 @@ SolveOutcome solve(const SplineCost& cost, Eigen::VectorXd& p, int maxIterations
   const Solver::Summary& summary = solver.Solve(adapter, &p);
   SolveOutcome out;
   out.iterations = summary.iterations;
+  out.initialCost = summary.initial_cost;
+  out.finalCost = summary.final_cost;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && adapter.stop() != SolverAdapter::Stop::Hopeless;
   return out;
 }
@@ -1019,10 +1022,13 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // Gauss-Newton): fast final convergence to the point-to-curve optimum.
   SplineCost cost(points, settings.model, settings.closed, elements,
                   static_cast<std::size_t>(p.size()), turns, feet);
+  // RMS of the projected-feet phase's start (the phase-1 curve), when it ran.
+  double startRms = -1.0;
   if (startEvaluates || evaluates(cost, p)) {
     const SolveOutcome outcome = solve(cost, p, settings.maxIterations, settings.functionTolerance, hopelessCost);
     iterations += outcome.iterations;
     converged = outcome.converged;
+    startRms = std::sqrt(2.0 * outcome.initialCost / static_cast<double>(points.size()));
   }
   result.iterations = iterations;
   result.converged = converged;
@@ -1053,13 +1059,23 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   };
   std::vector<double> fractions = cost.feet();
   for (double& f : fractions) f /= std::max(fractions.back(), 1e-300);
-  SplineFitResult first = result;
-  const bool firstOk = finish(afterPhase1, phi, first);
   const bool secondOk = finish(p, fractions, result);
   // Far from the optimum the projected-feet objective can prefer a curve that loops around
-  // the points (each finds some nearby part of it); keep phase 1 then.
-  if (firstOk && (!secondOk || !(result.rms <= first.rms) ||
-                  std::abs(result.curve.length() - first.curve.length()) > 0.1 * first.curve.length())) {
+  // the points (each finds some nearby part of it); keep phase 1 then. Its curve is the
+  // projected phase's start, so when that phase lowered the RMS below its start's and kept
+  // the length, phase 1's own errors need not be measured.
+  double firstLength = 0.0;
+  try {
+    firstLength = unpackParameters(afterPhase1, settings.model, settings.closed, elements).length();
+  } catch (const std::exception&) {
+    firstLength = -1.0;
+  }
+  const bool keptLength = secondOk && firstLength > 0.0 &&
+                          std::abs(result.curve.length() - firstLength) <= 0.1 * firstLength;
+  if (keptLength && !settings.closed && result.rms <= startRms * (1.0 - 1e-6)) return result;
+  SplineFitResult first = result;
+  const bool firstOk = finish(afterPhase1, phi, first);
+  if (firstOk && (!secondOk || !(result.rms <= first.rms) || !keptLength)) {
     first.iterations = result.iterations;
     first.converged = false;
     return first;
