@@ -46,10 +46,12 @@ struct SplineFitSettings {
   int alternations = 1;           // fixed-feet solves, each followed by a re-projection
   int alternationIterations = 5;  // Ceres iterations per fixed-feet solve (it only has to get
                                   // the curve near the points, in order)
-  // Ceres' relative function tolerance. Fits that do not reach the points converge linearly
-  // along nearly flat directions of the cost; 1e-6 of the cost is far below what model
-  // selection compares (a few per cent), and zero-residual fits converge quadratically past it.
-  double functionTolerance = 1e-6;
+  // Relative function tolerance: a solve ends at an accepted step that gains at most this
+  // fraction of the cost. Fits that do not reach the points converge linearly along nearly
+  // flat directions of the cost; 1e-5 of the cost is far below what model selection compares
+  // (a few per cent: 1e-6 gave the same segments and RMS within 0.005 px on the bench
+  // corpus, with 4% more steps), and zero-residual fits converge quadratically past it.
+  double functionTolerance = 1e-5;
   // A solve whose RMS stays above this (normalized units; 0: never) while a step gains less
   // than 1% of the cost ends early: model selection only needs to know it misses the target.
   double stopAboveRms = 0.0;
