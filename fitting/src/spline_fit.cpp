@@ -123,6 +123,10 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Mo
   const double kappaH = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
   const double rootSlopeH = std::sqrt(std::abs(el.curvatureSlope)) * (b - a);
   const double tau = kappaH + Gauss<5>::slopeFactor * rootSlopeH;
+  if (tau <= kMaxTauPerInterval) {  // one interval: the common case between consecutive feet
+    tangentInterval<moments>(el, a, b - a, kappaH, rootSlopeH, t, m);
+    return;
+  }
   // Clamped in floating point (tangentMoments of a foot of a wild curve).
   const double wanted = std::ceil(tau / kMaxTauPerInterval);
   const int pieces = wanted >= 1.0 ? (wanted < kMaxPieces ? static_cast<int>(wanted) : kMaxPieces) : 1;
