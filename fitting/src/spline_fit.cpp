@@ -571,30 +571,31 @@ class SplineCost {
     // Lengths beyond e^30 or below e^-30 of the normalized stroke are not a curve.
     for (std::size_t e = 0; e < elements_; ++e)
       if (std::abs(p[static_cast<Eigen::Index>(parameters_ - elements_ + e)]) > 30.0) return false;
-    // The curve object is reused from evaluation to evaluation (no allocation).
-    unpackShape(p, model_, closed_, elements_, lengthScratch_, coordinateScratch_);
-    try {
-      curve_.assign(Vec2(p[0], p[1]), p[2], lengthScratch_, coordinateScratch_);
-    } catch (const std::exception&) {
-      return false;
+    // The solver evaluates the residuals of a candidate, then, if it is accepted, the Jacobian
+    // at the same parameters: the curve and the feet of the first call serve the second.
+    const bool same = haveFeet_ && std::equal(p.begin(), p.end(), lastParameters_.begin());
+    if (!same) {
+      haveFeet_ = false;  // until this evaluation succeeds
+      // The curve object is reused from evaluation to evaluation (no allocation).
+      unpackShape(p, model_, closed_, elements_, lengthScratch_, coordinateScratch_);
+      try {
+        curve_.assign(Vec2(p[0], p[1]), p[2], lengthScratch_, coordinateScratch_);
+      } catch (const std::exception&) {
+        return false;
+      }
+      for (std::size_t e = 0; e < elements_; ++e) {
+        const ClothoidElement& el = curve_.element(e);
+        const double kappa = std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length)));
+        if (!(quadratureTau(kappa, el.curvatureSlope, el.length) <= kMaxElementTau)) return false;
+      }
     }
     const AngleBasisCurve& curve = curve_;
-    for (std::size_t e = 0; e < elements_; ++e) {
-      const ClothoidElement& el = curve.element(e);
-      const double kappa = std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length)));
-      if (!(quadratureTau(kappa, el.curvatureSlope, el.length) <= kMaxElementTau)) return false;
-    }
     const double total = curve.length();
     const std::size_t np = points_.size();
     const double scale = total / std::max(feet_.back(), 1e-300);
     const bool wantJac = jacobian != nullptr;
 
     // Feet: the ends, then every interior point (fixed fractions of the length, or projected).
-    // Ceres evaluates the residuals of a candidate, then, if it is accepted, the Jacobian at the
-    // same parameters: the feet of the first call serve the second.
-    const bool same = haveFeet_ && std::equal(p.begin(), p.end(), lastParameters_.begin());
-    lastParameters_.assign(p.begin(), p.end());
-    haveFeet_ = true;
     if (!same) {
       // Curve points at the (fixed or warm) feet by one sweep, then Newton for the projection.
       for (std::size_t i = 0; i < np; ++i) {
@@ -681,6 +682,10 @@ class SplineCost {
     if (wantJac)
       for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(rows_ * parameters_); ++k)
         if (!std::isfinite(jacobian[k])) jacobian[k] = 0.0;
+    if (!same) {
+      lastParameters_.assign(p.begin(), p.end());
+      haveFeet_ = true;
+    }
     return true;
   }
 
