@@ -964,7 +964,10 @@ struct SolveOutcome {
 // Minimizes `cost` from p (which must evaluate) for at most maxIterations steps.
 SolveOutcome solve(const SplineCost& cost, Eigen::VectorXd& p, int maxIterations,
                    double functionTolerance, double hopelessCost) {
-  using Solver = ceres::TinySolver<SolverAdapter>;
+  // Cholesky of the damped normal equations, as DENSE_NORMAL_CHOLESKY (TinySolver's default
+  // is a pivoted LDLT): J^T J + lambda D is positive definite; a numerically failed factor
+  // gives a non-finite step, which the adapter rejects (and the damping grows).
+  using Solver = ceres::TinySolver<SolverAdapter, Eigen::LLT<Eigen::MatrixXd>>;
   const SolverAdapter adapter(cost, functionTolerance, hopelessCost);
   Solver solver;
   solver.options.max_num_iterations = maxIterations + 1;  // its loop counts from 1
