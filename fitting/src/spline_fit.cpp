@@ -965,8 +965,8 @@ struct SolveOutcome {
 SolveOutcome solve(const SplineCost& cost, Eigen::VectorXd& p, int maxIterations,
                    double functionTolerance, double hopelessCost) {
   // Cholesky of the damped normal equations, as DENSE_NORMAL_CHOLESKY (TinySolver's default
-  // is a pivoted LDLT): J^T J + lambda D is positive definite; a numerically failed factor
-  // gives a non-finite step, which the adapter rejects (and the damping grows).
+  // is a pivoted LDLT): J^T J + lambda D is positive definite. A factor that fails in
+  // floating point gives a poor trial step, which is only accepted if it lowers the cost.
   using Solver = ceres::TinySolver<SolverAdapter, Eigen::LLT<Eigen::MatrixXd>>;
   const SolverAdapter adapter(cost, functionTolerance, hopelessCost);
   Solver solver;
