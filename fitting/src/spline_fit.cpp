@@ -1,5 +1,6 @@
 // The least-squares spline fit: segmentation of the tangent-angle profile (initial guess) and
-// the Ceres problem over (r0, theta0, c, log l) with point-to-curve residuals.
+// the least-squares problem over (r0, theta0, c, log l) with point-to-curve residuals, solved
+// by Levenberg-Marquardt (Ceres' TinySolver, see SolverAdapter).
 //
 // Residuals. For a fitted point P with foot s (the nearest curve point, re-projected by Newton
 // at every evaluation, warm-started from the previous one) the residual is the signed normal
@@ -10,15 +11,16 @@
 // r(0) - P_0 and r(L) - P_last; an interior point whose foot is clamped at an end has the
 // distance |r - P| as residual. One row per interior point, two per end.
 //
-// Cost of an evaluation. A warm foot converges in one Newton step, taken on the clothoid's
-// Taylor expansion (one generalized Fresnel evaluation per point); Ceres' Jacobian call at
-// the parameters of the accepted candidate reuses the candidate's feet.
+// Cost of an evaluation. The curve points at the warm feet (and their tangent moments) come
+// from one sweep along the curve; a warm foot then converges in one Newton move, taken by the
+// same Gauss rules (no Fresnel evaluation, no libm call inside an element). The Jacobian call
+// at the parameters of the accepted candidate reuses the candidate's curve and feet.
 //
 // Jacobians are analytic. dr/d(c, theta0, r0) is the column formula of DESIGN.md section 4,
 // int_0^s n G_j ds', evaluated from three tangent moments int t u^k du (k = 0, 1, 2) per
 // element and per point, the same quantity as AngleBasisCurve::positionJacobian (the tests
-// compare them). The moments at all feet come from one sweep along the curve: 5-point Gauss
-// rules on the short intervals between consecutive feet, one libm sincos per interval.
+// compare them). The moments at all feet come from the same sweep: Gauss rules of 2-5 nodes on
+// the short intervals between consecutive feet (tangent_quadrature.h).
 // Lengths are parameterized as l_e = exp(v_e), so they stay positive; dr/dl_e is taken at a
 // fixed local abscissa of the point's element (any parametrization gives the same normal
 // component): for a later element it is the end tangent of element e, the change of its shape,
