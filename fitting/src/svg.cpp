@@ -353,8 +353,11 @@ class SvgReader {
     // Sagitta r (1 - cos(d/2)) <= tol.
     const double r = std::max(rx, ry);
     const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    // Clamp before converting: a huge radius makes step 0 (found by fuzz_svg).
-    const int n = static_cast<int>(std::clamp(std::ceil(std::abs(dtheta) / step), 1.0, double(kMaxPiecesPerCurve)));
+    // Clamp before converting: a huge radius makes step 0 (found by fuzz_svg), and with a zero
+    // sweep the count is 0 / 0 (also found by fuzz_svg): one piece then.
+    double pieces = std::ceil(std::abs(dtheta) / step);
+    if (!(pieces >= 1.0)) pieces = 1.0;
+    const int n = static_cast<int>(std::min(pieces, double(kMaxPiecesPerCurve)));
     addPoints(static_cast<std::size_t>(n));
     for (int i = 1; i <= n; ++i) {
       const double t = theta1 + dtheta * i / n;

@@ -229,5 +229,16 @@ TEST(Svg, HugeRadiiStayBounded) {
   EXPECT_LE(s.strokes[1].points.size(), 4097u);
 }
 
+// Regression (fuzz_svg, UBSan, session 4): an arc of a hugely eccentric ellipse (rx = 1.2e94,
+// ry = 120) has a zero angular step and a zero sweep, and 0 / 0 went to the int piece count.
+TEST(Svg, ZeroSweepOfAHugeEllipseIsOnePiece) {
+  const Sketch s = svg(
+      R"svg(<path d="M 499 200 A 12000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000 120 0 0 1 420 200"/>)svg");
+  ASSERT_EQ(s.strokes.size(), 1u);
+  EXPECT_LE(s.strokes[0].points.size(), 4097u);
+  EXPECT_LT((s.strokes[0].points.back() - Vec2(420, 200)).norm(), kExact);
+  for (const Vec2& p : s.strokes[0].points) EXPECT_TRUE(p.allFinite());
+}
+
 }  // namespace
 }  // namespace sc
