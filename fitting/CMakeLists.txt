@@ -1,5 +1,6 @@
 # Fitting: sketch readers (JSON, SVG) and the least-squares fit of strokes with G2 clothoid
-# splines, G1 arc splines and polylines (Ceres).
+# splines, G1 arc splines and polylines (Levenberg-Marquardt by Ceres' header-only TinySolver;
+# the Ceres target brings its include directories).
 find_package(Ceres CONFIG REQUIRED)
 find_package(pugixml CONFIG REQUIRED)
 

@@ -71,8 +71,8 @@ void printTable() {
               "the length; plus the strokes of samples/sketches), tolerance 1 px, one thread; a stroke's\n"
               "time is the median of %d fits.\n\n",
               strokes.size(), kPasses);
-  std::printf("| model    | strokes | mean segments | mean RMS (px) | max RMS (px) | median ms/stroke | median ms, 50-300 pts | mean ms/stroke | p90 ms/stroke | Ceres iterations/stroke |\n");
-  std::printf("|----------|--------:|--------------:|--------------:|-------------:|-----------------:|----------------------:|---------------:|--------------:|------------------------:|\n");
+  std::printf("| model    | strokes | mean segments | mean RMS (px) | max RMS (px) | median ms/stroke | median ms, 50-300 pts | mean ms/stroke | p90 ms/stroke | LM steps/stroke |\n");
+  std::printf("|----------|--------:|--------------:|--------------:|-------------:|-----------------:|----------------------:|---------------:|--------------:|-----------------:|\n");
   auto median = [](std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
@@ -109,7 +109,7 @@ void printTable() {
     std::sort(sorted.begin(), sorted.end());
     double mean = 0;
     for (double t : times) mean += t;
-    std::printf("| %-8s | %7d | %13.2f | %13.3f | %12.3f | %16.3f | %15.3f (%3zu) | %14.3f | %13.3f | %23.1f |\n",
+    std::printf("| %-8s | %7d | %13.2f | %13.3f | %12.3f | %16.3f | %15.3f (%3zu) | %14.3f | %13.3f | %15.1f |\n",
                 std::string(curveModelName(model)).c_str(), fitted, segments / fitted, rms / fitted, worst,
                 median(times), median(midSized), midSized.size(), mean / static_cast<double>(times.size()),
                 sorted[sorted.size() * 9 / 10], iterations / fitted);

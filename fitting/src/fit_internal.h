@@ -42,9 +42,9 @@ struct SplineFitResult {
 struct SplineFitSettings {
   CurveModel model = CurveModel::Clothoid;
   bool closed = false;
-  int maxIterations = 40;         // Ceres iterations of the final (projected feet) solve
+  int maxIterations = 40;         // LM steps of the final (projected feet) solve
   int alternations = 1;           // fixed-feet solves, each followed by a re-projection
-  int alternationIterations = 5;  // Ceres iterations per fixed-feet solve (it only has to get
+  int alternationIterations = 5;  // LM steps per fixed-feet solve (it only has to get
                                   // the curve near the points, in order)
   // Relative function tolerance: a solve ends at an accepted step that gains at most this
   // fraction of the cost. Fits that do not reach the points converge linearly along nearly

@@ -791,7 +791,7 @@ class SplineCost {
   double turns_;
   std::size_t pointRows_ = 0;
   int rows_ = 0;
-  // Scratch of one evaluation (Ceres calls Evaluate from one thread here).
+  // Scratch of one evaluation (the solver evaluates from one thread).
   mutable std::vector<double> feet_;
   mutable std::vector<CurvePoint> foot_;
   mutable std::vector<double> warm_;

@@ -3,7 +3,7 @@
 // by nonlinear least squares (DESIGN.md section 7; after Baran, Lehtinen and Popovic,
 // "Sketching Clothoid Splines Using Shortest Paths", Eurographics 2010, whose pipeline --
 // clean, split at corners, segment the curvature profile, optimize -- this follows, with
-// Ceres in place of their linearized solve).
+// Levenberg-Marquardt (Ceres' TinySolver) in place of their linearized solve).
 //
 //   sc::FitOptions options;               // clothoids, 1 px tolerance
 //   options.tolerance = 0.5;
@@ -46,7 +46,7 @@ struct FitOptions {
   // Points the stroke is resampled to before the least-squares fit (>= 8). The reported
   // errors are always measured on every input point.
   int fitPoints = 64;
-  // Ceres iterations per solve (>= 1).
+  // Levenberg-Marquardt steps per solve (>= 1).
   int maxIterations = 40;
 
   // Empty when valid, else a message naming the field ("tolerance must be > 0, got -1").
@@ -68,7 +68,7 @@ struct StrokeFit {
   double rmsError = 0.0;           // over all pieces and input points (input units)
   double maxError = 0.0;
   int segments = 0;                // total elements over all pieces
-  int solverIterations = 0;        // Ceres iterations summed over all solves
+  int solverIterations = 0;        // Levenberg-Marquardt steps summed over all solves
 };
 
 // Fit one stroke. `closed` forces a periodic fit. Throws std::invalid_argument for invalid
