@@ -900,7 +900,7 @@ bool evaluates(const SplineCost& cost, const Eigen::VectorXd& p) {
 // Levenberg-Marquardt by Ceres' TinySolver (ceres/tiny_solver.h): the same step, damping
 // schedule and Jacobi scaling as ceres::Solve with DENSE_NORMAL_CHOLESKY, without the
 // machinery of ceres::Problem, which costs as much as the evaluations themselves at this size
-// (32-64 points, ~10 parameters, a dozen solves per stroke). TinySolver has no iteration
+// (32-64 points, ~10 parameters, about seven solves per stroke). TinySolver has no iteration
 // callbacks and an absolute function tolerance only; this adapter adds both. TinySolver
 // evaluates the Jacobian exactly at the start and at every accepted point, so the adapter sees
 // each accepted cost there, and ends the solve by returning a zero Jacobian: its zero gradient
@@ -933,6 +933,8 @@ class SolverAdapter {
         std::fill_n(residuals, rows, std::numeric_limits<double>::infinity());
       return true;
     }
+    // The start (checked by `evaluates` before a solve) or an accepted trial point, whose
+    // residuals were finite: this evaluation reuses them and does not fail.
     if (!cost_.evaluate(p, residuals, jacobian)) return false;
     double cost = 0.0;
     for (int r = 0; r < rows; ++r) cost += 0.5 * residuals[r] * residuals[r];
