@@ -97,15 +97,21 @@ inline void gaussInterval(const ClothoidElement& el, double x0, double h, Vec2& 
   t = Vec2(tx * c - ty * sn, ty * c + tx * sn);
 }
 
-// The same with the cheapest rule accurate on the interval (gaussFits: kappaH is its largest
-// |curvature| times |h|, rootSlopeH sqrt|curvature slope| times |h|; the 5-point rule when
-// none of the others fits, which needs quadratureTau <= 0.5).
+// The size of the stretch between local abscissae a and b (either order) of `el`.
+inline IntervalSize intervalSize(const ClothoidElement& el, double a, double b) {
+  const double h = std::abs(b - a);
+  return {std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * h,
+          std::sqrt(std::abs(el.curvatureSlope)) * h};
+}
+
+// The same with the cheapest rule accurate on the interval (the 5-point rule when none of the
+// others fits, which needs size.tau() <= 0.5).
 template <bool moments>
-inline void tangentInterval(const ClothoidElement& el, double x0, double h, double kappaH,
-                            double rootSlopeH, Vec2& t, Moments& m) {
-  if (gaussFits<2>(kappaH, rootSlopeH)) gaussInterval<2, moments>(el, x0, h, t, m);
-  else if (gaussFits<3>(kappaH, rootSlopeH)) gaussInterval<3, moments>(el, x0, h, t, m);
-  else if (gaussFits<4>(kappaH, rootSlopeH)) gaussInterval<4, moments>(el, x0, h, t, m);
+inline void tangentInterval(const ClothoidElement& el, double x0, double h, const IntervalSize& size,
+                            Vec2& t, Moments& m) {
+  if (gaussFits<2>(size)) gaussInterval<2, moments>(el, x0, h, t, m);
+  else if (gaussFits<3>(size)) gaussInterval<3, moments>(el, x0, h, t, m);
+  else if (gaussFits<4>(size)) gaussInterval<4, moments>(el, x0, h, t, m);
   else gaussInterval<5, moments>(el, x0, h, t, m);
 }
 
@@ -114,7 +120,7 @@ inline void tangentInterval(const ClothoidElement& el, double x0, double h, doub
 // fitted points are in order along the curve, so the moments (and positions) at every foot
 // are accumulated in one sweep of short intervals (no libm call inside an element).
 constexpr int kMaxPieces = 4096;
-// The largest quadratureTau of an element for integrateTangent to be accurate (an element that
+// The largest tau of an element for integrateTangent to be accurate (an element that
 // turns by ~2000 rad): a trial curve with a larger one (a wild step can make an element turn
 // by 1e12 rad: found by the fuzzer) is not evaluated.
 constexpr double kMaxElementTau = kMaxPieces * kMaxTauPerInterval;
@@ -122,11 +128,10 @@ constexpr double kMaxElementTau = kMaxPieces * kMaxTauPerInterval;
 template <bool moments>
 void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Moments& m) {
   if (!(b > a)) return;
-  const double kappaH = std::max(std::abs(el.curvatureAt(a)), std::abs(el.curvatureAt(b))) * (b - a);
-  const double rootSlopeH = std::sqrt(std::abs(el.curvatureSlope)) * (b - a);
-  const double tau = kappaH + Gauss<5>::slopeFactor * rootSlopeH;
+  const IntervalSize size = intervalSize(el, a, b);
+  const double tau = size.tau();
   if (tau <= kMaxTauPerInterval) {  // one interval: the common case between consecutive feet
-    tangentInterval<moments>(el, a, b - a, kappaH, rootSlopeH, t, m);
+    tangentInterval<moments>(el, a, b - a, size, t, m);
     return;
   }
   // Clamped in floating point (tangentMoments of a foot of a wild curve).
@@ -135,7 +140,7 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Mo
   const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;
-    tangentInterval<moments>(el, x0, p + 1 == pieces ? b - x0 : h, kappaH / pieces, rootSlopeH / pieces, t, m);
+    tangentInterval<moments>(el, x0, p + 1 == pieces ? b - x0 : h, size.scaled(1.0 / pieces), t, m);
   }
 }
 
@@ -395,18 +400,17 @@ CurvePoint projectFoot(const AngleBasisCurve& curve, const Vec2& p, double s, in
 
 // Moves q by delta along its own element by one Gauss rule from q (the tangent rotated by the
 // angle increments, no libm call), when the move stays inside the element and is short (its
-// quadratureTau at most kMaxTauPerInterval, the rules' bound); false otherwise, q unchanged. `part` (the
+// tau at most kMaxTauPerInterval, the rules' bound); false otherwise, q unchanged. `part` (the
 // moments of q's element up to q) moves with it when `moments`. The Newton steps of a
 // projection are mostly such short moves.
 template <bool moments>
 bool stepWithin(const ClothoidElement& el, double delta, CurvePoint& q, Moments& part) {
   const double u = q.u + delta;
   if (!(u >= 0.0 && u <= el.length)) return false;
-  const double kappaH = std::max(std::abs(el.curvatureAt(q.u)), std::abs(el.curvatureAt(u))) * std::abs(delta);
-  const double rootSlopeH = std::sqrt(std::abs(el.curvatureSlope)) * std::abs(delta);
-  if (!gaussFits<5>(kappaH, rootSlopeH)) return false;
+  const IntervalSize size = intervalSize(el, q.u, u);
+  if (!gaussFits<5>(size)) return false;
   Moments m;
-  tangentInterval<moments>(el, q.u, delta, kappaH, rootSlopeH, q.t, m);
+  tangentInterval<moments>(el, q.u, delta, size, q.t, m);
   q.r += m.t0;
   q.u = u;
   if constexpr (moments) part += m;
@@ -587,8 +591,7 @@ class SplineCost {
       }
       for (std::size_t e = 0; e < elements_; ++e) {
         const ClothoidElement& el = curve_.element(e);
-        const double kappa = std::max(std::abs(el.curvature), std::abs(el.curvatureAt(el.length)));
-        if (!(quadratureTau(kappa, el.curvatureSlope, el.length) <= kMaxElementTau)) return false;
+        if (!(intervalSize(el, 0.0, el.length).tau() <= kMaxElementTau)) return false;
       }
     }
     const AngleBasisCurve& curve = curve_;
@@ -962,7 +965,7 @@ class SolverAdapter {
 struct SolveOutcome {
   int iterations = 0;  // Levenberg-Marquardt steps tried
   bool converged = false;
-  double initialCost = 0.0, finalCost = 0.0;  // 1/2 sum r^2
+  double initialCost = 0.0;  // 1/2 sum r^2 at the start
 };
 
 // Minimizes `cost` from p (which must evaluate) for at most maxIterations steps.
@@ -982,7 +985,6 @@ SolveOutcome solve(const SplineCost& cost, Eigen::VectorXd& p, int maxIterations
   SolveOutcome out;
   out.iterations = summary.iterations;
   out.initialCost = summary.initial_cost;
-  out.finalCost = summary.final_cost;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && adapter.stop() != SolverAdapter::Stop::Hopeless;
   return out;
 }
@@ -1080,18 +1082,15 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // the points (each finds some nearby part of it); keep phase 1 then. Its curve is the
   // projected phase's start, so when that phase lowered the RMS below its start's and kept
   // the length, phase 1's own errors need not be measured.
-  double firstLength = 0.0;
-  try {
-    firstLength = unpackParameters(afterPhase1, settings.model, settings.closed, elements).length();
-  } catch (const std::exception&) {
-    firstLength = -1.0;
+  // (Open curves: phase 1's length is the sum of its element lengths, exp of the parameters.)
+  if (secondOk && !settings.closed && result.rms <= startRms * (1.0 - 1e-6)) {
+    const double firstLength = afterPhase1.tail(static_cast<Eigen::Index>(elements)).array().exp().sum();
+    if (std::abs(result.curve.length() - firstLength) <= 0.1 * firstLength) return result;
   }
-  const bool keptLength = secondOk && firstLength > 0.0 &&
-                          std::abs(result.curve.length() - firstLength) <= 0.1 * firstLength;
-  if (keptLength && !settings.closed && result.rms <= startRms * (1.0 - 1e-6)) return result;
   SplineFitResult first = result;
   const bool firstOk = finish(afterPhase1, phi, first);
-  if (firstOk && (!secondOk || !(result.rms <= first.rms) || !keptLength)) {
+  if (firstOk && (!secondOk || !(result.rms <= first.rms) ||
+                  std::abs(result.curve.length() - first.curve.length()) > 0.1 * first.curve.length())) {
     first.iterations = result.iterations;
     first.converged = false;
     return first;

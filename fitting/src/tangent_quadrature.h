@@ -54,17 +54,19 @@ struct Gauss<5> {
                                         0.11846344252809454};
 };
 
-// Whether the Nodes-point rule is accurate on an interval with kappaH = (largest |curvature|
-// on it) x length and rootSlopeH = sqrt|curvature slope| x length.
-template <int Nodes>
-inline bool gaussFits(double kappaH, double rootSlopeH) {
-  return kappaH + Gauss<Nodes>::slopeFactor * rootSlopeH <= Gauss<Nodes>::maxTau;
-}
+// An interval as the rules see it: both parts of tau (above) without the factor s_n.
+struct IntervalSize {
+  double kappaH = 0.0;      // the largest |curvature| on the interval times its length
+  double rootSlopeH = 0.0;  // sqrt|curvature slope| times its length
+  // The 5-point rule's tau: an interval needs ceil(tau / 0.5) pieces.
+  double tau() const { return kappaH + Gauss<5>::slopeFactor * rootSlopeH; }
+  IntervalSize scaled(double f) const { return {kappaH * f, rootSlopeH * f}; }
+};
 
-// The 5-point rule's tau of an interval of length h (above), kappa = the largest |curvature|
-// on it: an interval needs ceil(tau / 0.5) pieces.
-inline double quadratureTau(double kappa, double slope, double h) {
-  return (kappa + Gauss<5>::slopeFactor * std::sqrt(std::abs(slope))) * std::abs(h);
+// Whether the Nodes-point rule is accurate on the interval.
+template <int Nodes>
+inline bool gaussFits(const IntervalSize& size) {
+  return size.kappaH + Gauss<Nodes>::slopeFactor * size.rootSlopeH <= Gauss<Nodes>::maxTau;
 }
 
 // (cos x, sin x) for |x| <= Gauss<Nodes>::maxTau (the angle offsets within an interval are
