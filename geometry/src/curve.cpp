@@ -28,6 +28,13 @@ void requireFinite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " is not finite");
 }
 
+void requireFiniteValues(const Vec2& origin, double startAngle, std::span<const double> coordinates) {
+  requireFinite(origin.x(), "r0.x");
+  requireFinite(origin.y(), "r0.y");
+  requireFinite(startAngle, "theta0");
+  for (double c : coordinates) requireFinite(c, "a curve coordinate");
+}
+
 }  // namespace
 
 std::string_view curveModelName(CurveModel model) {
@@ -71,11 +78,9 @@ AngleBasisCurve::AngleBasisCurve(CurveModel model, Vec2 origin, double startAngl
 
 void AngleBasisCurve::assign(Vec2 origin, double startAngle, std::span<const double> lengths,
                              std::span<const double> coordinates) {
-  validate(model_, lengths, coordinates.size());  // before any change: throws leave *this as it was
-  for (double c : coordinates) requireFinite(c, "a curve coordinate");
-  requireFinite(origin.x(), "r0.x");
-  requireFinite(origin.y(), "r0.y");
-  requireFinite(startAngle, "theta0");
+  // Before any change, so that a throw leaves *this as it was (rebuild checks the values again).
+  validate(model_, lengths, coordinates.size());
+  requireFiniteValues(origin, startAngle, coordinates);
   origin_ = origin;
   startAngle_ = startAngle;
   lengths_.assign(lengths.begin(), lengths.end());
@@ -139,10 +144,7 @@ void AngleBasisCurve::setGeneralizedCoordinates(const Eigen::VectorXd& q) {
 }
 
 void AngleBasisCurve::rebuild() {
-  requireFinite(origin_.x(), "r0.x");
-  requireFinite(origin_.y(), "r0.y");
-  requireFinite(startAngle_, "theta0");
-  for (double c : coordinates_) requireFinite(c, "a curve coordinate");
+  requireFiniteValues(origin_, startAngle_, coordinates_);
 
   const std::size_t n = lengths_.size();
   nodes_.resize(n + 1);
