@@ -29,6 +29,8 @@ add_subdirectory(geometry)
 add_subdirectory(fitting)
 add_subdirectory(physics)
 add_subdirectory(render)
+add_subdirectory(io)
+add_subdirectory(pipeline)
 add_subdirectory(apps)
 
 if(SUPERCLOTHOID_BUILD_TESTS)

@@ -6,11 +6,15 @@
 #include <memory>
 
 #include "command.h"
-#include "support/pipeline.h"
+#include "superclothoid/pipeline/animate.h"
 #include "support/progress.h"
 
 namespace sc::app {
 namespace {
+
+using pipeline::AnimateOptions;
+using pipeline::AnimateResult;
+using pipeline::StageReport;
 
 struct AnimateCommandOptions {
   AnimateOptions pipeline;
@@ -27,7 +31,7 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   o.pipeline.gust = !o.noGust;
   o.pipeline.video = !o.noVideo;
   ProgressBar bar("render", !o.quiet);
-  const AnimateResult result = runAnimate(
+  const AnimateResult result = pipeline::runAnimate(
       o.pipeline,
       [&](const StageReport& stage) {
         std::cout << std::left << std::setw(9) << stage.stage << std::right << std::fixed

@@ -12,6 +12,7 @@
 #include "command.h"
 #include "support/progress.h"
 #include "superclothoid/geometry/input_error.h"
+#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/sequence.h"
 #include "superclothoid/render/trajectory.h"
 
@@ -51,7 +52,7 @@ int runRender(const RenderCommandOptions& o) {
   options.taper = !o.noTaper;
   options.validate();
 
-  const Trajectory trajectory = readTrajectoryFile(o.input);
+  const Trajectory trajectory = io::readTrajectoryFile(o.input);
   ProgressBar bar("render", !o.quiet);
   const SequenceResult result = renderSequence(
       trajectory, options, o.outputDir, [&bar](int done, int total) { bar.update(done, total); });

@@ -1,14 +1,15 @@
-// `superclothoid simulate SCENE.json -o trajectory.json`: simulate a scene (DESIGN.md
-// section 8) and write the trajectory (frames of sampled rod points, q and energies).
+// `superclothoid simulate SCENE.json -o trajectory.json`: simulate a scene (docs/FORMATS.md)
+// and write the trajectory (frames of sampled rod points, q and energies).
 #include <iostream>
 #include <memory>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "command.h"
 #include "superclothoid/geometry/json_view.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/physics/scene.h"
+#include "superclothoid/pipeline/animate.h"
 
 namespace sc::app {
 namespace {
@@ -24,14 +25,16 @@ struct SimulateOptions {
 };
 
 int runSimulate(const SimulateOptions& options) {
-  SceneDef scene = loadScene(options.scene);
+  SceneDef scene = io::loadScene(options.scene);
   if (options.duration) scene.duration = *options.duration;
   if (options.dt) scene.dt = *options.dt;
   if (options.fps) scene.fps = *options.fps;
   TrajectoryOptions trajectoryOptions;
   trajectoryOptions.samples = options.samples;
   const SimulationRecord record = simulateScene(scene, trajectoryOptions);
-  writeFileAtomically(options.output, record.toJson().dump() + "\n");
+  const Trajectory trajectory =
+      pipeline::trajectoryOf(scene, record, std::filesystem::path(options.scene).parent_path());
+  writeFileAtomically(options.output, io::trajectoryToJson(trajectory, record).dump() + "\n");
   if (!options.quiet) {
     std::cerr << "simulated " << scene.rods.size() << " rod(s), " << scene.duration << " s: "
               << record.stats.steps << " steps, " << record.stats.retries << " retries, "

@@ -6,6 +6,7 @@ superclothoid_library(geometry
     src/bezier.cpp
     src/json_view.cpp
     src/curves_file.cpp
+    src/obstacle.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 # std::complex multiplication without the C99 Annex G inf/nan recovery calls (__muldc3):
 # every value here is finite by construction, and the calls cost ~3x on the hot path.

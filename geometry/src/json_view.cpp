@@ -1,5 +1,7 @@
 #include "superclothoid/geometry/json_view.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -81,6 +83,47 @@ bool JsonView::has(const std::string& key) const {
 
 void JsonView::requireObject() const {
   if (!value_->is_object()) fail("expected an object, got " + describe());
+}
+
+// Levenshtein distance (insertions, deletions, substitutions), for key suggestions.
+static std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void JsonView::requireKeys(std::initializer_list<std::string_view> known) const {
+  requireKeys(std::vector<std::string_view>(known));
+}
+
+void JsonView::requireKeys(const std::vector<std::string_view>& known) const {
+  requireObject();
+  for (const auto& item : value_->items()) {
+    const std::string& key = item.key();
+    if (key == kCommentKey || std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string best;
+    std::size_t bestDistance = 0;
+    for (std::string_view k : known) {
+      const std::size_t d = editDistance(key, std::string(k));
+      if (best.empty() || d < bestDistance) best = k, bestDistance = d;
+    }
+    // A suggestion only when it is plausibly a misspelling: at most a third of the key wrong.
+    std::string hint;
+    if (!best.empty() && bestDistance * 3 <= std::max<std::size_t>(key.size(), 3))
+      hint = "; did you mean \"" + best + "\"?";
+    std::string all;
+    for (std::string_view k : known) all += (all.empty() ? "" : ", ") + std::string(k);
+    throw InputError(source_, path_, "unknown key \"" + key + "\"" + hint + " (known: " + all + ")");
+  }
 }
 
 void JsonView::requireArray() const {

@@ -13,60 +13,6 @@
 
 namespace sc {
 
-Obstacle Obstacle::ground(double y, double friction, Vec2 normal) {
-  return halfPlane(Vec2(0.0, y), normal, friction);
-}
-
-Obstacle Obstacle::halfPlane(const Vec2& point, const Vec2& normal, double friction) {
-  Obstacle o;
-  o.kind = Kind::HalfPlane;
-  o.a = point;
-  o.normal = normal.norm() > 0.0 ? Vec2(normal.normalized()) : normal;
-  o.friction = friction;
-  return o;
-}
-
-Obstacle Obstacle::segment(const Vec2& a, const Vec2& b, double friction) {
-  Obstacle o;
-  o.kind = Kind::Segment;
-  o.a = a;
-  o.b = b;
-  o.friction = friction;
-  return o;
-}
-
-Obstacle Obstacle::circle(const Vec2& center, double radius, double friction) {
-  Obstacle o;
-  o.kind = Kind::Circle;
-  o.a = center;
-  o.radius = radius;
-  o.friction = friction;
-  return o;
-}
-
-double obstacleGap(const Obstacle& o, const Vec2& p, Vec2* normal) {
-  switch (o.kind) {
-    case Obstacle::Kind::HalfPlane:
-      if (normal) *normal = o.normal;
-      return o.normal.dot(p - o.a);
-    case Obstacle::Kind::Segment: {
-      const Vec2 ab = o.b - o.a;
-      const double t = std::clamp((p - o.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      const Vec2 d = p - (o.a + t * ab);
-      const double g = d.norm();
-      if (normal) *normal = g > 1e-15 ? Vec2(d / g) : Vec2(perp(ab).normalized());
-      return g;
-    }
-    case Obstacle::Kind::Circle: {
-      const Vec2 d = p - o.a;
-      const double g = d.norm();
-      if (normal) *normal = g > 1e-15 ? Vec2(d / g) : Vec2(0.0, 1.0);
-      return g - o.radius;
-    }
-  }
-  return 0.0;
-}
-
 void ContactStatsSink::record(const ContactStepStats& s) {
   last = s;
   ++solves;
@@ -82,20 +28,6 @@ void ContactStatsSink::record(const ContactStepStats& s) {
   maxResidual = std::max(maxResidual, s.residual);
   maxConstraintError = std::max(maxConstraintError, s.constraintError);
   if (keepHistory) history.push_back(s);
-}
-
-nlohmann::json ContactStatsSink::toJson() const {
-  nlohmann::json j;
-  j["solves"] = solves;
-  j["contact_solves"] = contactSolves;
-  j["max_contacts"] = maxContacts;
-  j["newton_iterations"] = newtonIterations;
-  j["gauss_seidel_sweeps"] = gaussSeidelSweeps;
-  j["fallbacks"] = fallbacks;
-  j["unconverged"] = unconverged;
-  j["max_residual"] = maxResidual;
-  j["max_constraint_error"] = maxConstraintError;
-  return j;
 }
 
 namespace {

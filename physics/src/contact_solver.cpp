@@ -191,10 +191,6 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
   }
   const Eigen::VectorXd rho = rhoOf(W);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
-  // A few Gauss-Seidel sweeps first bring Newton near the right active set (many contacts).
-  if (options.warmStartSweeps > 0)
-    sol.gaussSeidelSweeps = gaussSeidel(W, uFree, friction, options.warmStartSweeps,
-                                        options.tolerance, r);
   double residual = 0.0;
   bool stalled = false;
   sol.solver = ContactSolver::Newton;

@@ -8,15 +8,19 @@
 namespace sc {
 namespace {
 
-Rgba styleColor(const nlohmann::json& style, const char* key, Rgba fallback) {
+using StyleMap = std::map<std::string, StyleValue>;
+
+Rgba styleColor(const StyleMap& style, const char* key, Rgba fallback) {
   auto it = style.find(key);
-  if (it == style.end() || !it->is_string()) return fallback;
-  return parseColor(it->get<std::string>()).value_or(fallback);
+  if (it == style.end() || !std::holds_alternative<std::string>(it->second)) return fallback;
+  return parseColor(std::get<std::string>(it->second)).value_or(fallback);
 }
 
-double styleNumber(const nlohmann::json& style, const char* key, double fallback) {
+double styleNumber(const StyleMap& style, const char* key, double fallback) {
   auto it = style.find(key);
-  return it != style.end() && it->is_number() ? it->get<double>() : fallback;
+  return it != style.end() && std::holds_alternative<double>(it->second)
+             ? std::get<double>(it->second)
+             : fallback;
 }
 
 // Sutherland-Hodgman: the part of `poly` where (x - p) . n <= 0.
@@ -150,7 +154,7 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
                                const CanvasMapping& mapping, const RenderOptions& options,
                                std::shared_ptr<const Image> picture) {
   const TrajectoryScene& scene = trajectory.scene;
-  const nlohmann::json& style = scene.style;
+  const StyleMap& style = scene.style;
   FrameDrawing d;
   d.width = mapping.width;
   d.height = mapping.height;
@@ -177,22 +181,22 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     }
   }
   const double scale = mapping.scale;
-  for (const SceneObstacle& o : scene.obstacles) {
-    switch (o.type) {
-      case SceneObstacle::Type::HalfPlane: {
+  for (const Obstacle& o : scene.obstacles) {
+    switch (o.kind) {
+      case Obstacle::Kind::HalfPlane: {
         // Free space on the normal's side; flip the normal's y for pixels.
-        auto poly = clipInside(canvas, mapping.toPixels(o.a), {o.b.x(), -o.b.y()});
+        auto poly = clipInside(canvas, mapping.toPixels(o.a), {o.normal.x(), -o.normal.y()});
         if (poly.size() >= 3) {
           d.polygons.push_back(std::move(poly));
           d.polygonColors.push_back(obstacleColor);
         }
         break;
       }
-      case SceneObstacle::Type::Segment:
+      case Obstacle::Kind::Segment:
         d.segments.push_back({mapping.toPixels(o.a), mapping.toPixels(o.b),
                               styleNumber(style, "segment_width", 4.0), obstacleColor});
         break;
-      case SceneObstacle::Type::Circle:
+      case Obstacle::Kind::Circle:
         d.discs.push_back({mapping.toPixels(o.a), o.radius * scale, obstacleColor});
         break;
     }

@@ -2,7 +2,7 @@
 # time stepping and scenes; the `simulate` command in its own executable (it needs the tool).
 superclothoid_test(physics_tests
   SOURCES rod_test.cpp validation_test.cpp stepper_test.cpp scene_test.cpp
-  LIBS superclothoid::physics
+  LIBS superclothoid::physics superclothoid::io
   LABELS physics)
 
 superclothoid_test(physics_cli_tests

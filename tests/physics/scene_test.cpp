@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "superclothoid/io/scene_io.h"
 #include "superclothoid/physics/scene.h"
 
 namespace sc {
@@ -31,20 +32,27 @@ const char* kScene = R"({
 
 TEST(Scene, ParsesEveryFieldWithUnits) {
   const auto doc = JsonView::parseString(kScene, "scene.json");
-  const SceneDef scene = parseScene(doc.root());
+  const SceneDef scene = io::parseScene(doc.root());
   ASSERT_EQ(scene.rods.size(), 3u);
   EXPECT_DOUBLE_EQ(scene.pixelsPerMeter, 500.0);
-  EXPECT_DOUBLE_EQ(*scene.groundY, 0.0);
+  ASSERT_TRUE(scene.ground.has_value());
+  EXPECT_DOUBLE_EQ(scene.ground->y, 0.0);
+  EXPECT_DOUBLE_EQ(scene.ground->friction, 0.3);
   EXPECT_EQ(scene.rods[0].model, RodModel::SuperClothoid);
   ASSERT_TRUE(scene.rods[0].curve.has_value());
-  EXPECT_DOUBLE_EQ(scene.rods[0].material.damping, 0.01);
-  EXPECT_EQ(scene.rods[1].leftEnd.x.mode, EndMode::Driven);
-  EXPECT_EQ(scene.rods[1].leftEnd.y.mode, EndMode::Driven);
-  EXPECT_EQ(scene.rods[1].leftEnd.angle.mode, EndMode::Free);
-  EXPECT_DOUBLE_EQ(scene.rods[1].leftEnd.x.motion.value(0.125), 0.5 + 0.01);
-  EXPECT_EQ(scene.rods[2].leftEnd.angle.mode, EndMode::Driven);
-  ASSERT_EQ(scene.forces.size(), 2u);
-  EXPECT_EQ(scene.forces[1].kind, ForceDef::Kind::Gust);
+  EXPECT_DOUBLE_EQ(scene.rods[0].material.internalDamping, 0.01);
+  EXPECT_EQ(scene.rods[1].leftEnd.x.end.mode, EndMode::Driven);
+  EXPECT_EQ(scene.rods[1].leftEnd.y.end.mode, EndMode::Driven);
+  EXPECT_EQ(scene.rods[1].leftEnd.angle.end.mode, EndMode::Free);
+  // The sine is centred on the drawn base x = 0.5 once the rod is built: at a quarter period
+  // (2 Hz) it is at its crest.
+  EXPECT_TRUE(scene.rods[1].leftEnd.x.relativeToDrawn);
+  EXPECT_DOUBLE_EQ(buildRod(scene.rods[1]).leftEnd().x.motion.value(0.125), 0.5 + 0.01);
+  EXPECT_EQ(scene.rods[2].leftEnd.angle.end.mode, EndMode::Driven);
+  ASSERT_EQ(scene.pointForces.size(), 1u);
+  ASSERT_EQ(scene.distributedForces.size(), 1u);
+  EXPECT_EQ(scene.distributedForces[0].rod, 1u);
+  EXPECT_EQ(scene.render.background, "#ffffff");
 }
 
 TEST(Scene, PolylineApproximationKeepsLengthAndEnds) {
@@ -69,24 +77,24 @@ TEST(Scene, PolylineApproximationKeepsLengthAndEnds) {
 
 TEST(Scene, SimulatesAndRecordsFrames) {
   const auto doc = JsonView::parseString(kScene, "scene.json");
-  const SceneDef scene = parseScene(doc.root());
+  const SceneDef scene = io::parseScene(doc.root());
   TrajectoryOptions options;
   options.samples = 7;
   const SimulationRecord rec = simulateScene(scene, options);
-  const nlohmann::json j = rec.toJson();
-  ASSERT_EQ(j["frames"].size(), 5u);  // t = 0, 0.05, ..., 0.2
-  EXPECT_DOUBLE_EQ(j["frames"][4]["t"].get<double>(), 0.2);
-  EXPECT_EQ(j["frames"][0]["rods"][0]["points"].size(), 7u);
-  EXPECT_EQ(j["frames"][0]["rods"][0]["q"].size(), 6u);  // 3 curvatures + theta0, x0, y0
-  EXPECT_TRUE(j["frames"][2]["rods"][1]["energy"].contains("kinetic"));
-  EXPECT_EQ(j["scene"]["render"]["background"], "#ffffff");
-  EXPECT_EQ(j["scene"]["rods"][0]["color"], "#00ff00");
-  EXPECT_EQ(j["scene"]["rods"][2]["model"], "rigid-chain");
-  EXPECT_GT(j["stats"]["steps"].get<long long>(), 0);
+  ASSERT_EQ(rec.frames.size(), 5u);  // t = 0, 0.05, ..., 0.2
+  EXPECT_DOUBLE_EQ(rec.frames[4].t, 0.2);
+  EXPECT_EQ(rec.frames[0].rods[0].points.size(), 7u);
+  EXPECT_EQ(rec.frames[0].rods[0].q.size(), 6u);  // 3 curvatures + theta0, x0, y0
+  // The swinging line has kinetic energy mid-run; the rods are summarised as built.
+  EXPECT_GT(rec.frames[2].rods[1].kinetic, 0.0);
+  ASSERT_EQ(rec.rods.size(), 3u);
+  EXPECT_EQ(rec.rods[2].model, RodModel::RigidChain);
+  EXPECT_EQ(rec.rods[2].elements, 4u);
+  EXPECT_GT(rec.stats.steps, 0);
   // The first frame is the drawn shape: the stem starts at r0 = (0, 0) pointing up.
-  EXPECT_NEAR(j["frames"][0]["rods"][0]["points"][0][1].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(rec.frames[0].rods[0].points[0].y(), 0.0, 1e-15);
   // The clamped stem base never moves.
-  EXPECT_NEAR(j["frames"][4]["rods"][0]["points"][0][0].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(rec.frames[4].rods[0].points[0].x(), 0.0, 1e-15);
 }
 
 // Replace `from` by `to` in the sample scene and expect an InputError naming `where`.
@@ -97,7 +105,7 @@ void expectError(const std::string& from, const std::string& to, const std::stri
   text.replace(at, from.size(), to);
   try {
     const auto doc = JsonView::parseString(text, "bad.json");
-    parseScene(doc.root());
+    io::parseScene(doc.root());
     FAIL() << "expected an InputError for " << to;
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
@@ -115,6 +123,29 @@ TEST(Scene, BadInputNamesFileAndJsonPath) {
   expectError("\"angle\": \"free\"", "\"angle\": \"loose\"", "$.rods[1].left_end.angle");
   expectError("\"elements\": 4", "\"elements\": 0", "$.rods[2].elements");
   expectError("\"rest\": \"as-drawn\"", "\"rest\": \"bent\"", "$.rods[0].rest");
+}
+
+TEST(Scene, UnknownKeysAreErrorsWithTheNearestKnownKey) {
+  // A misspelt key is named with its path and the key it most likely meant.
+  expectError("\"duration\": 0.2", "\"duraton\": 0.2", "unknown key \"duraton\"; did you mean \"duration\"?");
+  expectError("\"damping\": 0.01", "\"dampnig\": 0.01", "$.rods[0].material: unknown key \"dampnig\"; did you mean \"damping\"?");
+  // A key nothing resembles is still named, with the list of known keys.
+  expectError("\"fps\": 20", "\"fps\": 20, \"integrator\": \"x\"", "$: unknown key \"integrator\" (known: ");
+  expectError("\"friction\": 0.3}", "\"friction\": 0.3, \"bounce\": 1}", "$.ground: unknown key \"bounce\"");
+  // A loop has no abscissa: an "s" there is refused, not ignored.
+  expectError("\"forces\": [", "\"constraints\": [{\"type\": \"loop\", \"rod\": \"stem\", \"s\": 0.1}], \"forces\": [", "$.constraints[0]: unknown key \"s\"");
+}
+
+TEST(Scene, GroundAsANumberOrAnObjectIsTheSameGround) {
+  std::string text = kScene;
+  const std::string object = "\"ground\": {\"y\": 0.0, \"friction\": 0.3}";
+  text.replace(text.find(object), object.size(), "\"ground\": 0.25");
+  const auto doc = JsonView::parseString(text, "number.json");
+  const SceneDef number = io::parseScene(doc.root());
+  ASSERT_TRUE(number.ground.has_value());
+  EXPECT_DOUBLE_EQ(number.ground->y, 0.25);
+  EXPECT_DOUBLE_EQ(number.ground->friction, GroundDef{}.friction);
+  EXPECT_FALSE(number.ground->normal.has_value());
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 superclothoid_test(physics_contact_tests
   SOURCES contact_solver_test.cpp constraints_test.cpp friction_test.cpp scene_contact_test.cpp
           samples_test.cpp
-  LIBS superclothoid::physics
+  LIBS superclothoid::physics superclothoid::io
   LABELS physics contact)
 target_compile_definitions(physics_contact_tests PRIVATE
   SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

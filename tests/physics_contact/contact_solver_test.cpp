@@ -117,7 +117,6 @@ TEST(ContactSolver, RandomRedundantProblemsSatisfyCoulomb) {
 
 TEST(ContactSolver, FallbackIsReported) {
   ContactSolverOptions options;
-  options.warmStartSweeps = 0;
   options.maxNewtonIterations = 0;  // Newton "stalls" at once: Gauss-Seidel must take over
   options.maxGaussSeidelSweeps = 20000;
   randomProblems(3, 10, 10, options, false, true);

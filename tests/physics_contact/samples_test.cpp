@@ -5,7 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.h"
-#include "superclothoid/physics/scene_contact.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/physics/scene.h"
 
 namespace sc {
 namespace {
@@ -20,10 +21,10 @@ class ContactSample : public ::testing::TestWithParam<SampleCase> {};
 TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
   const std::filesystem::path file =
       std::filesystem::path(SUPERCLOTHOID_SOURCE_DIR) / "samples" / GetParam().file;
-  const SceneDef scene = loadScene(file);
+  const SceneDef scene = io::loadScene(file);
   World world = buildWorld(scene);
   ContactStatsSink sink;
-  const auto hook = addSceneConstraintsAndContact(world, scene, &sink);
+  const auto hook = installConstraintsAndContact(world, scene, &sink);
   ASSERT_TRUE(hook);
   world.options().maxStep = scene.dt;
   world.options().adaptive = scene.adaptive;

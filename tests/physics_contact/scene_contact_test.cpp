@@ -3,16 +3,18 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.h"
-#include "superclothoid/physics/scene_contact.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/physics/scene.h"
 
 namespace sc {
 namespace {
 
 // A world with rods "a" (super-clothoid, L = 1) and "chain" (rigid chain, L = 1), and a scene
-// document around the given JSON members.
+// read from a document around the given JSON members.
 struct SceneFixture {
   World world;
   SceneDef scene;
+  nlohmann::json document;
   explicit SceneFixture(const std::string& members) {
     world.addRod(Rod("a", RodModel::SuperClothoid, test::straight(2, 1.0, 0.0, Vec2(0, 0.5)),
                      Material{}, test::freeLeftEnd()));
@@ -20,14 +22,18 @@ struct SceneFixture {
                      AngleBasisCurve(CurveModel::Polyline, Vec2(1, 0.5), 0.0, {0.5, 0.5}, {0.2}),
                      Material{}));
     scene.source = "scene.json";
-    scene.raw = nlohmann::json::parse("{" + members + "}");
+    scene.rods.resize(2);
+    scene.rods[0].name = "a";
+    scene.rods[1].name = "chain";
+    document = nlohmann::json::parse("{" + members + "}");
+    io::readInteractions(JsonView(document, scene.source), scene);
   }
 };
 
 std::string errorOf(const std::string& members) {
-  SceneFixture f(members);
   try {
-    addSceneConstraintsAndContact(f.world, f.scene);
+    SceneFixture f(members);
+    installConstraintsAndContact(f.world, f.scene);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -45,7 +51,7 @@ TEST(SceneContact, InstallsConstraintsAndObstacles) {
                   {"type": "halfplane", "point": [2, 0], "normal": [-1, 0]}],
     "contact": {"radius": 0.002})");
   ContactStatsSink sink;
-  const auto hook = addSceneConstraintsAndContact(f.world, f.scene, &sink);
+  const auto hook = installConstraintsAndContact(f.world, f.scene, &sink);
   ASSERT_TRUE(hook);
   // position (2 rows as one constraint) + glue position + glue angle + loop position, angle,
   // curvature.
@@ -64,7 +70,7 @@ TEST(SceneContact, InstallsConstraintsAndObstacles) {
 
 TEST(SceneContact, NothingToInstall) {
   SceneFixture f(R"("duration": 1)");
-  EXPECT_EQ(addSceneConstraintsAndContact(f.world, f.scene), nullptr);
+  EXPECT_EQ(installConstraintsAndContact(f.world, f.scene), nullptr);
 }
 
 TEST(SceneContact, BadDefinitionsNameFileAndPath) {

@@ -1,6 +1,6 @@
 # The whole pipeline (issue 6): scene assembly from sketches, samples standing as drawn,
 # `superclothoid animate` on every sample.
-superclothoid_test(pipeline_tests SOURCES pipeline_test.cpp LIBS superclothoid_app_support
+superclothoid_test(pipeline_tests SOURCES pipeline_test.cpp LIBS superclothoid::pipeline
   TIMEOUT 600)
 target_include_directories(pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
 target_compile_definitions(pipeline_tests PRIVATE

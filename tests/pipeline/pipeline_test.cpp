@@ -6,7 +6,8 @@
 
 #include "cli_support.h"
 #include "superclothoid/physics/scene.h"
-#include "support/pipeline.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/pipeline/animate.h"
 
 namespace sc {
 namespace {
@@ -24,13 +25,13 @@ fs::path tempDir(const std::string& name) {
   return dir;
 }
 
-json assemble(const fs::path& input, bool gust = true) {
-  app::AnimateOptions options;
+SceneDef assemble(const fs::path& input, bool gust = true) {
+  pipeline::AnimateOptions options;
   options.input = input;
   options.gust = gust;
   std::vector<std::string> notes;
-  std::vector<app::StageReport> stages;
-  return app::assembleScene(options, notes, stages);
+  std::vector<pipeline::StageReport> stages;
+  return pipeline::assembleScene(options, notes, stages);
 }
 
 TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
@@ -47,19 +48,19 @@ TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
   }
   sketch["strokes"].push_back({{"name", "arc"}, {"points", points}});
   std::ofstream(dir / "arc.json") << sketch.dump();
-  const json scene = assemble(dir / "arc.json", /*gust=*/false);
-  ASSERT_EQ(scene["rods"].size(), 1u);
-  const json& curve = scene["rods"][0]["curve"];
+  const SceneDef scene = assemble(dir / "arc.json", /*gust=*/false);
+  ASSERT_EQ(scene.rods.size(), 1u);
+  ASSERT_TRUE(scene.rods[0].curve.has_value());
+  const AngleBasisCurve& curve = *scene.rods[0].curve;
   // pixels_per_meter 1000: r0 = (0.2, (300 - 250) / 1000) m.
   constexpr double kFitTol = 2e-3;  // 1 px fit tolerance = 1e-3 m, ends a little looser
-  EXPECT_NEAR(curve["r0"][0].get<double>(), 0.2, kFitTol);
-  EXPECT_NEAR(curve["r0"][1].get<double>(), 0.05, kFitTol);
-  double length = 0;
-  for (double l : curve["lengths"]) length += l;
-  EXPECT_NEAR(length, M_PI / 2 * 0.1, 2 * kFitTol);  // a quarter of 2 pi 0.1 m
-  for (double k : curve["kappa"]) EXPECT_NEAR(k, 10.0, 0.5);  // 1 / 0.1 m, counter-clockwise
-  EXPECT_EQ(scene["rods"][0]["rest"], "inverse-statics");
-  EXPECT_FALSE(scene.contains("forces"));  // no gust when asked for none
+  EXPECT_NEAR(curve.origin().x(), 0.2, kFitTol);
+  EXPECT_NEAR(curve.origin().y(), 0.05, kFitTol);
+  EXPECT_NEAR(curve.length(), M_PI / 2 * 0.1, 2 * kFitTol);  // a quarter of 2 pi 0.1 m
+  for (double k : curve.coordinates()) EXPECT_NEAR(k, 10.0, 0.5);  // 1 / 0.1 m, counter-clockwise
+  EXPECT_EQ(scene.rods[0].rest, RestShape::InverseStatics);
+  // no gust when asked for none
+  EXPECT_TRUE(scene.distributedForces.empty() && scene.pointForces.empty());
 }
 
 TEST(Pipeline, ClampAtTheLowestEndReversesATopDownStroke) {
@@ -69,11 +70,11 @@ TEST(Pipeline, ClampAtTheLowestEndReversesATopDownStroke) {
   std::ofstream(dir / "sketch.json") << sketch.dump();
   json scene = {{"sketch", "sketch.json"}, {"defaults", {{"clamp", "lowest"}}}};
   std::ofstream(dir / "scene.json") << scene.dump();
-  const json out = assemble(dir / "scene.json");
+  const SceneDef out = assemble(dir / "scene.json");
   // The stroke was drawn top-down; the clamped start is now its bottom end (y = 0.05 m).
-  EXPECT_NEAR(out["rods"][0]["curve"]["r0"][1].get<double>(), 0.05, 2e-3);
+  EXPECT_NEAR(out.rods[0].curve->origin().y(), 0.05, 2e-3);
   // A gust is added only for bare sketches unless the scene asks.
-  EXPECT_FALSE(out.contains("forces"));
+  EXPECT_TRUE(out.distributedForces.empty());
 }
 
 TEST(Pipeline, BadStrokeReferencesNameTheJsonPath) {
@@ -106,7 +107,8 @@ TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
   const auto strict = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
                                     (dir / "out").string() + " --strict --no-video -q");
   EXPECT_EQ(strict.exitCode, 2);
-  EXPECT_NE(strict.err.find("$.rods[0].material: inverse statics"), std::string::npos)
+  // The material that cannot hold the drawing is the one the scene's defaults give.
+  EXPECT_NE(strict.err.find("$.defaults.material: inverse statics"), std::string::npos)
       << strict.err;
   EXPECT_NE(strict.err.find("below the stability threshold"), std::string::npos) << strict.err;
   // Without --strict, EI is raised (and the output says so).
@@ -126,34 +128,32 @@ TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
                                {"points", {{100, 390}, {102, 330}, {104, 270}, {106, 210},
                                            {108, 150}, {170, 148}, {230, 146}, {290, 144}}}}}}};
   std::ofstream(dir / "l.json") << sketch.dump();
-  json scene = assemble(dir / "l.json", /*gust=*/false);
-  ASSERT_EQ(scene["rods"].size(), 2u);
-  ASSERT_EQ(scene["constraints"].size(), 1u);
-  EXPECT_EQ(scene["constraints"][0]["type"], "glue");
-  EXPECT_EQ(scene["rods"][1]["left_end"]["position"], "free");
-  scene["duration"] = 5.0;
-  const SimulationRecord still = simulateScene(parseScene(JsonView(scene, "l.json")));
+  SceneDef scene = assemble(dir / "l.json", /*gust=*/false);
+  ASSERT_EQ(scene.rods.size(), 2u);
+  ASSERT_EQ(scene.constraints.size(), 1u);
+  EXPECT_EQ(scene.constraints[0].type, ConstraintDef::Type::Glue);
+  EXPECT_EQ(scene.rods[1].leftEnd.x.end.mode, EndMode::Free);
+  EXPECT_EQ(scene.rods[1].leftEnd.angle.end.mode, EndMode::Free);
+  scene.duration = 5.0;
+  const SimulationRecord still = simulateScene(scene);
   constexpr double kStillTol = 1e-6;  // x L, issue 6
   for (std::size_t r = 0; r < 2; ++r) {
-    const auto& a = still.frames.front()["rods"][r]["points"];
-    const auto& b = still.frames.back()["rods"][r]["points"];
+    const auto& a = still.frames.front().rods[r].points;
+    const auto& b = still.frames.back().rods[r].points;
     double worst = 0;
-    for (std::size_t k = 0; k < a.size(); ++k)
-      worst = std::max(worst, std::hypot(a[k][0].get<double>() - b[k][0].get<double>(),
-                                         a[k][1].get<double>() - b[k][1].get<double>()));
+    for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - b[k]).norm());
     EXPECT_LE(worst, kStillTol * 0.18) << "rod " << r;  // the shorter piece is ~0.18 m
   }
   // With the gust it swings, and the joint holds: position and drawn corner angle.
-  json windy = assemble(dir / "l.json", /*gust=*/true);
-  windy["duration"] = 1.5;
-  const SimulationRecord swing = simulateScene(parseScene(JsonView(windy, "l.json")));
-  const auto& tip0 = swing.frames.front()["rods"][1]["points"].back();
-  const auto& tip1 = swing.frames[30]["rods"][1]["points"].back();
-  EXPECT_GT(std::hypot(tip1[0].get<double>() - tip0[0].get<double>(),
-                       tip1[1].get<double>() - tip0[1].get<double>()),
-            1e-3);  // m: it moved
+  SceneDef windy = assemble(dir / "l.json", /*gust=*/true);
+  windy.duration = 1.5;
+  const SimulationRecord swing = simulateScene(windy);
+  const Vec2 tip0 = swing.frames.front().rods[1].points.back();
+  const Vec2 tip1 = swing.frames[30].rods[1].points.back();
+  EXPECT_GT((tip1 - tip0).norm(), 1e-3);  // m: it moved
   // The constraint solver projects onto C = 0 every step (constraints.h: ~1e-12 L).
-  EXPECT_LE(swing.contactStats["max_constraint_error"].get<double>(), 1e-9);
+  ASSERT_TRUE(swing.contactStats.has_value());
+  EXPECT_LE(swing.contactStats->maxConstraintError, 1e-9);
 }
 
 // Issue 6: after inverse statics with a stable material, 5 s of simulation from rest move no
@@ -162,9 +162,9 @@ TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
 TEST(Pipeline, EverySampleStandsAsDrawn) {
   constexpr double kStillTol = 1e-6;  // x L, issue 6
   for (const char* name : kSketchSamples) {
-    json scene = assemble(kSamples / name / "scene.json", /*gust=*/false);
-    scene.erase("forces");
-    SceneDef def = parseScene(JsonView(scene, name));
+    SceneDef def = assemble(kSamples / name / "scene.json", /*gust=*/false);
+    def.pointForces.clear();
+    def.distributedForces.clear();
     std::vector<std::string> notes;
     World world = buildWorld(def, &notes);
     std::vector<AngleBasisCurve> drawn;
@@ -172,8 +172,8 @@ TEST(Pipeline, EverySampleStandsAsDrawn) {
     world.advanceTo(5.0);
     for (std::size_t i = 0; i < def.rods.size(); ++i) {
       const RodDef& rod = def.rods[i];
-      if (rod.rest != RestShape::InverseStatics || rod.leftEnd.angle.mode == EndMode::Driven ||
-          rod.leftEnd.x.mode == EndMode::Driven || rod.leftEnd.y.mode == EndMode::Driven)
+      if (rod.rest != RestShape::InverseStatics || rod.leftEnd.angle.end.mode == EndMode::Driven ||
+          rod.leftEnd.x.end.mode == EndMode::Driven || rod.leftEnd.y.end.mode == EndMode::Driven)
         continue;
       double worst = 0;
       for (int k = 0; k <= 40; ++k) {
@@ -182,6 +182,22 @@ TEST(Pipeline, EverySampleStandsAsDrawn) {
       }
       EXPECT_LE(worst, kStillTol * drawn[i].length()) << name << " rod " << rod.name;
     }
+  }
+}
+
+// The scene.json that animate writes is a scene a user can edit and run: read back, it
+// gives the same motion as the scene animate simulated (the same doubles).
+TEST(Pipeline, WrittenSceneRunsTheSameMotion) {
+  for (const char* name : kSketchSamples) {
+    SceneDef scene = assemble(kSamples / name / "scene.json");
+    scene.duration = 0.3;
+    const nlohmann::json written = io::sceneToJson(scene);
+    const SimulationRecord a = simulateScene(scene);
+    const SimulationRecord b = simulateScene(io::parseScene(JsonView(written, name)));
+    ASSERT_EQ(a.frames.size(), b.frames.size()) << name;
+    for (std::size_t f = 0; f < a.frames.size(); ++f)
+      for (std::size_t r = 0; r < a.frames[f].rods.size(); ++r)
+        ASSERT_EQ(a.frames[f].rods[r].q, b.frames[f].rods[r].q) << name << " frame " << f;
   }
 }
 

@@ -102,7 +102,7 @@ TEST(Backends, CairoAndGlAgreeOnTheSameFrame) {
   Trajectory tr = test::singleFrame({knownCircle(), knownClothoid()}, 320, 240, 6.0, true);
   tr.scene.rods[1].tipWidth = 1.0;
   tr.scene.groundY = 0.02;
-  tr.scene.obstacles.push_back({SceneObstacle::Type::Circle, {0.25, 0.15}, {0, 0}, 0.03});
+  tr.scene.obstacles.push_back(Obstacle::circle({0.25, 0.15}, 0.03, 0.0));
   RenderOptions options;
   options.overlays.nodes = true;
   const CanvasMapping mapping = canvasMapping(tr, options);

@@ -1,6 +1,8 @@
 // Frame sequences: count and names for a duration and fps, PNG size, parallel rendering,
 // SVG/PDF frames, video through ffmpeg when present.
 #include <gtest/gtest.h>
+
+#include "superclothoid/geometry/json_view.h"
 #include <unistd.h>
 
 #include <cstdlib>

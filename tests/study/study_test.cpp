@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "cli_support.h"
-#include "support/model_choice.h"
+#include "superclothoid/pipeline/model_choice.h"
 #include "support/study_common.h"
 #include "support/study_swing.h"
 

@@ -7,8 +7,10 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -51,6 +53,12 @@ class JsonView {
   std::vector<JsonView> elements() const;  // of an array (throws if not an array)
   void requireObject() const;
   void requireArray() const;
+  // An object whose every key is one of `known` (or "comment": a note in a hand-written
+  // file, allowed in every object); otherwise an InputError naming the unknown key and its
+  // path, with the nearest known key suggested ("did you mean ...?").
+  static constexpr const char* kCommentKey = "comment";
+  void requireKeys(std::initializer_list<std::string_view> known) const;
+  void requireKeys(const std::vector<std::string_view>& known) const;
 
   // Typed values; each throws InputError naming the path and what was expected.
   double number() const;           // finite

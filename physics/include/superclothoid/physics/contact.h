@@ -29,39 +29,14 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
+#include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/physics/constraints.h"
 #include "superclothoid/physics/world.h"
 
 namespace sc {
 
-struct Obstacle {
-  enum class Kind {
-    HalfPlane,  // the solid side of the line through `point` opposite to `normal`
-    Segment,    // a two-sided segment a-b (thin wall)
-    Circle,     // a solid disc (center a, radius)
-  };
-  Kind kind = Kind::HalfPlane;
-  Vec2 a{0.0, 0.0};           // m: half-plane point, segment start or circle center
-  Vec2 b{1.0, 0.0};           // m: segment end
-  Vec2 normal{0.0, 1.0};      // half-plane outward unit normal
-  double radius = 0.0;        // m, circle
-  double friction = 0.0;      // Coulomb mu >= 0
-
-  static Obstacle ground(double y, double friction, Vec2 normal = Vec2(0.0, 1.0));
-  static Obstacle halfPlane(const Vec2& point, const Vec2& normal, double friction);
-  static Obstacle segment(const Vec2& a, const Vec2& b, double friction);
-  static Obstacle circle(const Vec2& center, double radius, double friction);
-};
-
-// Gap between a point and an obstacle (m, negative inside) and the unit normal pointing from
-// the obstacle to the point.
-double obstacleGap(const Obstacle& obstacle, const Vec2& p, Vec2* normal);
-
 struct ContactSolverOptions {
-  int warmStartSweeps = 0;        // Gauss-Seidel sweeps before Newton (10 cuts fallbacks
-                                  // 10-70x on the samples; not yet the default, see report)
   int maxNewtonIterations = 30;
   double tolerance = 1e-12;      // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
   int maxGaussSeidelSweeps = 5000;
@@ -81,9 +56,8 @@ struct ContactSolution {
   double residual = 0.0;     // m/s: max_i |Phi_i(r)| / rho_i (Alart-Curnier)
 };
 
-// Solve with Alart-Curnier Newton (started from `warmStartSweeps` Gauss-Seidel sweeps), then
-// projected Gauss-Seidel if Newton stalls. `friction` has one
-// mu per contact. W must be symmetric positive semi-definite.
+// Solve with Alart-Curnier Newton, then projected Gauss-Seidel if Newton stalls. `friction`
+// has one mu per contact. W must be symmetric positive semi-definite.
 ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                                        const Eigen::VectorXd& friction,
                                        const ContactSolverOptions& options = {});
@@ -137,8 +111,6 @@ struct ContactStatsSink {
   double maxConstraintError = 0.0;
 
   void record(const ContactStepStats& s);
-  // {"solves", "contact_solves", "max_contacts", "fallbacks", "unconverged", ...}
-  nlohmann::json toJson() const;
 };
 
 // The step hook of constraints and contact. Install with World::addHook.

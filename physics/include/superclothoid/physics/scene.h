@@ -1,17 +1,22 @@
 #pragma once
-// Scenes (simulation input) and trajectories (simulation output), DESIGN.md section 8.
-// A scene is parsed into plain structs with defaults and units; the pipeline (apps) may also
-// build them in code and hand fitted curves in through RodDef::curve.
+// A scene (simulation input) as typed values, and its simulation record (output).
+//
+// The scene file is read and written by the io library (superclothoid/io/scene_io.h); the
+// pipeline builds scenes in code from sketches. Everything here is plain data: physics never
+// sees JSON. Rods are referred to by index (the reader resolves names); each definition keeps
+// the JSON path it came from (`where`) so that errors found while building the world still
+// name the place in the file (InputError(scene.source, where, ...)).
 
-#include <filesystem>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "superclothoid/geometry/curve.h"
-#include "superclothoid/geometry/json_view.h"
+#include "superclothoid/geometry/sketch_frame.h"
+#include "superclothoid/geometry/obstacle.h"
+#include "superclothoid/geometry/render_hints.h"
+#include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/world.h"
@@ -23,44 +28,67 @@ enum class RestShape {
   Straight,        // c_rest = 0
   InverseStatics,  // c_rest such that the drawn shape is an equilibrium under gravity
                    // (applyInverseStatics, inverse_statics.h; applied by buildWorld)
-  Explicit,        // c_rest given as numbers ("rest": [...], RodDef::restCoordinates), e.g.
-                   // computed by the pipeline for pieces glued at a corner
+  Explicit,        // c_rest given as numbers (RodDef::restCoordinates), e.g. computed by the
+                   // pipeline for pieces glued at a corner
 };
 
-struct MaterialDef {
-  double EI = 1e-3;           // N m^2
-  double rhoS = 0.01;         // kg/m
-  double damping = 0.0;       // mu, s
-  double air = 0.0;           // nu, kg/(m s)
-  double angleDamping = 0.0;  // tau, N m s
-  Material toMaterial() const { return {EI, rhoS, damping, air, angleDamping}; }
+// One base coordinate as a scene gives it. A motion may be relative to the coordinate's drawn
+// value (a sine is centred on it; "relative" keyframes are offsets from it): buildRod adds
+// the drawn value once the rod's shape is known.
+struct EndSpec {
+  EndCoordinate end;
+  bool relativeToDrawn = false;
+};
+
+struct LeftEndSpec {
+  EndSpec x, y, angle;
 };
 
 struct RodDef {
-  std::string name;                 // default "rod<i>"
+  std::string name;                 // unique in the scene
+  std::string where;                // JSON path, for messages ("$.rods[2]")
   RodModel model = RodModel::SuperClothoid;
-  std::size_t elements = 0;         // 0: follow the curve (or 8 for points)
-  // Geometry, world metres: exactly one of curve / points is used (curve wins if both).
+  std::size_t elements = 8;         // N
+  // Geometry, world metres: `curve` when the rod is given by its exact curve (with `model`
+  // and `elements` matching it), else `points`, approximated by `elements` elements.
   std::optional<AngleBasisCurve> curve;
-  std::vector<Vec2> points;         // a world polyline, approximated by `elements` elements
-  MaterialDef material;
+  std::vector<Vec2> points;
+  Material material;
   RestShape rest = RestShape::AsDrawn;
   std::vector<double> restCoordinates;  // RestShape::Explicit: one per curvature coordinate
-  LeftEnd leftEnd;
+  LeftEndSpec leftEnd;
   Vec2 initialVelocity{0.0, 0.0};   // m/s, rigid translation at t = 0
   double initialAngularVelocity = 0.0;  // rad/s, rigid rotation about r0 at t = 0
-  std::string color;                // render hints, passed through ("" = unset)
+  std::string color;                // render hints ("" = unset)
   double width = 0.0;               // px, 0 = unset
 };
 
-struct ForceDef {
-  enum class Kind { Point, Gust };
-  Kind kind = Kind::Point;
-  std::string rod;         // rod name
-  double s = 0.0;          // m (point forces; clamped to [0, L])
-  Vec2 force{0.0, 0.0};    // N (point) or N/m (gust)
-  double from = 0.0;       // s
-  double to = 1e300;       // s
+// An abscissa on a rod: metres, or the rod's end (resolved against its length).
+struct Abscissa {
+  double s = 0.0;
+  bool atEnd = false;
+};
+
+// A bilateral constraint as the scene gives it (constraints.h builds the rows).
+struct ConstraintDef {
+  enum class Type { Position, Angle, Curvature, Loop, Glue };
+  Type type = Type::Position;
+  std::string where;                 // JSON path, for messages
+  std::size_t rod = 0;
+  Abscissa s;
+  std::optional<Vec2> targetPosition;  // position: default r(s) at t = 0
+  std::optional<double> target;        // angle (rad) / curvature (1/m): default as drawn
+  std::size_t other = 0;               // glue: the other rod (default `rod`)
+  Abscissa otherS;
+  int continuity = 0;                  // 0, 1, 2 (G0, G1, G2)
+  std::optional<double> offset;        // glue G1: angle offset (rad), default as drawn
+};
+
+// The ground: a half-plane through (0, y) with an upward (or given) normal.
+struct GroundDef {
+  double y = 0.0;                  // m
+  double friction = 0.5;           // Coulomb mu
+  std::optional<Vec2> normal;      // non-zero, as given (normalized where used); none: (0, 1)
 };
 
 struct SceneDef {
@@ -70,23 +98,21 @@ struct SceneDef {
   double dt = 0.001;                // s, nominal step
   bool adaptive = true;
   double fps = 30.0;                // output frames per second
-  double pixelsPerMeter = 1000.0;
+  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;   // how frames map metres to pixels
   double width = 0.0, height = 0.0;  // canvas px (0 = unknown)
-  std::optional<double> groundY;    // m (render info; contact is another issue)
   std::vector<RodDef> rods;
-  std::vector<ForceDef> forces;
-  nlohmann::json render;            // the scene's "render" object, passed through
-  nlohmann::json raw;               // the whole scene document (for later extensions)
+  std::vector<PointForce> pointForces;          // world.h; PointForce::s clamped to [0, L]
+  std::vector<DistributedForce> distributedForces;
+  std::vector<ConstraintDef> constraints;
+  std::optional<GroundDef> ground;
+  std::vector<Obstacle> obstacles;
+  ContactOptions contact;           // radius, margin, self, rods, friction between rods
+  InverseStaticsOptions inverseStatics;
+  RenderHints render;
+
+  // The index of the rod named `name`, if any.
+  std::optional<std::size_t> rodIndex(const std::string& name) const;
 };
-
-// The scene's optional "inverse_statics": {"safety", "strict"} over `defaults` (how an
-// unstable material is handled); InputError naming the JSON path when invalid.
-InverseStaticsOptions parseInverseStaticsOptions(const JsonView& root,
-                                                 InverseStaticsOptions defaults = {});
-
-// Parse a scene; every error is an InputError naming the file and the JSON path.
-SceneDef parseScene(const JsonView& root);
-SceneDef loadScene(const std::filesystem::path& file);
 
 // A simple approximation of a world polyline by `elements` uniform elements of `model`
 // (curvatures from the discrete turning angles). The real fitter lives in fitting/.
@@ -94,31 +120,58 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& points, RodModel mo
                                     std::size_t elements);
 
 // The rod of a definition (shape, rest curvatures, end modes, initial velocity).
-Rod buildRod(const RodDef& def, std::vector<std::string>* notes = nullptr);
-// A world with all rods and forces of the scene. `notes` collects remarks for the stats.
+Rod buildRod(const RodDef& def);
+// A world with all rods and forces of the scene (inverse statics applied where asked).
+// `notes` collects remarks for the stats. Throws InputError naming the rod for a material
+// that cannot hold the drawing under strict inverse statics.
 World buildWorld(const SceneDef& scene, std::vector<std::string>* notes = nullptr);
+
+// Installs the scene's constraints, ground, obstacles and contact on `world` (built from
+// `scene` by buildWorld) as one ConstraintContactHook and returns it, or nullptr when the
+// scene has none. Throws InputError naming the constraint (abscissa outside [0, L],
+// curvature continuity on a rigid chain, ...). `stats`, if given, also receives the per-step
+// statistics (it must outlive the world's stepping).
+std::shared_ptr<ConstraintContactHook> installConstraintsAndContact(
+    World& world, const SceneDef& scene, ContactStatsSink* stats = nullptr);
 
 struct TrajectoryOptions {
   std::size_t samples = 32;  // points per rod per frame, uniform in arc length
 };
 
-// (Named SimulationRecord, not Trajectory: sc::Trajectory is the render library's parsed
-// trajectory file, and one program links both libraries. Renamed by the lead.)
+// One rod in one recorded frame.
+struct RodFrame {
+  std::vector<Vec2> points;       // samples uniform in arc length, world metres
+  std::vector<double> q;          // generalized coordinates
+  double kinetic = 0.0, elastic = 0.0, gravity = 0.0;  // J
+};
+
+struct FrameRecord {
+  double t = 0.0;                 // s
+  std::vector<RodFrame> rods;     // in the scene's rod order
+};
+
+// What the built rods are (the world may re-approximate a definition's geometry).
+struct RodSummary {
+  std::string name;
+  RodModel model = RodModel::SuperClothoid;
+  std::size_t elements = 0;
+  double length = 0.0;            // m
+};
+
 struct SimulationRecord {
-  nlohmann::json scene;                 // render info
-  nlohmann::json frames = nlohmann::json::array();
+  std::vector<RodSummary> rods;
+  std::vector<FrameRecord> frames;
   WorldStats stats;
-  nlohmann::json contactStats;          // constraint/contact solver statistics (or null)
+  std::optional<ContactStatsSink> contactStats;  // when constraints or contact were installed
   std::vector<std::string> notes;
-  nlohmann::json toJson() const;
 };
 
 // Simulate the scene from t = 0 to duration, recording a frame at t = 0 and every 1/fps.
-// The scene's constraints, ground, obstacles and contact (scene_contact.h) are installed.
+// The scene's constraints, ground, obstacles and contact are installed.
 // Throws std::runtime_error (naming time and rod) when the run cannot continue.
 SimulationRecord simulateScene(const SceneDef& scene, const TrajectoryOptions& options = {});
 
-// One frame of the world (t, rods with points, q, energies).
-nlohmann::json frameJson(const World& world, std::size_t samples);
+// One frame of the world.
+FrameRecord recordFrame(const World& world, std::size_t samples);
 
 }  // namespace sc

@@ -1,6 +1,7 @@
 #pragma once
-// The trajectory file (DESIGN.md section 8): what `superclothoid simulate` writes and
-// `superclothoid render` reads.
+// A recorded motion as the renderer draws it: what `superclothoid simulate` writes and
+// `superclothoid render` reads (the file is read and written by io/trajectory_io.h; the
+// pipeline hands it over in memory). The file's layout, for reference:
 //
 // {"scene": {"pixels_per_meter", "width", "height" (canvas px; 0 or absent: derived from the
 //            frames), "gravity", "ground": {"y", "friction"}, "obstacles": [...], "fps",
@@ -11,29 +12,21 @@
 //              "contacts": [[x, y], ...] (optional)}]}],
 //  "stats": {...}}
 //
-// Positions are world metres, y up. Every error names the file and the JSON path.
+// Positions are world metres, y up.
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "superclothoid/geometry/curve.h"
-#include "superclothoid/geometry/json_view.h"
+#include "superclothoid/geometry/sketch_frame.h"
+#include "superclothoid/geometry/obstacle.h"
+#include "superclothoid/geometry/render_hints.h"
 #include "superclothoid/geometry/types.h"
 
 namespace sc {
-
-// Static obstacles of the scene, world metres.
-// A static obstacle as drawn (physics has its own sc::Obstacle with friction; the names
-// differ because the tool links both libraries).
-struct SceneObstacle {
-  enum class Type { Segment, Circle, HalfPlane };
-  Type type = Type::Segment;
-  Vec2 a{0.0, 0.0};       // segment start | circle centre | a point of the half-plane boundary
-  Vec2 b{0.0, 0.0};       // segment end | unused | outward normal (unit, pointing to free space)
-  double radius = 0.0;    // circle radius (m)
-};
 
 // How a rod is drawn; everything optional falls back to RenderStyle.
 struct RodStyle {
@@ -48,18 +41,19 @@ struct RodStyle {
 };
 
 struct TrajectoryScene {
-  double pixelsPerMeter = 1000.0;     // px / m
+  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;     // px / m
   double width = 0.0;                 // canvas px; 0 = derive from the frames
   double height = 0.0;
   Vec2 gravity{0.0, -9.81};           // m / s^2
   std::optional<double> groundY;      // m
   double groundFriction = 0.0;
-  std::vector<SceneObstacle> obstacles;
+  std::vector<Obstacle> obstacles;
   double fps = 30.0;                  // frames per second of the recorded frames
   double duration = 0.0;              // s; 0 = time of the last frame
   std::vector<RodStyle> rods;
+  std::optional<std::string> backgroundName;        // the picture as the file names it
   std::optional<std::filesystem::path> background;  // resolved against the trajectory's folder
-  nlohmann::json style = nlohmann::json::object();  // "render.style" overrides (see RenderStyle)
+  std::map<std::string, StyleValue> style;          // "render.style" overrides (render_hints.h)
 };
 
 struct RodState {
@@ -67,6 +61,7 @@ struct RodState {
   std::vector<Vec2> points;                 // K samples uniform in arc length, world metres
   std::optional<AngleBasisCurve> curve;     // exact curve in world metres, when written
   std::vector<Vec2> contacts;               // world metres
+  std::vector<double> q;                    // generalized coordinates, when recorded
   double kinetic = 0.0, elastic = 0.0, gravity = 0.0;  // J
 };
 
@@ -86,10 +81,5 @@ struct Trajectory {
   // angle and origin when both frames have compatible curves); t is clamped to the range.
   TrajectoryFrame at(double t) const;
 };
-
-// Throws InputError (file + JSON path) for malformed input; `baseDir` resolves the
-// background picture. The background file must exist.
-Trajectory parseTrajectory(const JsonView& root, const std::filesystem::path& baseDir);
-Trajectory readTrajectoryFile(const std::filesystem::path& file);
 
 }  // namespace sc

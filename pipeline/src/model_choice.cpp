@@ -1,4 +1,4 @@
-#include "support/model_choice.h"
+#include "superclothoid/pipeline/model_choice.h"
 
 #include <cmath>
 #include <cstdio>

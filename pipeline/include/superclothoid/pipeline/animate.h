@@ -1,21 +1,19 @@
 #pragma once
-// The whole pipeline (issue 6): sketch or scene -> fit -> rods -> inverse statics ->
-// simulate -> render. Fitting and physics do not know each other (DESIGN.md section 1);
-// this unit joins them: it turns sketch strokes into world-metre curves in a scene document,
-// hands the scene to the physics parser (so every scene error names its JSON path), and
-// feeds the recorded trajectory to the renderer.
+// The whole pipeline: sketch or scene -> fit -> rods -> inverse statics -> simulate ->
+// render. Fitting and physics do not know each other; this library joins them. The stages
+// hand each other typed values in memory (SceneDef, SimulationRecord, Trajectory); the
+// scene.json and trajectory.json it writes are outputs a user can edit and run again.
 //
-// Scene keys this unit adds to DESIGN.md section 8 (all optional):
+// Scene keys read here on top of the physics scene (docs/FORMATS.md, all optional):
 //   "sketch": "file.svg"                    strokes to turn into rods (relative to the scene)
 //   "rods": [{"stroke": 2 | "name", ...}]   a rod from one stroke (fitted, mapped to metres)
-//   "defaults": {model, elements, material, rest, left_end, clamp, color, width}
+//   "defaults": {model, elements, material, rest, left_end, clamp, color, width, ...}
 //                                           for rods made from every stroke when "rods" is absent
 //   "fit": {"tolerance": px}                fit tolerance for stroke rods (default 1 px)
 //   "clamp": "first" | "last" | "lowest"    (per rod or in defaults) which stroke end is clamped
 //   "gust": {"strength", "direction": [x, y], "from", "to"} | false
 //                                           a smooth distributed push, as a fraction of the
 //                                           rod's weight per length (default for sketches)
-//   "inverse_statics": {"safety": 1.5, "strict": false}   read by the physics scene build
 
 #include <filesystem>
 #include <functional>
@@ -23,13 +21,14 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "superclothoid/physics/scene.h"
+#include "superclothoid/render/trajectory.h"
 
-namespace sc::app {
+namespace sc::pipeline {
 
 struct AnimateOptions {
   std::filesystem::path input;         // sketch (.svg/.json with "strokes") or scene (.json)
-  std::filesystem::path outputDir;     // frames, trajectory.json, curves.json, animation.mp4
+  std::filesystem::path outputDir;     // frames, trajectory.json, scene.json, animation.mp4
   double tolerance = 1.0;              // px, fit tolerance (a scene's "fit" wins)
   std::optional<double> duration;      // s (default: the scene's, 4 s for sketches)
   std::optional<double> fps;           // default: the scene's, 30 for sketches
@@ -45,7 +44,7 @@ struct AnimateOptions {
 };
 
 struct StageReport {
-  std::string stage;    // "fit", "statics", "simulate", "render", "video"
+  std::string stage;    // "fit", "simulate", "render", "video"
   double seconds = 0.0; // wall time
   std::string summary;  // one line
 };
@@ -57,10 +56,16 @@ struct AnimateResult {
   std::filesystem::path video;        // empty when none was written
 };
 
-// The scene document a sketch or scene file becomes (strokes fitted and mapped to world
-// metres as "curve" rods), with the fit's reports appended to `notes`. Throws InputError.
-nlohmann::json assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
-                             std::vector<StageReport>& stages);
+// The scene a sketch or scene file becomes (strokes fitted and mapped to world metres as
+// curve rods), with the fit's remarks appended to `notes` and its stage to `stages`.
+// Throws InputError.
+SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
+                       std::vector<StageReport>& stages);
+
+// The recorded run as the renderer draws it; `baseDir` resolves a relative background
+// picture (not checked here: the renderer reads it).
+Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
+                        const std::filesystem::path& baseDir);
 
 // Runs every stage; `log` receives one line per stage as it finishes; `progress` the frames
 // rendered so far. Throws InputError for bad input, std::runtime_error for failures.
@@ -68,4 +73,4 @@ AnimateResult runAnimate(const AnimateOptions& options,
                          const std::function<void(const StageReport&)>& log = {},
                          const std::function<void(int, int)>& progress = {});
 
-}  // namespace sc::app
+}  // namespace sc::pipeline

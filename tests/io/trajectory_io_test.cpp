@@ -1,8 +1,9 @@
-// Reading trajectories: both forms of a rod (exact curve, samples only), errors with file
-// and JSON path, interpolation between frames.
+// Trajectory files: both forms of a rod (exact curve, samples only), errors with file and
+// JSON path, interpolation between frames, and writing what was read back unchanged.
 #include <gtest/gtest.h>
 
 #include "superclothoid/geometry/input_error.h"
+#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/trajectory.h"
 
 namespace sc {
@@ -33,14 +34,14 @@ constexpr const char* kTrajectory = R"({
 
 TEST(Trajectory, ParsesSceneFramesAndCurves) {
   const auto doc = JsonView::parseString(kTrajectory, "swing.json");
-  const Trajectory tr = parseTrajectory(doc.root(), ".");
+  const Trajectory tr = io::parseTrajectory(doc.root(), ".");
   EXPECT_EQ(tr.scene.width, 400);
   EXPECT_EQ(tr.scene.height, 300);
   ASSERT_TRUE(tr.scene.groundY);
   EXPECT_EQ(*tr.scene.groundY, 0.0);
   ASSERT_EQ(tr.scene.obstacles.size(), 3u);
-  EXPECT_EQ(tr.scene.obstacles[2].type, SceneObstacle::Type::HalfPlane);
-  EXPECT_DOUBLE_EQ(tr.scene.obstacles[2].b.x(), -1.0);  // normalised
+  EXPECT_EQ(tr.scene.obstacles[2].kind, Obstacle::Kind::HalfPlane);
+  EXPECT_DOUBLE_EQ(tr.scene.obstacles[2].normal.x(), -1.0);  // normalised
   ASSERT_EQ(tr.scene.rods.size(), 1u);
   EXPECT_EQ(*tr.scene.rods[0].tipWidth, 1.0);
   ASSERT_EQ(tr.frames.size(), 2u);
@@ -49,9 +50,38 @@ TEST(Trajectory, ParsesSceneFramesAndCurves) {
   EXPECT_DOUBLE_EQ(tr.duration(), 0.2);
 }
 
+TEST(Trajectory, WritesWhatItReadsBitForBit) {
+  // Every number is written in the shortest form that reads back to the same double, so a
+  // file read, written and read again gives the same trajectory.
+  const auto doc = JsonView::parseString(kTrajectory, "swing.json");
+  const Trajectory tr = io::parseTrajectory(doc.root(), ".");
+  SimulationRecord run;
+  run.stats.steps = 20;
+  run.notes = {"a note"};
+  const nlohmann::json written = io::trajectoryToJson(tr, run);
+  const Trajectory again = io::parseTrajectory(JsonView(written, "again.json"), ".");
+  ASSERT_EQ(again.frames.size(), tr.frames.size());
+  for (std::size_t f = 0; f < tr.frames.size(); ++f) {
+    const RodState& a = tr.frames[f].rods[0];
+    const RodState& b = again.frames[f].rods[0];
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(a.contacts, b.contacts);
+    ASSERT_EQ(a.curve.has_value(), b.curve.has_value());
+    if (a.curve) {
+      EXPECT_EQ(a.curve->coordinates(), b.curve->coordinates());
+    }
+  }
+  EXPECT_EQ(again.scene.obstacles.size(), 3u);
+  EXPECT_EQ(again.scene.rods[0].color, tr.scene.rods[0].color);
+  EXPECT_EQ(again.scene.rods[0].tipWidth, tr.scene.rods[0].tipWidth);
+  EXPECT_EQ(written["stats"]["steps"], 20);
+  EXPECT_EQ(written["stats"]["notes"][0], "a note");
+}
+
 TEST(Trajectory, InterpolatesPointsAndCurves) {
   const auto doc = JsonView::parseString(kTrajectory, "swing.json");
-  const Trajectory tr = parseTrajectory(doc.root(), ".");
+  const Trajectory tr = io::parseTrajectory(doc.root(), ".");
   const TrajectoryFrame mid = tr.at(0.1);
   const RodState& rod = mid.rods[0];
   EXPECT_DOUBLE_EQ(rod.points[2].x(), 0.22);
@@ -65,7 +95,7 @@ TEST(Trajectory, InterpolatesPointsAndCurves) {
 std::string errorOf(const std::string& text) {
   try {
     const auto doc = JsonView::parseString(text, "bad.json");
-    parseTrajectory(doc.root(), ".");
+    io::parseTrajectory(doc.root(), ".");
   } catch (const InputError& e) {
     return e.what();
   }

@@ -1,0 +1,636 @@
+// Scene files <-> SceneDef (scene_io.h; the format is docs/FORMATS.md, "Scene").
+#include "superclothoid/io/scene_io.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "superclothoid/geometry/curves_file.h"
+#include "superclothoid/geometry/sketch_frame.h"
+#include "json_parts.h"
+
+namespace sc::io {
+namespace {
+
+using json = nlohmann::json;
+
+const char* kModelNames = "\"super-clothoid\", \"super-circle\" or \"rigid-chain\"";
+
+RodModel parseModel(const JsonView& v) {
+  const std::string name = v.string();
+  const auto model = parseRodModel(name);
+  if (!model) v.fail(std::string("expected ") + kModelNames + ", got \"" + name + "\"");
+  return *model;
+}
+
+double optionalPositive(const JsonView& obj, const std::string& key, double fallback) {
+  const auto v = obj.find(key);
+  return v ? v->positiveNumber() : fallback;
+}
+
+double optionalNonNegative(const JsonView& obj, const std::string& key, double fallback) {
+  const auto v = obj.find(key);
+  return v ? v->nonNegativeNumber() : fallback;
+}
+
+// Keyframes [[t, v], ...] with strictly increasing t; `column` picks v (1) or, for
+// positions [[t, x, y], ...], x (1) or y (2).
+std::vector<std::pair<double, double>> parseKeyframes(const JsonView& v, std::size_t column,
+                                                      std::size_t width) {
+  std::vector<std::pair<double, double>> keys;
+  const std::vector<JsonView> items = v.elements();
+  if (items.empty()) v.fail("expected at least one keyframe");
+  for (const JsonView& item : items) {
+    if (!item.isArray() || item.size() != width)
+      item.fail(width == 2 ? "expected a keyframe [t, value]" : "expected a keyframe [t, x, y]");
+    const double t = item.at(0).number();
+    if (!keys.empty() && !(t > keys.back().first)) item.at(0).fail("expected increasing times");
+    keys.emplace_back(t, item.at(column).number());
+  }
+  return keys;
+}
+
+// "clamped" | "free" | {"keyframes": ..., "smooth", "relative"} | {"sine": {...}}. For
+// positions, `axis` is 0 or 1 and values are [x, y] pairs; for the angle axis = -1.
+EndSpec parseEnd(const JsonView& v, int axis) {
+  EndSpec spec;
+  EndCoordinate& end = spec.end;
+  if (v.isString()) {
+    const std::string s = v.string();
+    if (s == "clamped") end.mode = EndMode::Clamped;
+    else if (s == "free") end.mode = EndMode::Free;
+    else v.fail("expected \"clamped\", \"free\" or a motion object, got \"" + s + "\"");
+    return spec;
+  }
+  if (!v.isObject()) v.fail("expected \"clamped\", \"free\" or a motion object");
+  v.requireKeys({"keyframes", "smooth", "relative", "sine"});
+  end.mode = EndMode::Driven;
+  if (const auto keys = v.find("keyframes")) {
+    const bool smooth = v.boolean("smooth", false);
+    auto k = axis < 0 ? parseKeyframes(*keys, 1, 2)
+                      : parseKeyframes(*keys, static_cast<std::size_t>(axis) + 1, 3);
+    end.motion = Motion::fromKeyframes(std::move(k), smooth);
+    spec.relativeToDrawn = v.boolean("relative", false);
+  } else if (const auto sine = v.find("sine")) {
+    sine->requireKeys({"amplitude", "frequency", "phase"});
+    double amplitude = 0.0;
+    const JsonView a = sine->at("amplitude");
+    if (axis < 0) amplitude = a.number();
+    else amplitude = a.isArray() ? a.vec2()[axis] : (axis == 0 ? a.number() : 0.0);
+    const double frequency = sine->at("frequency").nonNegativeNumber();
+    const double phase = sine->number("phase", 0.0);
+    // Centred on the drawn value, so the motion starts there when phase = 0.
+    end.motion = Motion::sine(0.0, amplitude, frequency, phase);
+    spec.relativeToDrawn = true;
+  } else {
+    v.fail("expected a motion with \"keyframes\" or \"sine\"");
+  }
+  return spec;
+}
+
+RestShape parseRest(const JsonView& v) {
+  const std::string s = v.string();
+  if (s == "as-drawn") return RestShape::AsDrawn;
+  if (s == "straight") return RestShape::Straight;
+  if (s == "inverse-statics") return RestShape::InverseStatics;
+  v.fail("expected \"as-drawn\", \"straight\", \"inverse-statics\" or an array of rest "
+         "curvatures, got \"" + s + "\"");
+}
+
+std::size_t findRod(const SceneDef& scene, const JsonView& v) {
+  const std::string name = v.string();
+  if (const auto i = scene.rodIndex(name)) return *i;
+  std::string known;
+  for (const RodDef& r : scene.rods) known += (known.empty() ? "" : ", ") + ("'" + r.name + "'");
+  v.fail("unknown rod '" + name + "' (rods: " + (known.empty() ? "none" : known) + ")");
+}
+
+void parseForce(const JsonView& v, SceneDef& scene) {
+  v.requireObject();
+  const std::string type = v.string("type", "point");
+  if (type != "point" && type != "gust")
+    v.at("type").fail("expected \"point\" or \"gust\", got \"" + type + "\"");
+  if (type == "point") v.requireKeys({"type", "rod", "s", "force", "from", "to"});
+  else v.requireKeys({"type", "rod", "force", "from", "to"});
+  const JsonView rodView = v.at("rod");
+  const std::string name = rodView.string();
+  const auto rod = scene.rodIndex(name);
+  if (!rod) rodView.fail("no rod named \"" + name + "\"");
+  const double s = type == "point" ? v.at("s").nonNegativeNumber() : 0.0;
+  const Vec2 force = v.at("force").vec2();
+  const double from = v.number("from", 0.0);
+  const double to = v.number("to", 1e300);
+  if (!(to > from)) v.at("to").fail("expected \"to\" > \"from\"");
+  if (type == "point")
+    scene.pointForces.push_back({*rod, s, force, 0.0, from, to});
+  else
+    scene.distributedForces.push_back({*rod, force, from, to});
+}
+
+// An abscissa: a number (checked against the rod's length when the world is built) or
+// "end" (= L) / "start" (= 0).
+Abscissa parseAbscissa(const JsonView& v) {
+  if (v.isString()) {
+    const std::string w = v.string();
+    if (w == "end") return {0.0, true};
+    if (w == "start") return {0.0, false};
+    v.fail("expected a number in [0, L] or \"start\"/\"end\", got \"" + w + "\"");
+  }
+  return {v.number(), false};
+}
+
+int continuityOf(const JsonView& c, const char* fallback) {
+  const auto f = c.find("continuity");
+  const std::string k = f ? f->string() : std::string(fallback);
+  if (k == "G0") return 0;
+  if (k == "G1") return 1;
+  if (k == "G2") return 2;
+  (f ? *f : c).fail("expected \"G0\", \"G1\" or \"G2\", got \"" + k + "\"");
+}
+
+ConstraintDef parseConstraint(const JsonView& c, const SceneDef& scene) {
+  c.requireObject();
+  ConstraintDef def;
+  def.where = c.path();
+  const JsonView typeView = c.at("type");
+  const std::string type = typeView.string();
+  def.rod = findRod(scene, c.at("rod"));
+  using Type = ConstraintDef::Type;
+  if (type == "position" || type == "angle" || type == "curvature") {
+    c.requireKeys({"type", "rod", "s", "target"});
+    def.type = type == "position" ? Type::Position : type == "angle" ? Type::Angle : Type::Curvature;
+    def.s = parseAbscissa(c.at("s"));
+    if (const auto target = c.find("target")) {
+      if (def.type == Type::Position) def.targetPosition = target->vec2();
+      else def.target = target->number();
+    }
+  } else if (type == "loop") {
+    c.requireKeys({"type", "rod", "continuity"});
+    def.type = Type::Loop;
+    def.continuity = continuityOf(c, "G1");
+  } else if (type == "glue") {
+    c.requireKeys({"type", "rod", "s", "other", "other_s", "continuity", "offset"});
+    def.type = Type::Glue;
+    def.s = parseAbscissa(c.at("s"));
+    def.other = def.rod;
+    if (const auto o = c.find("other")) def.other = findRod(scene, *o);
+    def.otherS = parseAbscissa(c.at("other_s"));
+    def.continuity = continuityOf(c, "G0");
+    if (const auto o = c.find("offset")) def.offset = o->number();
+  } else {
+    typeView.fail("unknown constraint type \"" + type +
+                  "\" (expected position, angle, curvature, loop or glue)");
+  }
+  return def;
+}
+
+
+double frictionOf(const JsonView& o) {
+  const auto f = o.find("friction");
+  return f ? f->nonNegativeNumber() : 0.5;
+}
+
+// "ground": y | {"y" (default 0), "friction" (default 0.5), "normal"} | false.
+std::optional<GroundDef> parseGround(const JsonView& g) {
+  if (g.raw().is_boolean() && !g.raw().get<bool>()) return std::nullopt;
+  GroundDef ground;
+  if (g.isNumber()) {
+    ground.y = g.number();
+    return ground;
+  }
+  if (!g.isObject()) g.fail("expected a number (y), an object {\"y\", \"friction\", \"normal\"} or false");
+  g.requireKeys({"y", "friction", "normal"});
+  ground.y = g.number("y", 0.0);
+  ground.friction = frictionOf(g);
+  if (const auto n = g.find("normal")) {
+    detail::unitNormalOf(*n);  // checks it is non-zero
+    ground.normal = n->vec2();
+  }
+  return ground;
+}
+
+InverseStaticsOptions parseInverseStatics(const JsonView& v, InverseStaticsOptions defaults) {
+  v.requireKeys({"safety", "strict"});
+  defaults.safety = v.number("safety", defaults.safety);
+  defaults.strict = v.boolean("strict", defaults.strict);
+  if (const std::string why = defaults.validate(); !why.empty()) v.at("safety").fail(why);
+  return defaults;
+}
+
+bool isColour(const std::string& s) {
+  return (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
+         std::all_of(s.begin() + 1, s.end(),
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
+}
+
+RenderHints parseRenderHints(const JsonView& v) {
+  v.requireKeys({"background", "style"});
+  RenderHints hints;
+  if (const auto bg = v.find("background")) hints.background = bg->string();
+  if (const auto style = v.find("style")) {
+    style->requireKeys({"background_color", "ground_color", "obstacle_color", "rod_width",
+                        "segment_width", "comb_scale"});
+    for (const auto& item : style->raw().items()) {
+      const JsonView value = style->at(item.key());
+      if (item.key().ends_with("_color")) {
+        const std::string c = value.string();
+        if (!isColour(c)) value.fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
+        hints.style[item.key()] = c;
+      } else {
+        hints.style[item.key()] = value.positiveNumber();
+      }
+    }
+  }
+  return hints;
+}
+
+json endToJson(const EndSpec& spec) {
+  const EndCoordinate& end = spec.end;
+  if (end.mode == EndMode::Clamped) return "clamped";
+  if (end.mode == EndMode::Free) return "free";
+  const Motion& m = end.motion;
+  if (m.kind == Motion::Kind::Sine)
+    return {{"sine", {{"amplitude", m.amplitude}, {"frequency", m.frequency}, {"phase", m.phase}}}};
+  json keys = json::array();
+  if (m.kind == Motion::Kind::Keyframes)
+    for (const auto& [t, value] : m.keyframes) keys.push_back({t, value});
+  else
+    keys.push_back({0.0, m.offset});
+  return {{"keyframes", keys}, {"smooth", m.smooth}, {"relative", spec.relativeToDrawn}};
+}
+
+json abscissaToJson(const Abscissa& a) { return a.atEnd ? json("end") : json(a.s); }
+
+json vec(const Vec2& v) { return {v.x(), v.y()}; }
+
+}  // namespace
+
+void readSettings(const JsonView& root, SceneDef& scene,
+                  std::initializer_list<std::string_view> extraKeys, InverseStaticsOptions statics) {
+  std::vector<std::string_view> known = {
+      "$schema", "gravity", "duration", "dt",     "adaptive",    "fps",
+      "pixels_per_meter", "width", "height", "ground", "render", "rods",
+      "forces",  "constraints", "obstacles", "contact", "inverse_statics"};
+  known.insert(known.end(), extraKeys.begin(), extraKeys.end());
+  root.requireKeys(known);
+  scene.source = root.source();
+  if (const auto g = root.find("gravity")) scene.gravity = g->vec2();
+  scene.duration = optionalPositive(root, "duration", scene.duration);
+  scene.dt = optionalPositive(root, "dt", scene.dt);
+  scene.adaptive = root.boolean("adaptive", scene.adaptive);
+  scene.fps = optionalPositive(root, "fps", scene.fps);
+  scene.pixelsPerMeter = optionalPositive(root, "pixels_per_meter", scene.pixelsPerMeter);
+  scene.width = optionalNonNegative(root, "width", scene.width);
+  scene.height = optionalNonNegative(root, "height", scene.height);
+  scene.inverseStatics = statics;
+  if (const auto v = root.find("inverse_statics")) scene.inverseStatics = parseInverseStatics(*v, statics);
+  if (const auto r = root.find("render")) scene.render = parseRenderHints(*r);
+}
+
+RodKeys readRodProperties(const JsonView& v, RodDef& rod,
+                          std::initializer_list<std::string_view> extraKeys) {
+  std::vector<std::string_view> known = {"name",       "material", "rest",
+                                         "left_end",   "initial_velocity",
+                                         "initial_angular_velocity", "color", "width"};
+  known.insert(known.end(), extraKeys.begin(), extraKeys.end());
+  v.requireKeys(known);
+  RodKeys given;
+  given.model = v.has("model");
+  given.elements = v.has("elements");
+  if (const auto n = v.find("name")) rod.name = n->string();
+  if (const auto mat = v.find("material")) {
+    mat->requireKeys({"EI", "rhoS", "damping", "air", "angle_damping"});
+    const Material defaults;
+    rod.material.bendingStiffness = optionalPositive(*mat, "EI", defaults.bendingStiffness);
+    rod.material.massPerLength = optionalPositive(*mat, "rhoS", defaults.massPerLength);
+    rod.material.internalDamping = optionalNonNegative(*mat, "damping", 0.0);
+    rod.material.airDrag = optionalNonNegative(*mat, "air", 0.0);
+    rod.material.angleDamping = optionalNonNegative(*mat, "angle_damping", 0.0);
+    given.material = true;
+  }
+  if (const auto r = v.find("rest")) {
+    if (r->isArray()) {
+      rod.rest = RestShape::Explicit;
+      rod.restCoordinates = r->numbers();
+    } else {
+      rod.rest = parseRest(*r);
+    }
+    given.rest = true;
+  }
+  if (const auto end = v.find("left_end")) {
+    end->requireKeys({"position", "x", "y", "angle"});
+    if (const auto p = end->find("position")) {
+      rod.leftEnd.x = parseEnd(*p, 0);
+      rod.leftEnd.y = parseEnd(*p, 1);
+    }
+    if (const auto x = end->find("x")) rod.leftEnd.x = parseEnd(*x, -1);
+    if (const auto y = end->find("y")) rod.leftEnd.y = parseEnd(*y, -1);
+    if (const auto a = end->find("angle")) rod.leftEnd.angle = parseEnd(*a, -1);
+  }
+  if (const auto iv = v.find("initial_velocity")) rod.initialVelocity = iv->vec2();
+  rod.initialAngularVelocity = v.number("initial_angular_velocity", rod.initialAngularVelocity);
+  if (const auto c = v.find("color")) {
+    rod.color = c->string();
+    given.color = true;
+  }
+  if (const auto w = v.find("width")) {
+    rod.width = w->nonNegativeNumber();
+    given.width = true;
+  }
+  return given;
+}
+
+RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
+               const std::filesystem::path& baseDir) {
+  v.requireObject();
+  if (v.has("stroke"))
+    v.at("stroke").fail(
+        "rods from sketch strokes are built by the pipeline (superclothoid animate); give "
+        "\"curve\", \"points\" or \"curves_file\"");
+  RodDef rod;
+  rod.where = v.path();
+  rod.name = "rod" + std::to_string(index);
+  std::optional<RodModel> model;
+  if (const auto m = v.find("model")) model = parseModel(*m);
+  std::optional<std::size_t> elements;
+  if (const auto e = v.find("elements")) {
+    const long long n = e->integer();
+    if (n < 1 || n > 100000) e->fail("expected an integer >= 1");
+    elements = static_cast<std::size_t>(n);
+  }
+
+  if (const auto c = v.find("curve")) {
+    c->requireObject();
+    AngleBasisCurve curve;
+    try {
+      curve = parseCurve(*c, model ? std::optional<CurveModel>(toCurveModel(*model)) : std::nullopt);
+    } catch (const std::invalid_argument& e) {
+      c->fail(e.what());
+    }
+    if (!(curve.length() > 0.0)) c->fail("expected a curve of positive length");
+    rod.curve = curve;
+  } else if (const auto p = v.find("points")) {
+    rod.points = p->points();
+    if (rod.points.size() < 2) p->fail("expected at least 2 points");
+  } else if (const auto file = v.find("curves_file")) {
+    const std::filesystem::path path = baseDir / file->string();
+    const CurvesDocument doc = readCurvesFile(path);
+    std::size_t which = 0;
+    if (const auto i = v.find("index")) {
+      const long long k = i->integer();
+      if (k < 0 || static_cast<std::size_t>(k) >= doc.curves.size())
+        i->fail("expected a curve index in [0, " + std::to_string(doc.curves.size()) + ")");
+      which = static_cast<std::size_t>(k);
+    } else if (doc.curves.empty()) {
+      file->fail("the curves file has no curves");
+    }
+    const CurveRecord& record = doc.curves[which];
+    if (!record.name.empty()) rod.name = record.name;
+    if (record.color) rod.color = *record.color;
+    if (record.strokeWidth) rod.width = *record.strokeWidth;
+    const std::string units = v.string("curves_units", "pixels");
+    if (units == "pixels") {
+      const SketchFrame page{scene.pixelsPerMeter, doc.height > 0 ? doc.height : scene.height};
+      rod.curve = page.toWorld(record.curve);
+    } else if (units == "meters") {
+      rod.curve = record.curve;
+    } else {
+      v.at("curves_units").fail("expected \"pixels\" or \"meters\"");
+    }
+  } else {
+    v.fail("expected one of \"curve\", \"points\" or \"curves_file\"");
+  }
+
+  if (rod.curve) {
+    const AngleBasisCurve& curve = *rod.curve;
+    const RodModel curveModel = toRodModel(curve.model());
+    rod.model = model.value_or(curveModel);
+    rod.elements = elements.value_or(curve.elementCount());
+    if (rod.model != curveModel || rod.elements != curve.elementCount()) {
+      // Re-approximate the given curve with the requested model and element count.
+      rod.points = curve.sample(std::max<std::size_t>(64, 16 * rod.elements));
+      rod.curve.reset();
+    }
+  } else {
+    rod.model = model.value_or(RodModel::SuperClothoid);
+    rod.elements = elements.value_or(8);
+  }
+  if (!rod.curve) {
+    double length = 0.0;
+    for (std::size_t i = 1; i < rod.points.size(); ++i) length += (rod.points[i] - rod.points[i - 1]).norm();
+    if (!(length > 0.0)) v.fail("the rod has zero length");
+  }
+  readRodProperties(v, rod, {"model", "elements", "curve", "points", "curves_file", "index",
+                             "curves_units"});
+  return rod;
+}
+
+void readInteractions(const JsonView& root, SceneDef& scene) {
+  if (const auto forces = root.find("forces"))
+    for (const JsonView& f : forces->elements()) parseForce(f, scene);
+  if (const auto cs = root.find("constraints"))
+    for (const JsonView& c : cs->elements()) scene.constraints.push_back(parseConstraint(c, scene));
+  if (const auto g = root.find("ground")) scene.ground = parseGround(*g);
+  if (const auto os = root.find("obstacles"))
+    for (const JsonView& o : os->elements()) scene.obstacles.push_back(detail::parseObstacle(o));
+  if (const auto c = root.find("contact")) {
+    c->requireKeys({"radius", "margin", "self", "rods", "friction"});
+    ContactOptions& opt = scene.contact;
+    if (const auto r = c->find("radius")) opt.radius = r->nonNegativeNumber();
+    if (const auto m = c->find("margin")) opt.margin = m->positiveNumber();
+    if (const auto f = c->find("friction")) opt.rodFriction = f->nonNegativeNumber();
+    opt.selfContact = c->boolean("self", false);
+    opt.rodContact = c->boolean("rods", false);
+  }
+}
+
+SceneDef parseScene(const JsonView& root) {
+  SceneDef scene;
+  readSettings(root, scene);
+  const std::filesystem::path source(root.source());
+  const std::filesystem::path baseDir = source.has_parent_path() ? source.parent_path() : ".";
+  const JsonView rods = root.at("rods");
+  const std::vector<JsonView> items = rods.elements();
+  if (items.empty()) rods.fail("expected at least one rod");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    scene.rods.push_back(readRod(items[i], i, scene, baseDir));
+    if (scene.rodIndex(scene.rods[i].name) != i)
+      items[i].fail("duplicate rod name \"" + scene.rods[i].name + "\"");
+  }
+  readInteractions(root, scene);
+  return scene;
+}
+
+SceneDef loadScene(const std::filesystem::path& file) {
+  const JsonView::Document doc = JsonView::parseFile(file);
+  return parseScene(doc.root());
+}
+
+json sceneToJson(const SceneDef& scene) {
+  json out = {{"gravity", vec(scene.gravity)},
+              {"duration", scene.duration},
+              {"dt", scene.dt},
+              {"adaptive", scene.adaptive},
+              {"fps", scene.fps},
+              {"pixels_per_meter", scene.pixelsPerMeter},
+              {"width", scene.width},
+              {"height", scene.height},
+              {"inverse_statics",
+               {{"safety", scene.inverseStatics.safety}, {"strict", scene.inverseStatics.strict}}}};
+  json rods = json::array();
+  for (const RodDef& rod : scene.rods) {
+    json r = {{"name", rod.name}, {"model", std::string(rodModelName(rod.model))},
+              {"elements", rod.elements}};
+    if (rod.curve) r["curve"] = toJson(*rod.curve);
+    else r["points"] = [&] {
+      json points = json::array();
+      for (const Vec2& p : rod.points) points.push_back(vec(p));
+      return points;
+    }();
+    const Material& m = rod.material;
+    r["material"] = {{"EI", m.bendingStiffness}, {"rhoS", m.massPerLength},
+                     {"damping", m.internalDamping}, {"air", m.airDrag},
+                     {"angle_damping", m.angleDamping}};
+    switch (rod.rest) {
+      case RestShape::AsDrawn: r["rest"] = "as-drawn"; break;
+      case RestShape::Straight: r["rest"] = "straight"; break;
+      case RestShape::InverseStatics: r["rest"] = "inverse-statics"; break;
+      case RestShape::Explicit: r["rest"] = rod.restCoordinates; break;
+    }
+    r["left_end"] = {{"x", endToJson(rod.leftEnd.x)}, {"y", endToJson(rod.leftEnd.y)},
+                     {"angle", endToJson(rod.leftEnd.angle)}};
+    if (rod.initialVelocity != Vec2(0.0, 0.0)) r["initial_velocity"] = vec(rod.initialVelocity);
+    if (rod.initialAngularVelocity != 0.0) r["initial_angular_velocity"] = rod.initialAngularVelocity;
+    if (!rod.color.empty()) r["color"] = rod.color;
+    if (rod.width > 0.0) r["width"] = rod.width;
+    rods.push_back(std::move(r));
+  }
+  out["rods"] = std::move(rods);
+
+  auto rodName = [&](std::size_t i) { return scene.rods.at(i).name; };
+  auto window = [](json& f, double from, double to) {
+    f["from"] = from;
+    if (to < 1e300) f["to"] = to;
+  };
+  json forces = json::array();
+  for (const PointForce& f : scene.pointForces) {
+    json j = {{"type", "point"}, {"rod", rodName(f.rod)}, {"s", f.s}, {"force", vec(f.force)}};
+    window(j, f.from, f.to);
+    forces.push_back(std::move(j));
+  }
+  for (const DistributedForce& f : scene.distributedForces) {
+    json j = {{"type", "gust"}, {"rod", rodName(f.rod)}, {"force", vec(f.forcePerLength)}};
+    window(j, f.from, f.to);
+    forces.push_back(std::move(j));
+  }
+  if (!forces.empty()) out["forces"] = std::move(forces);
+
+  json constraints = json::array();
+  for (const ConstraintDef& c : scene.constraints) {
+    using Type = ConstraintDef::Type;
+    static const char* kContinuity[] = {"G0", "G1", "G2"};
+    json j = {{"rod", rodName(c.rod)}};
+    switch (c.type) {
+      case Type::Position:
+      case Type::Angle:
+      case Type::Curvature:
+        j["type"] = c.type == Type::Position ? "position" : c.type == Type::Angle ? "angle" : "curvature";
+        j["s"] = abscissaToJson(c.s);
+        if (c.targetPosition) j["target"] = vec(*c.targetPosition);
+        if (c.target) j["target"] = *c.target;
+        break;
+      case Type::Loop:
+        j["type"] = "loop";
+        j["continuity"] = kContinuity[c.continuity];
+        break;
+      case Type::Glue:
+        j["type"] = "glue";
+        j["s"] = abscissaToJson(c.s);
+        j["other"] = rodName(c.other);
+        j["other_s"] = abscissaToJson(c.otherS);
+        j["continuity"] = kContinuity[c.continuity];
+        if (c.offset) j["offset"] = *c.offset;
+        break;
+    }
+    constraints.push_back(std::move(j));
+  }
+  if (!constraints.empty()) out["constraints"] = std::move(constraints);
+
+  if (scene.ground) {
+    json g = {{"y", scene.ground->y}, {"friction", scene.ground->friction}};
+    if (scene.ground->normal) g["normal"] = vec(*scene.ground->normal);
+    out["ground"] = std::move(g);
+  }
+  json obstacles = json::array();
+  for (const Obstacle& o : scene.obstacles) obstacles.push_back(detail::obstacleToJson(o));
+  if (!obstacles.empty()) out["obstacles"] = std::move(obstacles);
+  const ContactOptions& c = scene.contact;
+  const ContactOptions defaults;
+  if (c.radius != defaults.radius || c.margin != defaults.margin || c.selfContact ||
+      c.rodContact || c.rodFriction != defaults.rodFriction)
+    out["contact"] = {{"radius", c.radius}, {"margin", c.margin}, {"self", c.selfContact},
+                      {"rods", c.rodContact}, {"friction", c.rodFriction}};
+  json render = json::object();
+  if (scene.render.background) render["background"] = *scene.render.background;
+  if (!scene.render.style.empty()) {
+    json style = json::object();
+    for (const auto& [key, value] : scene.render.style)
+      std::visit([&](const auto& v) { style[key] = v; }, value);
+    render["style"] = std::move(style);
+  }
+  if (!render.empty()) out["render"] = std::move(render);
+  return out;
+}
+
+namespace detail {
+
+Obstacle parseObstacle(const JsonView& o) {
+  o.requireObject();
+  const JsonView typeView = o.at("type");
+  const std::string type = typeView.string();
+  const auto f = o.find("friction");
+  const double mu = f ? f->nonNegativeNumber() : 0.5;
+  if (type == "halfplane" || type == "half-plane" || type == "half_plane") {
+    o.requireKeys({"type", "point", "normal", "friction"});
+    return Obstacle::halfPlane(o.at("point").vec2(), unitNormalOf(o.at("normal")), mu);
+  }
+  if (type == "segment") {
+    o.requireKeys({"type", "a", "b", "friction"});
+    const Vec2 a = o.at("a").vec2();
+    const JsonView bv = o.at("b");
+    const Vec2 b = bv.vec2();
+    if (!((b - a).norm() > 0.0)) bv.fail("the segment has zero length");
+    return Obstacle::segment(a, b, mu);
+  }
+  if (type == "circle") {
+    o.requireKeys({"type", "center", "radius", "friction"});
+    return Obstacle::circle(o.at("center").vec2(), o.at("radius").positiveNumber(), mu);
+  }
+  typeView.fail("unknown obstacle type \"" + type + "\" (expected halfplane, segment or circle)");
+}
+
+nlohmann::json obstacleToJson(const Obstacle& o) {
+  nlohmann::json j;
+  switch (o.kind) {
+    case Obstacle::Kind::HalfPlane:
+      j = {{"type", "halfplane"}, {"point", {o.a.x(), o.a.y()}}, {"normal", {o.normal.x(), o.normal.y()}}};
+      break;
+    case Obstacle::Kind::Segment:
+      j = {{"type", "segment"}, {"a", {o.a.x(), o.a.y()}}, {"b", {o.b.x(), o.b.y()}}};
+      break;
+    case Obstacle::Kind::Circle:
+      j = {{"type", "circle"}, {"center", {o.a.x(), o.a.y()}}, {"radius", o.radius}};
+      break;
+  }
+  j["friction"] = o.friction;
+  return j;
+}
+
+Vec2 unitNormalOf(const JsonView& v) {
+  const Vec2 n = v.vec2();
+  if (!(n.norm() > 0.0)) v.fail("the normal must be a non-zero vector");
+  return n.normalized();
+}
+
+}  // namespace detail
+
+}  // namespace sc::io

@@ -1,0 +1,162 @@
+// runAnimate: the stages in order, handing typed values to each other (animate.h).
+#include "superclothoid/pipeline/animate.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/geometry/json_view.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/io/trajectory_io.h"
+#include "superclothoid/render/render_options.h"
+#include "superclothoid/render/sequence.h"
+
+namespace sc::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
+                        const std::filesystem::path& baseDir) {
+  Trajectory tr;
+  tr.source = scene.source;
+  TrajectoryScene& s = tr.scene;
+  s.pixelsPerMeter = scene.pixelsPerMeter;
+  s.width = scene.width;
+  s.height = scene.height;
+  s.gravity = scene.gravity;
+  s.fps = scene.fps;
+  s.duration = scene.duration;
+  s.obstacles = scene.obstacles;
+  if (scene.ground) {
+    if (!scene.ground->normal) {
+      s.groundY = scene.ground->y;
+    } else {
+      // An inclined ground is drawn as the half-plane it is.
+      Obstacle incline;
+      incline.kind = Obstacle::Kind::HalfPlane;
+      incline.a = Vec2(0.0, scene.ground->y);
+      incline.normal = scene.ground->normal->normalized();
+      incline.friction = scene.ground->friction;
+      s.obstacles.push_back(incline);
+    }
+  }
+  for (std::size_t i = 0; i < run.rods.size(); ++i) {
+    const RodSummary& rod = run.rods[i];
+    RodStyle style;
+    style.name = rod.name;
+    style.model = std::string(rodModelName(rod.model));
+    style.elements = static_cast<int>(rod.elements);
+    style.length = rod.length;
+    if (i < scene.rods.size() && !scene.rods[i].color.empty()) style.color = scene.rods[i].color;
+    if (i < scene.rods.size() && scene.rods[i].width > 0.0) style.width = scene.rods[i].width;
+    s.rods.push_back(std::move(style));
+  }
+  if (scene.render.background) {
+    s.backgroundName = scene.render.background;
+    std::filesystem::path p = *scene.render.background;
+    s.background = p.is_relative() ? baseDir / p : p;
+  }
+  s.style = scene.render.style;
+  for (const FrameRecord& frame : run.frames) {
+    TrajectoryFrame f;
+    f.t = frame.t;
+    for (std::size_t i = 0; i < frame.rods.size(); ++i) {
+      const RodFrame& r = frame.rods[i];
+      RodState state;
+      state.name = run.rods.at(i).name;
+      state.points = r.points;
+      state.q = r.q;
+      state.kinetic = r.kinetic;
+      state.elastic = r.elastic;
+      state.gravity = r.gravity;
+      f.rods.push_back(std::move(state));
+    }
+    tr.frames.push_back(std::move(f));
+  }
+  return tr;
+}
+
+AnimateResult runAnimate(const AnimateOptions& options,
+                         const std::function<void(const StageReport&)>& log,
+                         const std::function<void(int, int)>& progress) {
+  AnimateResult result;
+  auto report = [&](const StageReport& stage) {
+    result.stages.push_back(stage);
+    if (log) log(stage);
+  };
+  std::vector<StageReport> fitStages;
+  const SceneDef scene = assembleScene(options, result.notes, fitStages);
+  for (const StageReport& s : fitStages) report(s);
+
+  std::filesystem::create_directories(options.outputDir);
+  writeFileAtomically(options.outputDir / "scene.json", io::sceneToJson(scene).dump(2) + "\n");
+
+  // Simulate (inverse statics happens as the rods are built: RestShape::InverseStatics).
+  const auto simStart = Clock::now();
+  TrajectoryOptions trajectoryOptions;
+  trajectoryOptions.samples = options.samples;
+  const SimulationRecord record = simulateScene(scene, trajectoryOptions);
+  for (const std::string& note : record.notes) result.notes.push_back(note);
+  const Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
+  writeFileAtomically(options.outputDir / "trajectory.json",
+                      io::trajectoryToJson(trajectory, record).dump() + "\n");
+  {
+    std::ostringstream os;
+    os << scene.rods.size() << " rods, " << scene.duration << " s: " << record.stats.steps
+       << " steps, " << record.stats.retries << " retries, " << record.stats.cpuSeconds
+       << " s CPU";
+    report({"simulate", since(simStart), os.str()});
+  }
+
+  // Render.
+  const auto renderStart = Clock::now();
+  if (trajectory.scene.background) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(*trajectory.scene.background, ec))
+      throw InputError(scene.source, "$.render.background",
+                       "background picture \"" + trajectory.scene.background->string() +
+                           "\" does not exist");
+  }
+  RenderOptions renderOptions;
+  const auto backend = parseRenderBackend(options.backend);
+  if (!backend) throw InputError("--backend", "", "expected cairo or gl, got " + options.backend);
+  renderOptions.backend = *backend;
+  renderOptions.width = options.width;
+  renderOptions.height = options.height;
+  renderOptions.fps = scene.fps;
+  const SequenceResult frames =
+      renderSequence(trajectory, renderOptions, options.outputDir,
+                     [&](int done, int total) {
+                       if (progress) progress(done, total);
+                     });
+  result.frames = frames.frames;
+  {
+    std::ostringstream os;
+    os << frames.frames << " frames " << frames.width << "x" << frames.height << " ("
+       << options.backend << ")";
+    report({"render", since(renderStart), os.str()});
+  }
+
+  if (options.video) {
+    const auto videoStart = Clock::now();
+    const std::filesystem::path video = options.outputDir / "animation.mp4";
+    if (!ffmpegAvailable()) {
+      report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
+    } else {
+      const VideoStatus status = encodeVideo(options.outputDir, frames.fps, video);
+      if (!status) throw std::runtime_error("video: " + status.message);
+      result.video = video;
+      report({"video", since(videoStart), video.string()});
+    }
+  }
+  return result;
+}
+
+}  // namespace sc::pipeline
