@@ -50,7 +50,8 @@ int runRender(const RenderCommandOptions& o) {
   if (!o.background.empty()) options.background = o.background;
   options.threads = o.threads;
   options.taper = !o.noTaper;
-  options.validate();
+  if (const std::string why = options.validate(); !why.empty())
+    throw InputError("render options", "", why);
 
   const Trajectory trajectory = io::readTrajectoryFile(o.input);
   ProgressBar bar("render", !o.quiet);

@@ -20,7 +20,6 @@ int main(int argc, char** argv) {
   auto& registry = commandRegistry();
   std::sort(registry.begin(), registry.end(),
             [](const CommandInfo& a, const CommandInfo& b) { return a.order < b.order; });
-  auto chosen = std::make_shared<CommandRun>();
   std::vector<std::pair<CLI::App*, CommandRun>> runs;
   for (const CommandInfo& info : registry) {
     CLI::App* sub = app.add_subcommand(info.name, info.description);

@@ -230,6 +230,7 @@ RenderHints parseRenderHints(const JsonView& v) {
     style->requireKeys({"background_color", "ground_color", "obstacle_color", "rod_width",
                         "segment_width", "comb_scale"});
     for (const auto& item : style->raw().items()) {
+      if (item.key() == JsonView::kCommentKey) continue;
       const JsonView value = style->at(item.key());
       if (item.key().ends_with("_color")) {
         const std::string c = value.string();
@@ -305,6 +306,7 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
     rod.material.internalDamping = optionalNonNegative(*mat, "damping", 0.0);
     rod.material.airDrag = optionalNonNegative(*mat, "air", 0.0);
     rod.material.angleDamping = optionalNonNegative(*mat, "angle_damping", 0.0);
+    if (const std::string why = rod.material.validate(); !why.empty()) mat->fail(why);
     given.material = true;
   }
   if (const auto r = v.find("rest")) {
@@ -330,6 +332,7 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
   rod.initialAngularVelocity = v.number("initial_angular_velocity", rod.initialAngularVelocity);
   if (const auto c = v.find("color")) {
     rod.color = c->string();
+    if (!isColour(rod.color)) c->fail("expected a colour \"#rrggbb\", got \"" + rod.color + "\"");
     given.color = true;
   }
   if (const auto w = v.find("width")) {
@@ -359,7 +362,7 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
   }
 
   if (const auto c = v.find("curve")) {
-    c->requireObject();
+    c->requireKeys({"model", "r0", "theta0", "lengths", "kappa"});
     AngleBasisCurve curve;
     try {
       curve = parseCurve(*c, model ? std::optional<CurveModel>(toCurveModel(*model)) : std::nullopt);
@@ -440,6 +443,7 @@ void readInteractions(const JsonView& root, SceneDef& scene) {
     if (const auto f = c->find("friction")) opt.rodFriction = f->nonNegativeNumber();
     opt.selfContact = c->boolean("self", false);
     opt.rodContact = c->boolean("rods", false);
+    if (const std::string why = opt.validate(); !why.empty()) c->fail(why);
   }
 }
 

@@ -13,6 +13,26 @@
 
 namespace sc {
 
+std::string ContactOptions::validate() const {
+  auto nonNegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!nonNegative(radius)) return "radius must be >= 0 (m)";
+  if (!positive(margin)) return "margin must be > 0 (m)";
+  if (!positive(sagTolerance)) return "sagTolerance must be > 0 (m)";
+  if (minSamplesPerElement < 1) return "minSamplesPerElement must be >= 1";
+  if (!(penetrationCorrection >= 0.0 && penetrationCorrection <= 1.0))
+    return "penetrationCorrection must be in [0, 1]";
+  if (!nonNegative(compliance)) return "compliance must be >= 0";
+  if (!nonNegative(constraintCorrection)) return "constraintCorrection must be >= 0";
+  if (projectionIterations < 0) return "projectionIterations must be >= 0";
+  if (!nonNegative(rodFriction)) return "friction between rods must be >= 0";
+  if (solver.maxNewtonIterations < 0 || solver.maxGaussSeidelSweeps < 0)
+    return "solver iteration caps must be >= 0";
+  if (!positive(solver.tolerance) || !positive(solver.gaussSeidelTolerance))
+    return "solver tolerances must be > 0 (m/s)";
+  return "";
+}
+
 void ContactStatsSink::record(const ContactStepStats& s) {
   last = s;
   ++solves;
@@ -256,6 +276,8 @@ double scatterRow(const Eigen::RowVectorXd& grad, const RodStep& step, Eigen::In
 }  // namespace
 
 void ConstraintContactHook::validate(const World& world) const {
+  if (const std::string why = options_.validate(); !why.empty())
+    throw std::invalid_argument("contact options: " + why);
   for (const BilateralConstraint& c : constraints_) validateConstraint(c, world.rods());
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const Obstacle& o = obstacles_[i];

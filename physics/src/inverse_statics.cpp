@@ -1,4 +1,5 @@
 // Inverse statics and the stability threshold (DESIGN.md section 6).
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/inverse_statics.h"
 
 #include <cmath>
@@ -109,7 +110,7 @@ StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity) {
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> generalized(S, T,
                                                                         Eigen::EigenvaluesOnly);
   if (generalized.info() != Eigen::Success)
-    throw std::runtime_error("rod '" + rod.name() + "': generalized eigenproblem failed");
+    throw NumericalFailure("rod '" + rod.name() + "': generalized eigenproblem failed");
   report.muMin = generalized.eigenvalues().minCoeff();
   report.threshold = std::max(0.0, -report.muMin);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> sEig(S, Eigen::EigenvaluesOnly);

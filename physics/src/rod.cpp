@@ -68,6 +68,15 @@ Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& l) {
   return T;
 }
 
+std::string Material::validate() const {
+  if (!(bendingStiffness > 0.0) || !std::isfinite(bendingStiffness)) return "EI must be > 0";
+  if (!(massPerLength > 0.0) || !std::isfinite(massPerLength)) return "rhoS must be > 0";
+  if (!(internalDamping >= 0.0) || !(airDrag >= 0.0) || !(angleDamping >= 0.0) ||
+      !std::isfinite(internalDamping + airDrag + angleDamping))
+    return "damping coefficients must be >= 0";
+  return "";
+}
+
 Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const Material& material,
          const LeftEnd& leftEnd, const QuadratureRule& rule)
     : name_(std::move(name)),
@@ -79,12 +88,8 @@ Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const M
       nodes_(shape.nodeAbscissae()) {
   if (shape.model() != toCurveModel(model))
     throw std::invalid_argument("rod '" + name_ + "': the curve model does not match the rod model");
-  if (!(material.bendingStiffness > 0.0) || !std::isfinite(material.bendingStiffness))
-    throw std::invalid_argument("rod '" + name_ + "': EI must be > 0");
-  if (!(material.massPerLength > 0.0) || !std::isfinite(material.massPerLength))
-    throw std::invalid_argument("rod '" + name_ + "': rhoS must be > 0");
-  if (material.internalDamping < 0.0 || material.airDrag < 0.0 || material.angleDamping < 0.0)
-    throw std::invalid_argument("rod '" + name_ + "': damping coefficients must be >= 0");
+  if (const std::string why = material.validate(); !why.empty())
+    throw std::invalid_argument("rod '" + name_ + "': " + why);
   setQuadratureRule(rule);
   m_ = shape.coordinateCount();
   q_ = shape.generalizedCoordinates();

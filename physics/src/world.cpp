@@ -1,6 +1,7 @@
 // Semi-implicit Euler for several rods with an adaptive step (DESIGN.md section 4; the
 // scheme of Bertails-Descoubes 2012, section 4.1: stiffness, internal damping and air drag
 // implicit, the rest explicit).
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/world.h"
 
 #include <algorithm>
@@ -186,7 +187,7 @@ void World::advanceTo(double tEnd) {
       stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
       std::ostringstream os;
       os << "simulation cannot continue at t = " << time_ << " s (step " << h << " s): " << why;
-      throw std::runtime_error(os.str());
+      throw NumericalFailure(os.str());
     }
     ++stats_.retries;
     successStreak_ = 0;

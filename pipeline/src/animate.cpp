@@ -59,9 +59,10 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
     s.rods.push_back(std::move(style));
   }
   if (scene.render.background) {
-    s.backgroundName = scene.render.background;
-    std::filesystem::path p = *scene.render.background;
-    s.background = p.is_relative() ? baseDir / p : p;
+    // Written as an absolute path: the trajectory file may live in another folder.
+    const std::filesystem::path p = *scene.render.background;
+    s.background = std::filesystem::absolute(p.is_relative() ? baseDir / p : p);
+    s.backgroundName = s.background->string();
   }
   s.style = scene.render.style;
   for (const FrameRecord& frame : run.frames) {
@@ -96,7 +97,14 @@ AnimateResult runAnimate(const AnimateOptions& options,
   for (const StageReport& s : fitStages) report(s);
 
   std::filesystem::create_directories(options.outputDir);
-  writeFileAtomically(options.outputDir / "scene.json", io::sceneToJson(scene).dump(2) + "\n");
+  {
+    // scene.json lives in the output folder: a relative picture is written as an absolute path.
+    SceneDef written = scene;
+    if (written.render.background && std::filesystem::path(*written.render.background).is_relative())
+      written.render.background =
+          std::filesystem::absolute(options.input.parent_path() / *written.render.background).string();
+    writeFileAtomically(options.outputDir / "scene.json", io::sceneToJson(written).dump(2) + "\n");
+  }
 
   // Simulate (inverse statics happens as the rods are built: RestShape::InverseStatics).
   const auto simStart = Clock::now();

@@ -34,26 +34,25 @@ Overlays parseOverlays(const std::string& list) {
   return o;
 }
 
-void RenderOptions::validate() const {
-  auto fail = [](const std::string& field, const std::string& what) {
-    throw InputError("render options", field, what);
-  };
+std::string RenderOptions::validate() const {
+  auto fail = [](const std::string& field, const std::string& what) { return field + ": " + what; };
   constexpr int kMaxSide = 16384;  // px: Cairo's image surface limit is 32767; keep memory sane
-  if (width < 0 || width > kMaxSide) fail("width", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
-  if (height < 0 || height > kMaxSide) fail("height", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
-  if ((width > 0) != (height > 0)) fail("width", "give both width and height, or neither");
-  if (fps && !(*fps > 0.0 && *fps <= 1000.0)) fail("fps", "expected a number in (0, 1000]");
-  if (threads < 0) fail("threads", "expected >= 0 (0 = all cores)");
-  if (!(curveTolerance > 0.0)) fail("curve_tolerance", "expected a number > 0 (px)");
-  if (!(defaultRodWidth > 0.0)) fail("rod_width", "expected a number > 0 (px)");
-  if (!(margin >= 0.0)) fail("margin", "expected a number >= 0 (px)");
-  if (pngCompression < 0 || pngCompression > 9) fail("png_compression", "expected 0..9");
-  if (!png && !svg && !pdf) fail("png", "nothing to write: enable png, svg or pdf");
+  if (width < 0 || width > kMaxSide) return fail("width", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
+  if (height < 0 || height > kMaxSide) return fail("height", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
+  if ((width > 0) != (height > 0)) return fail("width", "give both width and height, or neither");
+  if (fps && !(*fps > 0.0 && *fps <= 1000.0)) return fail("fps", "expected a number in (0, 1000]");
+  if (threads < 0) return fail("threads", "expected >= 0 (0 = all cores)");
+  if (!(curveTolerance > 0.0)) return fail("curve_tolerance", "expected a number > 0 (px)");
+  if (!(defaultRodWidth > 0.0)) return fail("rod_width", "expected a number > 0 (px)");
+  if (!(margin >= 0.0)) return fail("margin", "expected a number >= 0 (px)");
+  if (pngCompression < 0 || pngCompression > 9) return fail("png_compression", "expected 0..9");
+  if (!png && !svg && !pdf) return fail("png", "nothing to write: enable png, svg or pdf");
   if (background) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(*background, ec))
-      fail("background", "picture \"" + background->string() + "\" does not exist");
+      return fail("background", "picture \"" + background->string() + "\" does not exist");
   }
+  return "";
 }
 
 }  // namespace sc

@@ -53,7 +53,8 @@ std::string frameFileName(int index, const std::string& extension) {
 SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions& options,
                               const std::filesystem::path& outputDir,
                               const RenderProgress& progress) {
-  options.validate();
+  if (const std::string why = options.validate(); !why.empty())
+    throw InputError("render options", "", why);
   const auto started = std::chrono::steady_clock::now();
   std::error_code ec;
   std::filesystem::create_directories(outputDir, ec);

@@ -30,4 +30,19 @@ class InputError : public std::runtime_error {
   std::string where_;
 };
 
+// How the libraries report failure, one way each:
+// - bad input (a file, a value, an option): InputError, above; options structs say what is
+//   wrong with `std::string validate() const` (empty when valid) and the reader that knows
+//   the file and path throws the InputError;
+// - a run that cannot complete for numerical reasons (a step that fails at the smallest step
+//   size, a factorisation that breaks down): NumericalFailure, naming what failed, where and
+//   when. The apps exit 1;
+// - an expected outcome that is not a failure (a fit that misses its tolerance, a contact
+//   solve that fell back): a status in the result (FitStatus, ContactSolution), reported in
+//   the run's notes and statistics.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace sc

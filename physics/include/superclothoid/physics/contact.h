@@ -79,6 +79,9 @@ struct ContactOptions {
   bool rodContact = false;             // contact between different rods
   double rodFriction = 0.0;            // mu between rods
   ContactSolverOptions solver;
+
+  // Empty when valid, else the first problem, naming the field.
+  std::string validate() const;
 };
 
 // What one hook invocation did (one attempted step: the adaptive driver may retry).

@@ -46,6 +46,9 @@ struct Material {
   double internalDamping = 0.0;    // mu, s (stiffness-proportional damping mu K c')
   double airDrag = 0.0;            // nu, kg/(m s) (viscous force -nu r' per unit length)
   double angleDamping = 0.0;       // tau, N m s (damps a free base angle: -tau theta0')
+
+  // Empty when valid, else the first problem, naming the field ("EI must be > 0").
+  std::string validate() const;
 };
 
 // How one base coordinate (x0, y0 or theta0) behaves.

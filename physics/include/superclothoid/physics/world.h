@@ -121,7 +121,7 @@ class World {
   // a NaN, or a failing hook; does not apply the adaptive velocity-change test.
   bool tryStep(double h, std::string* why);
   // Advance to time tEnd with the adaptive driver (or fixed steps of maxStep, the last one
-  // shortened to land on tEnd). Throws std::runtime_error naming the time and the rod when
+  // shortened to land on tEnd). Throws NumericalFailure (input_error.h) naming the time and the rod when
   // the run cannot continue.
   void advanceTo(double tEnd);
 

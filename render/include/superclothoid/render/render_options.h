@@ -1,6 +1,6 @@
 #pragma once
 // What a user configures about rendering, with defaults and units; validated once with
-// RenderOptions::validate (throws InputError naming the field).
+// RenderOptions::validate (the first problem, naming the field; the caller reports it).
 
 #include <cstdint>
 #include <filesystem>
@@ -41,8 +41,8 @@ struct RenderOptions {
   std::uint32_t backgroundColor = 0xffffffff;  // ARGB, under the picture
   int pngCompression = 1;         // zlib level 0..9 (1: fast, files ~ level 6 + 20 %)
 
-  // Throws InputError("render options", field, what).
-  void validate() const;
+  // Empty when valid, else the first problem, naming the field ("width: expected ...").
+  std::string validate() const;
 };
 
 }  // namespace sc
