@@ -1,5 +1,7 @@
 # The JSON formats: every bundled sample and every file the tool writes (fit, simulate,
-# animate --no-video on small samples) validates against its schema in docs/schemas/.
+# animate --no-video on the samples) validates against its schema in docs/schemas/; the
+# scene.json animate writes reproduces its run; the schema and the scene reader agree on
+# small scenes (validate_formats.py says which).
 # Needs python3 with jsonschema (Debian: python3-jsonschema, installed by scripts/setup).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
