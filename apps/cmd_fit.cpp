@@ -1,6 +1,6 @@
 // `superclothoid fit SKETCH -o curves.json`: fit every stroke of a sketch (JSON or SVG) with a
-// G2 clothoid spline (or G1 arcs, or a polyline) and write the curves file (DESIGN.md
-// section 8). One line per stroke on stdout: segments, RMS and max distance, time.
+// G2 clothoid spline (or G1 arcs, or a polyline) and write the curves file (docs/DESIGN.md,
+// Fitting). One line per stroke on stdout: segments, RMS and max distance, time.
 #include <cstdio>
 #include <iomanip>
 #include <iostream>

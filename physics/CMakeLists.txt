@@ -1,5 +1,5 @@
-# Rod models, time stepping, forces, scenes (DESIGN.md section 4). Later parts (constraints,
-# contact, inverse statics) add their sources to src/ and are picked up by the glob.
+# Rod models, time stepping, forces, constraints, contact, statics and inverse statics, the
+# typed scene and its simulation (docs/DESIGN.md, sections 4-7); every src/*.cpp is a source.
 file(GLOB SUPERCLOTHOID_PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 superclothoid_library(physics
   SOURCES ${SUPERCLOTHOID_PHYSICS_SOURCES}

@@ -1,5 +1,5 @@
 // Steps per second of one rod (semi-implicit Euler, one thread) for N = 1..32 elements and
-// each model, and the super-clothoid / super-circle cost ratio (issue 3, section 6).
+// each model, and the super-clothoid / super-circle cost ratio (docs/performance/physics.md).
 //
 //   build-physics/apps/bench/bench_physics --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true

@@ -1,5 +1,5 @@
-// Bilateral constraints: values and gradients (super-clothoid paper, section 4.2; DESIGN.md
-// section 5).
+// Bilateral constraints: values and gradients (super-clothoid paper, section 4.2, eq. 21;
+// docs/DESIGN.md, Constraints and contact).
 #include "superclothoid/physics/constraints.h"
 
 #include <cmath>

@@ -1,6 +1,6 @@
-// The constraint and contact step hook (DESIGN.md section 5): KKT solve of the bilateral
-// constraints, contact detection, Delassus operator, exact Coulomb friction (solver in
-// contact_solver.cpp) and the position projection of the constraints.
+// The constraint and contact step hook (docs/DESIGN.md, Constraints and contact): KKT solve
+// of the bilateral constraints, contact detection, Delassus operator, exact Coulomb friction
+// (solver in contact_solver.cpp) and the position projection of the constraints.
 #include "superclothoid/physics/contact.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Inverse statics and the stability threshold (DESIGN.md section 6).
+// Inverse statics and the stability threshold (docs/DESIGN.md, Inverse statics; paper eqs. 22-23).
 #include "superclothoid/physics/inverse_statics.h"
 
 #include <cmath>

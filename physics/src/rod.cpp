@@ -1,5 +1,5 @@
 // The rod: mass matrix, generalized forces and energies of the angle-basis rod
-// (DESIGN.md section 4; Bertails-Descoubes 2012, section 3, eqs. for M, f and a_v).
+// (docs/DESIGN.md, Rod dynamics; Bertails-Descoubes 2012, section 3.1, eqs. 12-17).
 #include "superclothoid/physics/rod.h"
 
 #include <algorithm>
@@ -237,8 +237,8 @@ struct Scratch {
 
 // M = rhoS int J^T J, f = int J^T (rhoS g - rhoS a_v + w) + sum J(s_k)^T P_k.
 // J_j(s) = R (rho(s) G_j(s) - B_j(s)) with rho = r - r0 and B_j(s) = int_0^s rho F_j: the
-// integration by parts of int_0^s n G_j (DESIGN.md section 4) written with running integrals,
-// so one walk over the quadrature points gives every column.
+// integration by parts of int_0^s n G_j (docs/DESIGN.md, The angle-basis curve) written with
+// running integrals, so one walk over the quadrature points gives every column.
 void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
                    const std::vector<PointLoad>& pointLoads, double t, RodDynamics& out) const {
   thread_local Scratch sc;

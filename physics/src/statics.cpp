@@ -1,4 +1,4 @@
-// Gravity force, the Hessian pieces of DESIGN.md section 6 and a static equilibrium solve.
+// Gravity force, Hessian pieces T and S (docs/DESIGN.md, Inverse statics), equilibrium solve.
 #include "superclothoid/physics/statics.h"
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// Semi-implicit Euler for several rods with an adaptive step (DESIGN.md section 4; the
-// scheme of Bertails-Descoubes 2012, section 4.1: stiffness, internal damping and air drag
+// Semi-implicit Euler for several rods with an adaptive step (docs/DESIGN.md, Time stepping;
+// the scheme of Bertails-Descoubes 2012, section 3.4: stiffness, internal damping and air drag
 // implicit, the rest explicit).
 #include "superclothoid/physics/world.h"
 

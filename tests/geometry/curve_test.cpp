@@ -10,7 +10,7 @@
 namespace sc {
 namespace {
 
-// Issue 2: the Jacobian against central finite differences to 1e-7 relative. With step
+// The Jacobian against central finite differences to 1e-7 relative. With step
 // h = 1e-5 the difference has truncation error ~h^2 |r'''| ~ 1e-10 and rounding ~1e-11.
 constexpr double kJacobianRelTol = 1e-7;
 constexpr double kFdStep = 1e-5;

@@ -15,9 +15,9 @@ using test::integrate;
 using LComplex = std::complex<long double>;
 constexpr long double kPiL = 3.141592653589793238462643383279502884L;
 
-// Issue 2: absolute error <= 1e-14 for C and S.
+// The promise of fresnel.h: absolute error <= 1e-14 for C and S.
 constexpr double kFresnelAbsTol = 1e-14;
-// DESIGN.md section 10: |dX| + |dY| <= 1e-13 max(|X| + |Y|, 1 / (1 + |b| + sqrt|a|)).
+// fresnel.h: |dX| + |dY| <= 1e-13 max(|X| + |Y|, 1 / (1 + |b| + sqrt|a|)) (docs/DESIGN.md).
 constexpr double kGeneralizedTol = 1e-13;
 
 // Reference C + iS: long-double quadrature with panels over which the phase pi t^2/2 turns

@@ -71,7 +71,7 @@ double relErr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 }
 
 TEST(RodQuadrature, DefaultRuleMeetsTenDigitsOnMassAndGravity) {
-  // DESIGN.md section 4: M, f match a high-precision reference to 1e-10 relative.
+  // M, f match a high-precision reference to 1e-10 relative (docs/DESIGN.md, Rod dynamics).
   constexpr double kQuadTol = 1e-10;
   const Vec2 g(0.3, -9.81);
   for (RodModel model : kModels)

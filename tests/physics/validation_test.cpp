@@ -1,6 +1,6 @@
-// Validation against the continuous elastica (issue 3, section 5): end-moment circle, heavy
-// cantilever (shooting BVP), natural frequencies measured from simulated motion, pendulum,
-// free fall, energy behaviour.
+// Validation against the continuous elastica (docs/DESIGN.md, How claims are checked):
+// end-moment circle, heavy cantilever (shooting BVP), natural frequencies measured from
+// simulated motion, pendulum, free fall, energy behaviour.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -112,7 +112,7 @@ TEST(Validation, ElasticaReferenceMatchesSmallDeflectionLimit) {
 }
 
 TEST(Validation, HeavyCantileverSuperClothoidN5WithinTenThousandthOfLength) {
-  constexpr double kTipTol = 1e-4;  // issue 3: N = 5 super-clothoid within 1e-4 L
+  constexpr double kTipTol = 1e-4;  // x L: the N = 5 super-clothoid's tip against the elastica BVP
   for (double alpha : {1.0, 10.0}) {
     const ElasticaTip ref = heavyCantilever(alpha);
     const Vec2 tip = staticTip(RodModel::SuperClothoid, 5, alpha);
@@ -200,8 +200,8 @@ double measuredFrequency(int mode, double h, double periods) {
 }
 
 TEST(Validation, CantileverNaturalFrequenciesFromSimulatedMotion) {
-  constexpr double kMode1Tol = 5e-4;  // issue 3: 0.05% for beta_1 at N = 4
-  constexpr double kMode2Tol = 5e-3;  // issue 3: 0.5% for beta_2
+  constexpr double kMode1Tol = 5e-4;  // 0.05% for beta_1 at N = 4 (the stepping's share: below)
+  constexpr double kMode2Tol = 5e-3;  // 0.5% for beta_2
   const double w1 = 1.875104 * 1.875104, w2 = 4.694091 * 4.694091;  // EI = rhoS = L = 1
   // Backward-Euler-like stiffness: frequency error (omega h)^2 / 3 = 4e-7 and 7e-6.
   const double f1 = measuredFrequency(0, 2e-4, 3.0);
@@ -236,7 +236,7 @@ double pendulumPeriod(RodModel model, std::size_t N) {
 }
 
 TEST(Validation, PendulumSwingsWithRigidRodPeriod) {
-  constexpr double kPeriodTol = 5e-3;  // issue 3: 0.5%; amplitude correction 2.5e-5
+  constexpr double kPeriodTol = 5e-3;  // 0.5% of the period; amplitude correction 2.5e-5
   const double T = 2 * std::numbers::pi * std::sqrt(2.0 / (3.0 * kG));
   for (auto [model, N] : {std::pair{RodModel::RigidChain, std::size_t{1}},
                           std::pair{RodModel::SuperClothoid, std::size_t{3}},

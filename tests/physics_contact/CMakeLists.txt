@@ -1,5 +1,5 @@
-# Constraints and frictional contact (issue 7): solver properties, loop closure, friction
-# closed forms, penetration, rolling vs sliding, scene errors, the contact samples.
+# Constraints and frictional contact (docs/DESIGN.md, Constraints and contact): the solver,
+# loop closure, friction closed forms, penetration, rolling vs sliding, scene errors, samples.
 superclothoid_test(physics_contact_tests
   SOURCES contact_solver_test.cpp constraints_test.cpp friction_test.cpp scene_contact_test.cpp
           samples_test.cpp

@@ -91,7 +91,7 @@ TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
   world.addHook(hook);
   world.options().adaptive = false;
   world.options().maxStep = 1e-3;
-  // Issue 7 section 4: |r(L) - r(0)| <= 1e-6 L and angle/curvature seams <= 1e-6.
+  // |r(L) - r(0)| <= 1e-6 L and angle/curvature seams <= 1e-6 through the large motion.
   const double kClosureTol = 1e-6;
   double worstGap = 0.0, worstAngle = 0.0, worstCurvature = 0.0, travelled = 0.0;
   double lastAngle = world.rod(0).angle(0.0);

@@ -12,7 +12,7 @@ namespace sc {
 namespace {
 
 // Converged Newton lands on the piecewise-linear solution up to rounding.
-constexpr double kResidualTol = 1e-10;  // m/s, issue 7 section 4
+constexpr double kResidualTol = 1e-10;  // m/s: ContactSolverOptions::gaussSeidelTolerance
 // Checking complementarity on u = W r + uFree: rounding of O(1) numbers.
 constexpr double kConditionTol = 1e-9;
 

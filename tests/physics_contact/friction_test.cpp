@@ -1,6 +1,6 @@
-// Ground contact with exact Coulomb friction against closed forms (issue 7 section 4):
-// sliding stop distance, incline stick / slide, penetration of dropped bodies, and the ball
-// rolling (large mu) or sliding (mu = 0) down an incline.
+// Ground contact with exact Coulomb friction against closed forms (docs/DESIGN.md, How claims
+// are checked): sliding stop distance, incline stick / slide, penetration of dropped bodies,
+// and the ball rolling (large mu) or sliding (mu = 0) down an incline.
 #include <cmath>
 #include <numbers>
 
@@ -12,7 +12,7 @@ namespace sc {
 namespace {
 
 constexpr double kG = 9.81;
-// Issue 7 section 4: closed-form distances and accelerations within 2%.
+// Closed-form distances and accelerations within 2%.
 constexpr double kClosedFormTol = 0.02;
 
 struct ContactWorld {
@@ -86,7 +86,7 @@ InclineRun slideOnIncline(double alphaDeg, double mu, double duration) {
 }
 
 TEST(Friction, RodSticksOnInclineBelowFrictionAngle) {
-  // tan 20 deg = 0.364 < mu = 0.5: static friction holds; issue 7: moves <= 1e-4 L in 2 s.
+  // tan 20 deg = 0.364 < mu = 0.5: static friction holds; it moves <= 1e-4 L in 2 s.
   const double L = 0.5;
   const InclineRun run = slideOnIncline(20.0, 0.5, 2.0);
   EXPECT_LE(std::abs(run.displacement), 1e-4 * L);
@@ -105,7 +105,7 @@ TEST(Friction, RodSlidesOnInclineWithCoulombAcceleration) {
               100.0 * (run.acceleration - expected) / expected);
 }
 
-// Issue 7: no penetration deeper than 1e-3 L anywhere along a dropped rod or ball.
+// No penetration deeper than 1e-3 L anywhere along a dropped rod or ball.
 TEST(Friction, DroppedRodAndBallDoNotPenetrate) {
   const double kPenetrationTol = 1e-3;  // x L
   {

@@ -37,7 +37,7 @@ TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
       for (const Obstacle& o : hook->obstacles())
         deepest = std::min(deepest, test::minimumGap(r, o) - hook->options().radius);
   }
-  // Issue 7 section 4 bounds: penetration <= 1e-3 L, constraints closed to 1e-6 L.
+  // Bounds for the contact samples: penetration <= 1e-3 L, constraints closed to 1e-6 L.
   EXPECT_GE(deepest, -1e-3 * maxLength);
   EXPECT_LE(constraintViolation(world, hook->constraints()), 1e-6 * maxLength);
   EXPECT_EQ(sink.unconverged, 0);

@@ -1,4 +1,4 @@
-// Inverse statics and its stability threshold (issue 6, DESIGN.md section 6), checked
+// Inverse statics and its stability threshold (docs/DESIGN.md, Inverse statics), checked
 // against Greenhill's column and by simulation.
 #include "superclothoid/physics/inverse_statics.h"
 
@@ -28,7 +28,7 @@ double criticalLoad(RodModel model, std::size_t n) {
 }
 
 TEST(Greenhill, SuperClothoidThresholdConvergesToTheColumnBuckling) {
-  // Issue 6: within 0.1% at N = 8.
+  // Within 0.1% of Greenhill's 7.8373 at N = 8.
   constexpr double kRelTol = 1e-3;
   const double n8 = criticalLoad(RodModel::SuperClothoid, 8);
   EXPECT_NEAR(n8, kGreenhill, kRelTol * kGreenhill);
@@ -98,8 +98,8 @@ double maxDisplacement(const Rod& a, const AngleBasisCurve& drawn) {
 class StandsAsDrawn : public ::testing::TestWithParam<RodModel> {};
 
 TEST_P(StandsAsDrawn, FiveSecondsFromRestMoveNoPointMoreThan1e6L) {
-  // Issue 6: after inverse statics with a stable material, 5 s of simulation from rest
-  // moves no point by more than 1e-6 L.
+  // After inverse statics with a stable material, 5 s of simulation from rest moves no
+  // point by more than 1e-6 L ("stands as drawn", docs/DESIGN.md, How claims are checked).
   constexpr double kStillTol = 1e-6;
   std::mt19937 rng(8);
   for (int trial = 0; trial < 4; ++trial) {
@@ -119,7 +119,7 @@ TEST_P(StandsAsDrawn, FiveSecondsFromRestMoveNoPointMoreThan1e6L) {
 }
 
 TEST_P(StandsAsDrawn, AnImpulseDecaysBackToTheDrawnShape) {
-  // Issue 6: an impulse applied to the rod decays back to the drawn shape within 1e-3 L.
+  // An impulse applied to the rod decays back to the drawn shape within 1e-3 L.
   constexpr double kReturnTol = 1e-3;
   std::mt19937 rng(12);
   const RodModel model = GetParam();
@@ -190,7 +190,7 @@ double perturbationGrowth(double factor, double seconds) {
 }
 
 TEST(Stability, ThresholdIsSharpInSimulation) {
-  // Issue 6: at 1.1x the computed threshold a small perturbation decays, at 0.9x it grows.
+  // At 1.1x the computed threshold a small perturbation decays, at 0.9x it grows.
   EXPECT_LT(perturbationGrowth(1.1, 6.0), 0.5);
   EXPECT_GT(perturbationGrowth(0.9, 6.0), 2.0);
 }

@@ -1,5 +1,5 @@
-# The whole pipeline (issue 6): scene assembly from sketches, samples standing as drawn,
-# `superclothoid animate` on every sample.
+# The whole pipeline (docs/DESIGN.md, From sketch to scene): scene assembly from sketches,
+# samples standing as drawn, `superclothoid animate` on every sample.
 superclothoid_test(pipeline_tests SOURCES pipeline_test.cpp LIBS superclothoid::pipeline
   TIMEOUT 600)
 target_include_directories(pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)

@@ -118,8 +118,8 @@ TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
   EXPECT_NE(raised.out.find("EI raised from 1e-07"), std::string::npos) << raised.out;
 }
 
-// Issue 6, part 3: the pieces of a stroke split at a corner are glued as a rigid joint with
-// the drawn angle, and the glued assembly stands as drawn (composite inverse statics).
+// Corners (docs/DESIGN.md, From sketch to scene): the pieces of a stroke split at a corner
+// are glued as a rigid joint with the drawn angle and stand as drawn (composite inverse statics).
 TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
   const fs::path dir = tempDir("corner");
   // An "L" drawn upside down: up 240 px, then right 180 px (a 90 degree corner).
@@ -136,7 +136,7 @@ TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
   EXPECT_EQ(scene.rods[1].leftEnd.angle.end.mode, EndMode::Free);
   scene.duration = 5.0;
   const SimulationRecord still = simulateScene(scene);
-  constexpr double kStillTol = 1e-6;  // x L, issue 6
+  constexpr double kStillTol = 1e-6;  // x L (docs/DESIGN.md, How claims are checked)
   for (std::size_t r = 0; r < 2; ++r) {
     const auto& a = still.frames.front().rods[r].points;
     const auto& b = still.frames.back().rods[r].points;
@@ -156,11 +156,11 @@ TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
   EXPECT_LE(swing.contactStats->maxConstraintError, 1e-9);
 }
 
-// Issue 6: after inverse statics with a stable material, 5 s of simulation from rest move no
+// After inverse statics with a stable material, 5 s of simulation from rest move no
 // point by more than 1e-6 L, for every sample (forces off; rods with driven ends and rods
 // whose rest is not inverse statics are skipped: they move by design).
 TEST(Pipeline, EverySampleStandsAsDrawn) {
-  constexpr double kStillTol = 1e-6;  // x L, issue 6
+  constexpr double kStillTol = 1e-6;  // x L (docs/DESIGN.md, How claims are checked)
   for (const char* name : kSketchSamples) {
     SceneDef def = assemble(kSamples / name / "scene.json", /*gust=*/false);
     def.pointForces.clear();

@@ -1,5 +1,5 @@
 #pragma once
-// The angle-basis curve (DESIGN.md section 3): every curve of the project is
+// The angle-basis curve (docs/DESIGN.md, The angle-basis curve): every curve of the project is
 //
 //   theta(s) = theta0 + sum_j c_j G_j(s),   r(s) = r0 + int_0^s (cos theta, sin theta) ds',
 //
@@ -101,7 +101,7 @@ class AngleBasisCurve {
   double basisValue(std::size_t j, double s) const;
   double basisIntegral(std::size_t j, double s) const;
 
-  // dr(s)/dq, q = (c_0 .. c_{m-1}, theta0, x0, y0): a 2 x (m+3) matrix (DESIGN.md section 4):
+  // dr(s)/dq, q = (c_0 .. c_{m-1}, theta0, x0, y0): a 2 x (m+3) matrix (the paper's eqs. 7-8):
   // column j = int_0^s n(s') G_j(s') ds' = R int_0^s (r(s) - r(s')) F_j(s') ds',
   // column m = R (r(s) - r0), columns m+1, m+2 = e_x, e_y. Relative accuracy ~1e-14.
   Jacobian positionJacobian(double s) const;

@@ -1,6 +1,6 @@
 #pragma once
-// The curves file (DESIGN.md section 8): what `superclothoid fit` writes and the simulator
-// and renderer read.
+// The curves file (docs/FORMATS.md, Curves file): what `superclothoid fit` writes and the
+// simulator and renderer read.
 //
 // {"width": W, "height": H,            (canvas of the sketch, optional)
 //  "curves": [{"name", "stroke", "model": "clothoid"|"arcs"|"polyline", "closed",

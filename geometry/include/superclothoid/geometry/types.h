@@ -7,7 +7,7 @@ namespace sc {
 
 using Vec2 = Eigen::Vector2d;
 
-// R (r) of DESIGN.md section 4: rotation by +90 degrees (counter-clockwise).
+// R (r) of docs/DESIGN.md, Units and conventions: rotation by +90 degrees (counter-clockwise).
 inline Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
 
 // Unit tangent at angle theta.

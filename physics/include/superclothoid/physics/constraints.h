@@ -1,5 +1,5 @@
 #pragma once
-// Bilateral constraints on rods (DESIGN.md section 5; super-clothoid paper, section 4.2).
+// Bilateral constraints on rods (docs/DESIGN.md, Constraints and contact; the paper's section 4.2).
 //
 // A constraint C(q) = 0 ties one quantity x in {r (2 rows), theta, kappa} at an abscissa of a
 // rod either to a fixed target (external constraint) or to the same quantity at another place
@@ -8,7 +8,7 @@
 //   external:  C = x_A(s_A) - x_f                 H = dx_A/dq_A
 //   two places: C = x_A(s_A) - x_B(s_B) - offset   H = [dx_A/dq_A, -dx_B/dq_B]  (paper: H_A - H_B)
 //
-// with the gradients of DESIGN.md section 5: dr/dq = J(s) (Rod::positionJacobian),
+// with the gradients of docs/DESIGN.md, Constraints and contact: dr/dq = J(s) (positionJacobian),
 // dtheta/dq = [G_j(s), 1, 0, 0], dkappa/dq = [F_j(s), 0, 0, 0]. Angle constraints between two
 // places keep the winding they have when they are created (theta(L) = theta(0) + 2 pi k for
 // a closed loop): the 2 pi k is folded into `offset`. Curvature constraints need a model with
@@ -19,7 +19,7 @@
 // prescribed velocities otherwise), then projects the predicted position q + h v+ back onto
 // C = 0 with a few chord-Newton iterations, so loops stay closed to ~1e-12 L.
 //
-// Scene JSON ("constraints": [...], parsed by addSceneConstraintsAndContact, scene_contact.h):
+// In a scene file ("constraints": [...], docs/FORMATS.md; read into ConstraintDef by io/, scene.h):
 //   {"type": "position",  "rod": "a", "s": 0.5, "target": [x, y]}   target default: r(s) at t=0
 //   {"type": "angle",     "rod": "a", "s": 0.5, "target": 0.3}      rad, default: theta(s) at t=0
 //   {"type": "curvature", "rod": "a", "s": 0.5, "target": 2.0}      1/m, default: kappa(s) at t=0
@@ -30,7 +30,7 @@
 //        r_a(s) = r_b(other_s); G1 adds theta_a - theta_b = offset (rad; default: the angle
 //        between them at t=0, i.e. a rigid corner as drawn); G2 adds kappa_a = kappa_b.
 //        "other" defaults to "rod" (a self-constraint; then s != other_s). "s" may be the
-//        string "end" for L. Default "continuity": "G0".
+//        string "start" (0) or "end" (L). Default "continuity": "G0".
 // Errors (unknown rod, s outside [0, L], curvature on a rigid chain, a loop on itself at one
 // place) are sc::InputError naming the file and the JSON path.
 

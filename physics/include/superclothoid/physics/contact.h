@@ -1,5 +1,5 @@
 #pragma once
-// Frictional contact and the constraint/contact step hook (DESIGN.md section 5).
+// Frictional contact and the constraint/contact hook (docs/DESIGN.md, Constraints and contact).
 //
 // Per step, after the stepper has assembled A v = b for every rod (world.h), the hook
 //   1. enforces the bilateral constraints (constraints.h) with the KKT system

@@ -1,6 +1,6 @@
 #pragma once
-// Inverse statics: "what you draw is what is simulated" (DESIGN.md section 6; Bertails-
-// Descoubes 2012, section 5, after Derouet-Jourdan et al. 2010).
+// Inverse statics: "what you draw is what is simulated" (docs/DESIGN.md, Inverse statics;
+// Bertails-Descoubes 2012, section 5.2, eqs. 22-23, after Derouet-Jourdan et al. 2010).
 //
 // A rod clamped at its left end and drawn as q_d = (c_d, theta0, x0, y0) is an equilibrium
 // under gravity when its rest curvatures satisfy K (c_d - c_rest) = f_g(q_d), so
@@ -35,7 +35,7 @@ struct StabilityReport {
 
 // Stability of the rod's current shape as an equilibrium under gravity, over its free
 // coordinates. Throws std::invalid_argument when the base position or angle is free without
-// a spring (the equilibrium problem of issue 6 is for clamped rods).
+// a spring (the equilibrium problem, the paper's eq. 22, is posed for clamped rods).
 StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity);
 
 struct InverseStaticsOptions {

@@ -1,6 +1,6 @@
 #pragma once
 // Prescribed motion of one base coordinate (x0, y0 or theta0) of a rod: a driven end
-// (DESIGN.md section 4). Values are in metres (positions) or radians (angles), time in s.
+// (docs/DESIGN.md, Rod dynamics). Values are in metres (positions) or radians (angles), time in s.
 
 #include <utility>
 #include <vector>

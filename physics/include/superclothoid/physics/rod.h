@@ -1,5 +1,5 @@
 #pragma once
-// An inextensible elastic rod in the plane on the angle-basis curve (DESIGN.md section 4,
+// An inextensible elastic rod in the plane on the angle-basis curve (docs/DESIGN.md, Rod dynamics,
 // after Bertails-Descoubes, "Super-Clothoids", Eurographics 2012, sections 3-4).
 //
 // Generalized coordinates q = (c_0 .. c_{m-1}, theta0, x0, y0); the model picks the basis:
@@ -8,7 +8,7 @@
 //   RigidChain    (G0): c = N-1 joint angles       (CurveModel::Polyline)
 // The three share this class: they differ only in their basis and their stiffness matrix.
 //
-// Dynamics (DESIGN.md section 4):
+// Dynamics (docs/DESIGN.md, Rod dynamics; the paper's eqs. 14-20):
 //   M q'' + mu K c' + tau theta0' + K (c - c_rest) = f
 //   M = rhoS int J^T J ds,  f = int J^T (rhoS g - rhoS a_v + w) ds + sum_k J(s_k)^T P_k
 // (air drag nu is handled implicitly by the stepper as (nu / rhoS) M).
@@ -17,7 +17,7 @@
 // tangent turns by more than `maxTurnPerCell`); the inner integrals int_0^s (positions,
 // Jacobian columns, the velocity-product term) are accumulated from cell to cell exactly and
 // inside a cell with the spectral integration matrix of the same nodes. The default rule
-// meets 1e-10 relative on M, f and J (tests/physics/quadrature_test.cpp measures it).
+// meets 1e-10 relative on M, f and J (tests/physics/rod_test.cpp, RodQuadrature, measures it).
 
 #include <optional>
 #include <string>
@@ -136,7 +136,7 @@ class Rod {
   std::vector<int> freeIndices() const;
 
   // A rigid chain with a prescribed angle has a root spring EI / (l_1 / 2) on theta0 toward
-  // the prescribed angle (DESIGN.md section 4): its coordinate then stays free.
+  // the prescribed angle (docs/DESIGN.md, Rod dynamics): its coordinate then stays free.
   bool hasRootSpring() const;
   double rootStiffness() const;  // N m / rad, 0 without root spring
 
@@ -186,8 +186,8 @@ class Rod {
   mutable bool curveValid_ = false;
 };
 
-// K / EI for a model and element lengths: the T of DESIGN.md section 6 (m x m, curvature
-// block only; the rigid chain's root spring is not included).
+// K / EI for a model and element lengths: the T of docs/DESIGN.md, Inverse statics (m x m,
+// curvature block only; the rigid chain's root spring is not included).
 Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& lengths);
 
 }  // namespace sc

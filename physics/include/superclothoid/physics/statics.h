@@ -1,7 +1,7 @@
 #pragma once
-// Statics of a rod under gravity (DESIGN.md sections 4 and 6): the gravity generalized force,
-// the Hessian pieces T = K / EI and S of the potential EI T + rhoS S, and an equilibrium
-// solve (Newton on the potential with a backtracking line search).
+// Statics of a rod under gravity (docs/DESIGN.md, Rod dynamics and Inverse statics): gravity's
+// generalized force, the Hessian pieces T = K / EI and S of the potential EI T + rhoS S, an
+// equilibrium solve (Newton on the potential with a backtracking line search).
 
 #include <string>
 #include <vector>
@@ -13,10 +13,10 @@
 namespace sc {
 
 // -dE_g/dq for E_g = -rhoS int g . r ds, all n coordinates (N m per coordinate unit).
-// Along c_j: -rhoS int_0^L (L - s) (g . n(s)) G_j(s) ds; along theta0 the same with G = 1.
+// Along c_j: +rhoS int_0^L (L - s) (g . n(s)) G_j(s) ds; along theta0 the same with G = 1.
 Eigen::VectorXd gravityForce(const Rod& rod, const Vec2& gravity);
 
-// S of DESIGN.md section 6 over the curvature coordinates (m x m):
+// S of docs/DESIGN.md, Inverse statics (the paper's S, section 5.2), over the curvatures (m x m):
 //   S_ij = (1 / rhoS) d^2 E_g / dc_i dc_j = int_0^L (L - s) (g . t(s)) G_i G_j ds,
 // which for g = (0, -g) is -g int (L - s) sin theta G_i G_j ds.
 Eigen::MatrixXd gravityHessianS(const Rod& rod, const Vec2& gravity);

@@ -1,6 +1,6 @@
 #pragma once
 // Several rods stepped together with the semi-implicit Euler scheme of the super-clothoid
-// paper (DESIGN.md section 4):
+// paper, section 3.4 (docs/DESIGN.md, Time stepping):
 //
 //   (M + h (mu K + nu/rhoS M + tau) + h^2 K) v+ = M v + h (f_explicit - K (q - q_rest))
 //   q+ = q + h v+

@@ -1,7 +1,7 @@
 #pragma once
-// "Model no more than a scene needs" (issue 8, part 4): choose the cheapest rod model and
-// element count that meet a target error, from the speed-accuracy front measured by
-// `superclothoid compare` on the swinging cantilever (docs/results/RESULTS.md).
+// "Model no more than a scene needs" (docs/DESIGN.md, From sketch to scene): choose the
+// cheapest rod model and element count that meet a target error, from the speed-accuracy
+// front measured by `superclothoid compare` on the swinging cantilever (docs/results/RESULTS.md).
 //
 //   sc::ModelChoice choice = sc::chooseModel(0.01);  // 1% of the rod length, RMS
 //   // choice.model, choice.elements, choice.reason ("super-circle N=8: ...")
