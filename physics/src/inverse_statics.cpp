@@ -1,5 +1,4 @@
-// Inverse statics and the stability threshold (DESIGN.md section 6).
-#include "superclothoid/geometry/input_error.h"
+// Inverse statics and the stability threshold (docs/DESIGN.md, Inverse statics; paper eqs. 22-23).
 #include "superclothoid/physics/inverse_statics.h"
 
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/statics.h"
 
 namespace sc {

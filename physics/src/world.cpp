@@ -1,7 +1,6 @@
-// Semi-implicit Euler for several rods with an adaptive step (DESIGN.md section 4; the
-// scheme of Bertails-Descoubes 2012, section 4.1: stiffness, internal damping and air drag
+// Semi-implicit Euler for several rods with an adaptive step (docs/DESIGN.md, Time stepping;
+// the scheme of Bertails-Descoubes 2012, section 3.4: stiffness, internal damping and air drag
 // implicit, the rest explicit).
-#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/world.h"
 
 #include <algorithm>
@@ -9,6 +8,8 @@
 #include <ctime>
 #include <sstream>
 #include <stdexcept>
+
+#include "superclothoid/geometry/input_error.h"
 
 namespace sc {
 
