@@ -29,6 +29,7 @@ add_subdirectory(geometry)
 add_subdirectory(fitting)
 add_subdirectory(physics)
 add_subdirectory(render)
+add_subdirectory(study)
 add_subdirectory(apps)
 
 if(SUPERCLOTHOID_BUILD_TESTS)

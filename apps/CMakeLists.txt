@@ -9,7 +9,7 @@ add_library(superclothoid_app_support STATIC ${SUPERCLOTHOID_APP_SUPPORT} comman
 target_include_directories(superclothoid_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superclothoid_app_support PUBLIC
   superclothoid::geometry superclothoid::fitting superclothoid::physics superclothoid::render
-  CLI11::CLI11 Threads::Threads)
+  superclothoid::study CLI11::CLI11 Threads::Threads)
 target_compile_definitions(superclothoid_app_support PUBLIC
   SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
 superclothoid_warnings(superclothoid_app_support)

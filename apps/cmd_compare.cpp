@@ -1,15 +1,14 @@
-// `superclothoid compare -o DIR [--quick]`: the comparison study of issue 8 (speed against
-// accuracy of the three rod models, stability maps, clothoids against arcs); writes every
-// chart (PNG and SVG), every CSV, RESULTS.md and the model-choice table into DIR.
+// `superclothoid compare -o DIR [--quick]`: the command line of the comparison study (speed
+// against accuracy of the three rod models, stability maps, clothoids against arcs), which
+// lives in study/ (superclothoid/study/compare.h) and writes every chart (PNG and SVG), every
+// CSV, model_choice.json and RESULTS.md into DIR.
 #include <unistd.h>
 
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "command.h"
-#include "superclothoid/geometry/input_error.h"
-#include "support/study_compare.h"
+#include "superclothoid/study/compare.h"
 
 namespace sc::app {
 namespace {

@@ -1,5 +1,7 @@
-# The comparison study (issue 8): model choice, the error metric, and `compare --quick`.
-superclothoid_test(study_tests SOURCES study_test.cpp LIBS superclothoid_app_support TIMEOUT 400)
+# The comparison study: each section's runner on a small configuration against closed forms,
+# the report template, the model choice, and `compare --quick`.
+superclothoid_test(study_tests SOURCES study_test.cpp runners_test.cpp report_test.cpp
+  LIBS superclothoid::study superclothoid_app_support TIMEOUT 400)
 target_compile_definitions(study_tests PRIVATE
   SUPERCLOTHOID_BINARY="$<TARGET_FILE:superclothoid>"
   SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

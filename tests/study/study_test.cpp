@@ -10,10 +10,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_support.h"
+#include "superclothoid/study/swing.h"
 #include "support/model_choice.h"
-#include "support/study_common.h"
-#include "support/study_swing.h"
 
 namespace sc {
 namespace {
@@ -158,7 +159,7 @@ TEST_F(CompareQuick, ExitsCleanlyAndWritesEveryOutput) {
   ASSERT_EQ(result_->exitCode, 0) << result_->err;
   for (const char* f : {"RESULTS.md", "swing_convergence.csv", "reference_convergence.csv",
                         "statics_convergence.csv", "stability.csv", "fit_segments.csv",
-                        "fig1_curvature_jumps.csv", "model_choice_table.inc",
+                        "fig1_curvature_jumps.csv", "model_choice.json",
                         "swing_undamped_front.png", "swing_undamped_front.svg",
                         "swing_undamped_error_vs_n.png", "statics_error_vs_n.svg",
                         "stability_swing_super-clothoid_fixed.png", "fit_segments.png",
@@ -167,6 +168,26 @@ TEST_F(CompareQuick, ExitsCleanlyAndWritesEveryOutput) {
     if (std::filesystem::exists(*dir_ / f)) {
       EXPECT_GT(std::filesystem::file_size(*dir_ / f), 100u) << f;
     }
+  }
+}
+
+TEST_F(CompareQuick, ModelFrontIsTheUndampedSwing) {
+  ASSERT_EQ(result_->exitCode, 0) << result_->err;
+  std::ifstream in(*dir_ / "model_choice.json");
+  const nlohmann::json file = nlohmann::json::parse(in);
+  EXPECT_EQ(file.at("generated_by"), "superclothoid compare -o " + dir_->string() + " --quick");
+  std::vector<std::map<std::string, std::string>> undamped;
+  for (const auto& row : readCsv(*dir_ / "swing_convergence.csv"))
+    if (row.at("scenario") == "undamped") undamped.push_back(row);
+  ASSERT_EQ(file.at("front").size(), undamped.size());
+  for (std::size_t i = 0; i < undamped.size(); ++i) {
+    const nlohmann::json& p = file.at("front").at(i);
+    EXPECT_EQ(p.at("model"), undamped[i].at("model"));
+    EXPECT_EQ(p.at("elements"), std::stoi(undamped[i].at("N")));
+    // 6 significant digits in the JSON, 8 in the CSV.
+    constexpr double kSixDigits = 1e-5;
+    const double error = std::stod(undamped[i].at("rms_error_over_L"));
+    EXPECT_NEAR(p.at("rms_error_over_L").get<double>(), error, kSixDigits * error);
   }
 }
 

@@ -1,10 +1,11 @@
-#include "support/study_stability.h"
+#include "superclothoid/study/stability.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 
 #include "superclothoid/physics/world.h"
-#include "support/study_common.h"
 
 namespace sc::study {
 
@@ -39,6 +40,21 @@ AngleBasisCurve rolledCurve(RodModel model, int elements, double length) {
   std::vector<double> c(m, kappa);
   if (model == RodModel::RigidChain) c.assign(m, M_PI / double(elements));
   return AngleBasisCurve(curveModel, Vec2(0.0, 0.0), 0.0, std::move(lengths), std::move(c));
+}
+
+void validate(const StabilityStudyOptions& o) {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("StabilityStudyOptions: ") + what);
+  };
+  require(!o.motions.empty() && !o.models.empty(), "motions and models must not be empty");
+  require(!o.steps.empty() && !o.gravityNumbers.empty(),
+          "steps and gravityNumbers must not be empty");
+  for (double dt : o.steps) require(dt > 0.0 && std::isfinite(dt), "steps must be > 0");
+  for (double g : o.gravityNumbers)
+    require(g > 0.0 && std::isfinite(g), "gravityNumbers must be > 0");
+  for (RodModel m : o.models)
+    require(o.elements >= minimumElements(m), "elements is below a model's minimum");
+  require(o.duration > 0.0 && o.cpuBudget > 0.0, "duration and cpuBudget must be > 0");
 }
 
 }  // namespace
@@ -116,6 +132,72 @@ StabilityResult runStability(const StabilityCase& setup) {
   result.steps = world.stats().steps;
   result.retries = world.stats().retries;
   return result;
+}
+
+StabilityStudy runStabilityStudy(const StabilityStudyOptions& options,
+                                 const Progress& progress) {
+  validate(options);
+  std::vector<StabilityCase> cases;
+  for (StabilityMotion motion : options.motions)
+    for (RodModel m : options.models)
+      for (bool adaptive : {false, true})
+        for (double dt : options.steps)
+          for (double gn : options.gravityNumbers) {
+            StabilityCase c;
+            c.motion = motion;
+            c.model = m;
+            c.adaptive = adaptive;
+            c.elements = options.elements;
+            c.dt = dt;
+            c.gravityNumber = gn;
+            c.duration = options.duration;
+            c.cpuBudget = options.cpuBudget;
+            cases.push_back(c);
+          }
+  if (progress) progress("stability maps: " + std::to_string(cases.size()) + " runs");
+  StabilityStudy study;
+  study.options = options;
+  study.results.resize(cases.size());
+  // Small steps first (the long runs), for a balanced schedule.
+  std::vector<std::size_t> order(cases.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cases[a].dt < cases[b].dt; });
+  std::vector<std::function<void()>> jobs;
+  for (std::size_t i : order)
+    jobs.push_back([i, &cases, &study] { study.results[i] = runStability(cases[i]); });
+  runParallel(jobs, options.threads);
+  return study;
+}
+
+OutcomeCounts countOutcomes(const StabilityStudy& study, StabilityMotion motion, RodModel model,
+                            bool adaptive, double dt) {
+  OutcomeCounts c;
+  for (const StabilityResult& r : study.results) {
+    if (r.setup.motion != motion || r.setup.model != model || r.setup.adaptive != adaptive ||
+        r.setup.dt != dt)
+      continue;
+    switch (r.outcome) {
+      case StabilityClass::Stable: ++c.stable; break;
+      case StabilityClass::Dissipated: ++c.dissipated; break;
+      case StabilityClass::Diverged: ++c.diverged; break;
+      case StabilityClass::TooSlow: ++c.tooSlow; break;
+    }
+  }
+  return c;
+}
+
+double largestSafeStep(const StabilityStudy& study, StabilityMotion motion, RodModel model,
+                       bool adaptive) {
+  std::vector<double> steps = study.options.steps;
+  std::sort(steps.begin(), steps.end());
+  double safe = 0.0;
+  for (double dt : steps) {
+    const OutcomeCounts c = countOutcomes(study, motion, model, adaptive, dt);
+    if (c.diverged + c.tooSlow > 0) break;
+    safe = dt;
+  }
+  return safe;
 }
 
 }  // namespace sc::study

@@ -1,10 +1,12 @@
-#include "support/study_common.h"
+#include "superclothoid/study/common.h"
 
 #include <time.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -72,54 +74,11 @@ double rmsPointDistance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) 
   return std::sqrt(sum / double(a.size()));
 }
 
-CsvWriter::CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& header)
-    : out_(file) {
-  if (!out_) throw std::runtime_error("cannot write " + file.string());
-  out_.precision(8);
-  for (const std::string& h : header) *this << h;
-  endRow();
-}
-
-void CsvWriter::separator() {
-  if (rowStarted_) out_ << ',';
-  rowStarted_ = true;
-}
-
-CsvWriter& CsvWriter::operator<<(const std::string& cell) {
-  separator();
-  out_ << cell;
-  return *this;
-}
-
-CsvWriter& CsvWriter::operator<<(double value) {
-  separator();
-  if (std::isfinite(value)) out_ << value; else out_ << "nan";
-  return *this;
-}
-
-CsvWriter& CsvWriter::operator<<(long long value) {
-  separator();
-  out_ << value;
-  return *this;
-}
-
-void CsvWriter::endRow() {
-  out_ << '\n';
-  rowStarted_ = false;
-}
-
-std::string sci(double value, int digits) {
-  if (!std::isfinite(value)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*e", digits, value);
-  return buffer;
-}
-
-std::string fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
+double median(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace sc::study

@@ -1,13 +1,11 @@
 #pragma once
-// Shared pieces of the comparison study (`superclothoid compare`, issue 8): honest CPU timing,
-// a two-thread job runner, the cantilever rods of the three models, CSV output.
+// Shared pieces of the comparison study: honest CPU timing, a small job runner, the
+// cantilever rods of the three models, point-set distances.
 //
 // CPU time is the calling thread's (CLOCK_THREAD_CPUTIME_ID), so a run timed on one worker
-// thread is not charged for what the other worker (or another process) does at the same time.
+// thread is not charged for what another worker (or another process) does at the same time
+// (docs/performance/study.md, "Timing method").
 
-#include <atomic>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -16,6 +14,10 @@
 
 namespace sc::study {
 
+// Progress of a long study: one short line per stage. Runners call it from the calling
+// thread only; it may be empty.
+using Progress = std::function<void(const std::string&)>;
+
 // CPU seconds consumed by the calling thread so far.
 double threadCpuSeconds();
 
@@ -23,8 +25,9 @@ double threadCpuSeconds();
 // exception a job threw after all workers have finished.
 void runParallel(const std::vector<std::function<void()>>& jobs, int threads);
 
-// The three models in the study's order, and short names for files ("sc", "scirc", "rc").
+// The three models in the study's order.
 const std::vector<RodModel>& allModels();
+// The model's name as used in file names and tables ("super-clothoid", ...).
 std::string modelKey(RodModel model);
 // Fewest elements a model supports (the rigid chain needs a joint: N >= 2).
 int minimumElements(RodModel model);
@@ -36,28 +39,11 @@ AngleBasisCurve straightCurve(RodModel model, int elements, double length);
 Rod makeCantilever(RodModel model, int elements, double length, const Material& material,
                    const QuadratureRule& rule = {});
 
-// RMS over matching points of |a_i - b_i| (same sizes).
+// RMS over matching points of |a_i - b_i|. Throws std::invalid_argument when the sizes differ
+// or are zero.
 double rmsPointDistance(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
-// A CSV file written row by row; the header is written on construction. Throws
-// std::runtime_error naming the file when it cannot be opened.
-class CsvWriter {
- public:
-  CsvWriter(const std::filesystem::path& file, const std::vector<std::string>& header);
-  CsvWriter& operator<<(const std::string& cell);
-  CsvWriter& operator<<(double value);
-  CsvWriter& operator<<(long long value);
-  CsvWriter& operator<<(int value) { return *this << static_cast<long long>(value); }
-  void endRow();
-
- private:
-  void separator();
-  std::ofstream out_;
-  bool rowStarted_ = false;
-};
-
-// "1.23e-04" style short numbers for reports.
-std::string sci(double value, int digits = 2);
-std::string fixed(double value, int digits = 2);
+// The median (mean of the middle two for an even count); NaN for no values.
+double median(std::vector<double> values);
 
 }  // namespace sc::study
