@@ -1,5 +1,6 @@
-// Tests of the comparison study: the model choice against a hand-made front, the error
-// metric against a known offset, and `superclothoid compare --quick` end to end.
+// Tests of the comparison study: the model choice against a hand-made front and against the
+// table the build generates from model_choice.json, the error metric against a known offset,
+// and `superclothoid compare --quick` end to end.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,6 +81,25 @@ TEST(ModelChoice, CompiledTableIsUsable) {
   EXPECT_GT(measuredFrontTimeStep(), 0.0);
   const ModelChoice c = chooseModel(1.0);  // 100% of L: any point meets it
   EXPECT_TRUE(c.met);
+}
+
+TEST(ModelChoice, CompiledTableIsTheDataFile) {
+  // The build generates the table from SUPERCLOTHOID_MODEL_FRONT (study/cmake/
+  // model_choice_table.cmake): every point, in order, to the last bit (the generated table
+  // prints 17 significant digits, which round-trip a double exactly).
+  std::ifstream in(SUPERCLOTHOID_MODEL_FRONT);
+  ASSERT_TRUE(in) << SUPERCLOTHOID_MODEL_FRONT;
+  const nlohmann::json file = nlohmann::json::parse(in);
+  EXPECT_EQ(measuredFrontTimeStep(), file.at("time_step_s").get<double>());
+  const std::vector<FrontPoint>& front = measuredFront();
+  ASSERT_EQ(front.size(), file.at("front").size());
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    const nlohmann::json& p = file.at("front").at(i);
+    EXPECT_EQ(rodModelName(front[i].model), p.at("model").get<std::string>()) << i;
+    EXPECT_EQ(front[i].elements, p.at("elements").get<int>()) << i;
+    EXPECT_EQ(front[i].error, p.at("rms_error_over_L").get<double>()) << i;
+    EXPECT_EQ(front[i].cpuPerSimulatedSecond, p.at("cpu_per_simulated_s").get<double>()) << i;
+  }
 }
 
 // ----- the error metric -----------------------------------------------------------------
