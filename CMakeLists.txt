@@ -31,6 +31,7 @@ add_subdirectory(physics)
 add_subdirectory(render)
 add_subdirectory(io)
 add_subdirectory(pipeline)
+add_subdirectory(study)
 add_subdirectory(apps)
 
 if(SUPERCLOTHOID_BUILD_TESTS)
