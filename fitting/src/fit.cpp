@@ -8,7 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "angle_segmentation.h"
 #include "fit_internal.h"
+#include "foot_projection.h"
+#include "spline_fit.h"
 
 namespace sc {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "fit_internal.h"
+#include "foot_projection.h"
 #include "superclothoid/fitting/fit.h"
 #include "synthetic.h"
 

@@ -1,5 +1,6 @@
 #pragma once
-// Long-double Gauss-Legendre quadrature: the independent reference for the Fresnel tests.
+// Long-double Gauss-Legendre quadrature: the independent reference of the tests of the Fresnel
+// integrals, clothoid elements, the fitter's tangent sweep and the Gauss-Legendre table.
 // Nodes and weights are computed at start-up by Newton's method on the Legendre polynomial
 // (long double), so the reference shares no code or constants with the library.
 

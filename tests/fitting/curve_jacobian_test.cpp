@@ -1,10 +1,11 @@
-// The fitter's analytic point Jacobians against the geometry library's positionJacobian (for
-// c, theta0, r0) and against central finite differences (for the log lengths).
+// The curve Jacobian: the fitter's analytic point Jacobians against the geometry library's
+// positionJacobian (for c, theta0, r0) and against central finite differences (for the log
+// lengths); the end angle's row against finite differences; the parameter packing round trip.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "fit_internal.h"
+#include "curve_jacobian.h"
 #include "synthetic.h"
 
 namespace sc {
@@ -78,6 +79,54 @@ TEST_P(JacobianTest, MatchesGeometryAndFiniteDifferences) {
           << "log length " << q << " at s/L = " << fraction;
     }
   }
+}
+
+// d theta(L) / dp against central differences of the end angle: theta(L) is a polynomial of
+// the coordinates and lengths of degree 2, so the differences are exact up to rounding
+// (1e-16 / h with h = 1e-6).
+constexpr double kEndAngleTol = 1e-8;
+
+TEST_P(JacobianTest, EndAngleMatchesFiniteDifferences) {
+  const auto [model, closed] = GetParam();
+  const std::size_t elements = 4;
+  const AngleBasisCurve curve =
+      unpackParameters(packParameters(testCurve(model, 4, 13), closed), model, closed, elements);
+  const Eigen::VectorXd p = packParameters(curve, closed);
+  const std::vector<fit_detail::Moments> full = fit_detail::elementMoments(curve);
+  const fit_detail::CurveJacobian cj(curve, closed, full);
+  ASSERT_EQ(cj.parameterCount(), static_cast<std::size_t>(p.size()));
+  Eigen::RowVectorXd row(p.size());
+  cj.endAngle(row);
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    const double h = 1e-6;
+    auto at = [&](double delta) {
+      Eigen::VectorXd q = p;
+      q[j] += delta;
+      const AngleBasisCurve c = unpackParameters(q, model, closed, elements);
+      return c.nodeAngle(elements);
+    };
+    EXPECT_NEAR(row[j], (at(h) - at(-h)) / (2.0 * h), kEndAngleTol) << "parameter " << j;
+  }
+}
+
+TEST_P(JacobianTest, ParametersRoundTrip) {
+  const auto [model, closed] = GetParam();
+  const AngleBasisCurve raw = testCurve(model, 5, 21);
+  const AngleBasisCurve curve = unpackParameters(packParameters(raw, closed), model, closed, 5);
+  // p = (x0, y0, theta0, c, log l): a closed clothoid stores one curvature fewer.
+  const std::size_t shared = closed && model == CurveModel::Clothoid ? 1 : 0;
+  EXPECT_EQ(static_cast<std::size_t>(packParameters(curve, closed).size()),
+            3 + curve.coordinateCount() - shared + curve.elementCount());
+  EXPECT_EQ(curve.origin(), raw.origin());
+  EXPECT_EQ(curve.startAngle(), raw.startAngle());
+  for (std::size_t j = 0; j + shared < curve.coordinateCount(); ++j)
+    EXPECT_EQ(curve.coordinates()[j], raw.coordinates()[j]);
+  if (shared) {
+    EXPECT_EQ(curve.coordinates().back(), curve.coordinates().front());
+  }
+  // exp(log l) returns l to an ulp or two.
+  for (std::size_t e = 0; e < curve.elementCount(); ++e)
+    EXPECT_NEAR(curve.lengths()[e], raw.lengths()[e], 4e-16 * raw.lengths()[e]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, JacobianTest,

@@ -1,0 +1,42 @@
+#pragma once
+// The least-squares spline fit of one corner-free piece, in its own normalized frame (the
+// stroke's model selection in fit.cpp calls it once per segment count it tries).
+
+#include <vector>
+
+#include "superclothoid/geometry/curve.h"
+
+namespace sc::fit_detail {
+
+struct SplineFitResult {
+  AngleBasisCurve curve;
+  double rms = 0.0;  // RMS point-to-curve distance over the fitted points
+  double max = 0.0;
+  int iterations = 0;
+  bool converged = true;
+};
+
+struct SplineFitSettings {
+  CurveModel model = CurveModel::Clothoid;
+  bool closed = false;
+  int maxIterations = 40;         // LM steps of the final (projected feet) solve
+  int alternations = 1;           // fixed-feet solves, each followed by a re-projection
+  int alternationIterations = 5;  // LM steps per fixed-feet solve (it only has to get
+                                  // the curve near the points, in order)
+  // Relative function tolerance: a solve ends at an accepted step that gains at most this
+  // fraction of the cost. Fits that do not reach the points converge linearly along nearly
+  // flat directions of the cost; 1e-5 of the cost is far below what model selection compares
+  // (a few per cent: 1e-6 gave the same segments and RMS within 0.005 px on the bench
+  // corpus, with 4% more steps), and zero-residual fits converge quadratically past it.
+  double functionTolerance = 1e-5;
+  // A solve whose RMS stays above this (normalized units; 0: never) while a step gains less
+  // than 1% of the cost ends early: model selection only needs to know it misses the target.
+  double stopAboveRms = 0.0;
+};
+
+// Least squares: minimize the point-to-curve distances of `points` (the first and last
+// points are the curve's ends) over (r0, theta0, c, log lengths), starting from `initial`.
+SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve& initial,
+                          const SplineFitSettings& settings);
+
+}  // namespace sc::fit_detail
