@@ -23,8 +23,8 @@ std::vector<Vec2> resample(const std::vector<Vec2>& points, int count);
 double estimateNoise(const std::vector<Vec2>& points);
 // Indices of corner vertices: the turn between the chords of length `window` before and after
 // exceeds `angle`, and stays above 0.8 `angle` with a third of the window (a corner is sharp;
-// a tight smooth bend is not), and the vertex stands more than 4 `noise` off the chord. Ends
-// excluded for open strokes. Non-maximum suppressed. (Offset threshold: 5 noise.)
+// a tight smooth bend is not), and the vertex stands more than 5 `noise` off the chord (more
+// than the noise could push it). Ends excluded for open strokes. Non-maximum suppressed.
 std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, double angle,
                                bool closed, double noise = 0.0);
 
