@@ -38,7 +38,8 @@ std::string line(const StrokeReport& r) {
   if (r.pieces > 1) out << " in " << r.pieces << " pieces";
   out << std::fixed << std::setprecision(3) << "  rms " << r.rmsError << "  max " << r.maxError
       << "  noise " << r.noiseLevel << std::setprecision(2) << "  time " << r.seconds * 1e3 << " ms";
-  if (r.status == FitStatus::ToleranceNotMet) out << "  (" << r.message << ")";
+  if (r.status == FitStatus::ToleranceNotMet || r.status == FitStatus::NotConverged)
+    out << "  (" << r.message << ")";
   return out.str();
 }
 

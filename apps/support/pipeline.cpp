@@ -97,7 +97,7 @@ class StrokeRodBuilder {
     ++strokes_;
     segments_ += result.segments;
     rmsWorst_ = std::max(rmsWorst_, result.rmsError);
-    if (result.status == FitStatus::ToleranceNotMet)
+    if (result.status != FitStatus::Ok)
       notes_.push_back("stroke '" + base + "': " + result.message);
     if (stroke.closed || (!result.pieces.empty() && result.pieces.front().closed))
       notes_.push_back("stroke '" + base +

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iomanip>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,7 +36,12 @@ double wrapAngle(double a) {
 struct PieceFit {
   AngleBasisCurve curve;
   double rms = 0.0, max = 0.0;
+  double target = 0.0;  // the RMS model selection aimed at (input units)
   bool metTarget = true;
+  // Missed the target with a fit whose solve stopped at the iteration limit (or failed): the
+  // cause may be the solver, not the model.
+  bool cutOff = false;
+  SplineFitEnd end = SplineFitEnd::Converged;  // how the chosen fit's solve ended
   int iterations = 0;
 };
 
@@ -261,6 +268,10 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
   const SplineFitResult& best = scan.best;
   out.curve = best.curve.mapped(scale, false, offset);
   out.metTarget = options.segments > 0 || scan.met || scan.reachedNoise;
+  out.cutOff = !out.metTarget &&
+               (best.end == SplineFitEnd::IterationLimit || best.end == SplineFitEnd::Failed);
+  out.target = target * scale;
+  out.end = best.end;
   const std::vector<double> d = pointDistances(out.curve, raw);
   double sum = 0.0;
   for (double v : d) {
@@ -292,6 +303,7 @@ const char* fitStatusName(FitStatus status) {
   switch (status) {
     case FitStatus::Ok: return "ok";
     case FitStatus::ToleranceNotMet: return "tolerance-not-met";
+    case FitStatus::NotConverged: return "not-converged";
     case FitStatus::Skipped: return "skipped";
   }
   return "ok";
@@ -375,11 +387,17 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
   double sumSquares = 0.0;
   std::size_t count = 0;
   bool allMet = true;
+  std::optional<std::size_t> cutOff;  // the first piece that missed its target, cut off
+  PieceFit cutOffFit;
   for (const auto& [a, b] : ranges) {
     const std::vector<Vec2> raw(points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[a]),
                                 points.begin() + static_cast<std::ptrdiff_t>(smooth.raw[b]) + 1);
     PieceFit pf = fitPiece(raw, options, closed, fit.noiseLevel);
     allMet = allMet && pf.metTarget;
+    if (pf.cutOff && !cutOff) {
+      cutOff = fit.pieces.size();
+      cutOffFit = pf;
+    }
     CurveRecord record;
     record.closed = closed;
     record.curve = pf.curve;
@@ -402,7 +420,19 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
   if (wrapJoin && fit.pieces.size() >= 2) join(0, fit.pieces.size() - 1);
   if (wrapJoin && fit.pieces.size() == 1) join(0, 0);
   fit.rmsError = std::sqrt(sumSquares / static_cast<double>(std::max<std::size_t>(count, 1)));
-  if (!allMet) {
+  if (cutOff) {
+    fit.status = FitStatus::NotConverged;
+    std::ostringstream m;
+    m << std::setprecision(3) << "the least-squares solve";
+    if (fit.pieces.size() > 1) m << " of piece " << *cutOff + 1 << " of " << fit.pieces.size();
+    if (cutOffFit.end == SplineFitEnd::Failed)
+      m << " found no curve near the stroke that it could evaluate";
+    else
+      m << " stopped after " << options.maxIterations
+        << (options.maxIterations == 1 ? " iteration" : " iterations") << " without converging";
+    m << " (rms " << cutOffFit.rms << " px against a target of " << cutOffFit.target << " px)";
+    fit.message = m.str();
+  } else if (!allMet) {
     fit.status = FitStatus::ToleranceNotMet;
     fit.message = "RMS above the target with " + std::to_string(options.maxSegments) +
                   " segments per piece";

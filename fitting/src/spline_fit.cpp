@@ -67,7 +67,7 @@ AngleBasisCurve projectClosure(const AngleBasisCurve& start, double turns) {
 
 SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve& initial,
                           const SplineFitSettings& settings) {
-  SplineFitResult result{initial, 0.0, 0.0, 0, true};
+  SplineFitResult result{initial, 0.0, 0.0, 0, SplineFitEnd::Converged};
   const std::size_t elements = initial.elementCount();
   Eigen::VectorXd p = packParameters(initial, settings.closed);
   // Initial feet: polyline arc length (rescaled to the curve inside the cost).
@@ -78,7 +78,7 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
                        (2.0 * std::numbers::pi));
   }
   int iterations = 0;
-  bool converged = false;
+  SplineFitEnd end = SplineFitEnd::Failed;  // until the projected-feet solve runs
   // The hopeless rule's cost: 1/2 sum r^2 over the points' residuals at RMS stopAboveRms.
   const double hopelessCost = 0.5 * settings.stopAboveRms * settings.stopAboveRms * static_cast<double>(points.size());
 
@@ -121,11 +121,15 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   if (startEvaluates || evaluates(cost, p)) {
     const SolveOutcome outcome = solveLeastSquares(cost, p, {settings.maxIterations, settings.functionTolerance, hopelessCost});
     iterations += outcome.iterations;
-    converged = outcome.converged();
+    switch (outcome.end) {
+      case SolveEnd::Converged: end = SplineFitEnd::Converged; break;
+      case SolveEnd::IterationLimit: end = SplineFitEnd::IterationLimit; break;
+      case SolveEnd::Hopeless: end = SplineFitEnd::Hopeless; break;
+    }
     startRms = std::sqrt(2.0 * outcome.initialCost / static_cast<double>(points.size()));
   }
   result.iterations = iterations;
-  result.converged = converged;
+  result.end = end;
 
   // Errors on the fitted points, feet projected from fractions of the length.
   auto finish = [&](const Eigen::VectorXd& params, const std::vector<double>& fractions,
@@ -168,12 +172,12 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   if (firstOk && (!secondOk || !(result.rms <= first.rms) ||
                   std::abs(result.curve.length() - first.curve.length()) > 0.1 * first.curve.length())) {
     first.iterations = result.iterations;
-    first.converged = false;
+    first.end = SplineFitEnd::FixedFeet;
     return first;
   }
   if (!secondOk) {
     result.curve = initial;
-    result.converged = false;
+    result.end = SplineFitEnd::Failed;
     result.rms = result.max = 1e300;
   }
   return result;

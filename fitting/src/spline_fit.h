@@ -8,12 +8,24 @@
 
 namespace sc::fit_detail {
 
+// How a fit ended: with the converged optimum of its projected-feet solve, or not.
+enum class SplineFitEnd {
+  Converged,       // the projected-feet solve converged
+  IterationLimit,  // it stopped at SplineFitSettings::maxIterations steps, curve as it was
+  Hopeless,        // it was stopped early, its RMS far above stopAboveRms (model selection)
+  FixedFeet,       // its curve was set aside (it looped away from the points or changed the
+                   // length by more than 10%) for the fixed-feet phase's curve
+  Failed,          // no solve could start, or none gave a curve: the initial curve (rms
+                   // 1e300 when even it cannot be evaluated)
+};
+
 struct SplineFitResult {
   AngleBasisCurve curve;
   double rms = 0.0;  // RMS point-to-curve distance over the fitted points
   double max = 0.0;
-  int iterations = 0;
-  bool converged = true;
+  int iterations = 0;  // Levenberg-Marquardt steps of both phases
+  SplineFitEnd end = SplineFitEnd::Converged;
+  bool converged() const { return end == SplineFitEnd::Converged; }
 };
 
 struct SplineFitSettings {

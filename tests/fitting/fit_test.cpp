@@ -6,7 +6,9 @@
 #include <numbers>
 #include <random>
 
+#include "angle_segmentation.h"
 #include "foot_projection.h"
+#include "spline_fit.h"
 #include "superclothoid/fitting/fit.h"
 #include "synthetic.h"
 
@@ -293,6 +295,49 @@ TEST(Degenerate, HundredThousandPointsAndHugeCoordinates) {
   EXPECT_TRUE(allFinite(shifted));
   // Coordinates of 1e7 carry ~2e-9 px of rounding; the fit is as good as near the origin.
   EXPECT_LE(shifted.rmsError, 0.01);
+}
+
+// ---- convergence ---------------------------------------------------------------------------
+
+// A noise-free 4-segment spline asked for 3e-5 px, beyond what its fit reaches (its RMS stays
+// near 6e-3 px with 4 segments): with the default cap the solves converge and the stroke
+// misses its tolerance; with one Levenberg-Marquardt step per solve they are cut off, and the
+// status says so.
+TEST(Convergence, AnIterationCapOfOneShowsAsNotConverged) {
+  std::mt19937 rng(404);
+  const AngleBasisCurve truth = test::randomClothoidSpline(rng, 4, 300.0);
+  const std::vector<Vec2> points = truth.sample(400);
+  FitOptions options = clothoidOptions(3e-5);
+  options.maxSegments = 4;
+  EXPECT_EQ(fitStroke(points, options).status, FitStatus::ToleranceNotMet);
+  options.maxIterations = 1;
+  const StrokeFit fit = fitStroke(points, options);
+  EXPECT_EQ(fit.status, FitStatus::NotConverged);
+  EXPECT_STREQ(fitStatusName(fit.status), "not-converged");
+  EXPECT_NE(fit.message.find("the least-squares solve stopped after 1 iteration without converging (rms "),
+            std::string::npos)
+      << fit.message;
+  EXPECT_GT(fit.rmsError, options.tolerance);
+  // fitSketch reports it per stroke.
+  Sketch sketch;
+  sketch.strokes.push_back({"s", points, false, std::nullopt, std::nullopt});
+  EXPECT_EQ(fitSketch(sketch, options).reports[0].status, FitStatus::NotConverged);
+}
+
+TEST(Convergence, FitSplineSaysHowItsSolveEnded) {
+  const AngleBasisCurve truth(CurveModel::Clothoid, Vec2(0, 0), 0.3, {0.5, 0.5}, {2.0, -1.5, 1.0});
+  const std::vector<Vec2> points = truth.sample(40);
+  fit_detail::AngleSegmentation segmentation(points, CurveModel::Clothoid);
+  const AngleBasisCurve initial = segmentation.initialCurve(2);
+  fit_detail::SplineFitSettings settings;
+  const fit_detail::SplineFitResult converged = fit_detail::fitSpline(points, initial, settings);
+  EXPECT_EQ(converged.end, fit_detail::SplineFitEnd::Converged);
+  EXPECT_TRUE(converged.converged());
+  settings.maxIterations = 1;
+  const fit_detail::SplineFitResult cut = fit_detail::fitSpline(points, initial, settings);
+  EXPECT_EQ(cut.end, fit_detail::SplineFitEnd::IterationLimit);
+  EXPECT_FALSE(cut.converged());
+  EXPECT_GT(cut.rms, converged.rms);
 }
 
 TEST(Options, ValidateNamesTheField) {

@@ -56,13 +56,17 @@ struct FitOptions {
 enum class FitStatus {
   Ok,               // every piece meets its target
   ToleranceNotMet,  // fitted, but some piece's RMS is above its target at maxSegments
+  // Fitted, but some piece's RMS is above its target and the least-squares solve of its
+  // fit stopped at maxIterations before converging (or found no curve it could evaluate):
+  // more iterations may meet the target. The message names the piece and its RMS.
+  NotConverged,
   Skipped,          // nothing fitted (fewer than 2 distinct points, NaN/Inf): see message
 };
 const char* fitStatusName(FitStatus status);
 
 struct StrokeFit {
   FitStatus status = FitStatus::Ok;
-  std::string message;             // why it was skipped or missed the tolerance
+  std::string message;             // why it was skipped, missed the tolerance or did not converge
   std::vector<CurveRecord> pieces;  // joinedTo is relative to this vector (piece index)
   double noiseLevel = 0.0;         // estimated standard deviation of the input's noise
   double rmsError = 0.0;           // over all pieces and input points (input units)
