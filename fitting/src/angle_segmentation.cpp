@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "fit_internal.h"
+#include "superclothoid/geometry/angles.h"
 
 namespace sc::fit_detail {
 
@@ -23,8 +24,8 @@ AngleSegmentation::AngleSegmentation(const std::vector<Vec2>& points, CurveModel
     double a = std::atan2(d.y(), d.x());
     // Unwrap, but never by more than a quarter turn per step: corners were split off, so a
     // larger step is noise (a backward zigzag) and must not add a spurious full turn.
-    if (i > 0) a = previous + std::clamp(std::remainder(a - previous, 2.0 * std::numbers::pi),
-                                         -0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
+    if (i > 0) a = previous + std::clamp(angleDifference(a, previous), -0.5 * std::numbers::pi,
+                                         0.5 * std::numbers::pi);
     theta_[i] = a;
     previous = a;
     s_[i] = 0.5 * (knots_[i] + knots_[i + 1]);

@@ -14,6 +14,7 @@
 #include "fit_internal.h"
 #include "foot_projection.h"
 #include "spline_fit.h"
+#include "superclothoid/geometry/angles.h"
 
 namespace sc {
 
@@ -25,12 +26,6 @@ std::string fieldError(const char* field, const std::string& expected, double go
   std::ostringstream s;
   s << "FitOptions." << field << " must be " << expected << ", got " << got;
   return s.str();
-}
-
-double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
 }
 
 struct PieceFit {

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "fit_internal.h"
+#include "superclothoid/geometry/angles.h"
 
 namespace sc::fit_detail {
 
@@ -89,11 +90,6 @@ Vec2 pointAt(const std::vector<Vec2>& points, const std::vector<double>& s, doub
   const double seg = s[k + 1] - s[k];
   const double t = seg > 0.0 ? (target - s[k]) / seg : 0.0;
   return points[k] + t * (points[k + 1] - points[k]);
-}
-
-double turnAngle(const Vec2& in, const Vec2& out) {
-  const double cross = in.x() * out.y() - in.y() * out.x();
-  return std::atan2(cross, in.dot(out));
 }
 
 }  // namespace

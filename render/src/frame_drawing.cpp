@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "superclothoid/geometry/angles.h"
 #include "superclothoid/geometry/bezier.h"
 #include "superclothoid/render/chart.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -43,7 +44,7 @@ std::vector<double> discreteCurvature(const std::vector<Vec2>& p) {
   std::vector<double> k(p.size(), 0.0);
   for (std::size_t i = 1; i + 1 < p.size(); ++i) {
     const Vec2 a = p[i] - p[i - 1], b = p[i + 1] - p[i];
-    const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    const double turn = turnAngle(a, b);
     const double ds = 0.5 * (a.norm() + b.norm());
     k[i] = ds > 0.0 ? turn / ds : 0.0;
   }

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "superclothoid/geometry/angles.h"
 #include "superclothoid/render/frame_renderer.h"
 
 namespace sc {
@@ -191,7 +192,7 @@ class Batch {
       triangle(l0, r0, l1, rod.color);
       triangle(l1, r0, r1, rod.color);
       if (prevDir.squaredNorm() > 0.0 &&
-          std::abs(std::atan2(prevDir.x() * t.y() - prevDir.y() * t.x(), prevDir.dot(t))) > kJoinTurn)
+          std::abs(turnAngle(prevDir, t)) > kJoinTurn)
         disc(p[i], h0, rod.color);
       else if (prevDir.squaredNorm() > 0.0) {
         // Close the thin wedge between the two quads on the outer side.
