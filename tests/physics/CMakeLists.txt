@@ -4,6 +4,7 @@ superclothoid_test(physics_tests
   SOURCES rod_test.cpp validation_test.cpp stepper_test.cpp scene_test.cpp
   LIBS superclothoid::physics
   LABELS physics)
+target_include_directories(physics_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 superclothoid_test(physics_cli_tests
   SOURCES simulate_cli_test.cpp

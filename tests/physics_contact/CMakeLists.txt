@@ -7,3 +7,4 @@ superclothoid_test(physics_contact_tests
   LABELS physics contact)
 target_compile_definitions(physics_contact_tests PRIVATE
   SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(physics_contact_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -78,7 +78,7 @@ TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
   Material mat;
   mat.bendingStiffness = 0.02;
   mat.massPerLength = 0.1;
-  Rod ball("ball", RodModel::SuperClothoid, test::ring(4, R, Vec2(0.0, 0.0)), mat, test::freeLeftEnd());
+  Rod ball("ball", RodModel::SuperClothoid, test::ring(4, R, Vec2(0.0, 0.0)), mat, test::freeEnd());
   // Thrown sideways and spinning fast: several turns and swings in 10 s.
   test::setRigidVelocity(ball, Vec2(1.5, 0.5), 12.0, Vec2(0.0, R));
   const double L = ball.length();

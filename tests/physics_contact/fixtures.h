@@ -1,5 +1,6 @@
 #pragma once
-// Shared rods and worlds for the constraint and contact tests.
+// Shared rods and worlds for the constraint and contact tests (the straight rod and the free
+// end are test_rods.h's).
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -8,21 +9,9 @@
 #include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/world.h"
+#include "test_rods.h"
 
 namespace sc::test {
-
-inline LeftEnd freeLeftEnd() {
-  LeftEnd end;
-  end.x.mode = end.y.mode = end.angle.mode = EndMode::Free;
-  return end;
-}
-
-// A straight super-clothoid of N elements from `origin` at angle theta0.
-inline AngleBasisCurve straight(std::size_t N, double L, double theta0, Vec2 origin) {
-  return AngleBasisCurve(CurveModel::Clothoid, origin, theta0,
-                         std::vector<double>(N, L / static_cast<double>(N)),
-                         std::vector<double>(N + 1, 0.0));
-}
 
 // A circle of radius R as a closed super-clothoid of N elements, starting at its lowest point
 // relative to `up` (unit), going counter-clockwise: the falling ball of the paper (N = 4).

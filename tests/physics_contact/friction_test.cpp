@@ -41,8 +41,9 @@ Material rodMaterial() {
 TEST(Friction, SlidingRodStopsAtClosedFormDistance) {
   const double v0 = 2.0, mu = 0.3, L = 1.0;
   ContactWorld s;
-  Rod rod("rod", RodModel::SuperClothoid, test::straight(2, L, 0.0, Vec2(0, 0)), rodMaterial(),
-          test::freeLeftEnd());
+  Rod rod("rod", RodModel::SuperClothoid,
+          test::straightShape(RodModel::SuperClothoid, 2, L, 0.0, Vec2(0, 0)), rodMaterial(),
+          test::freeEnd());
   test::setRigidVelocity(rod, Vec2(v0, 0.0), 0.0, Vec2(0, 0));
   s.world.addRod(std::move(rod));
   s.hook->addObstacle(Obstacle::ground(0.0, mu));
@@ -71,8 +72,9 @@ InclineRun slideOnIncline(double alphaDeg, double mu, double duration) {
   const Vec2 down(-std::cos(alpha), -std::sin(alpha));  // the incline descends to the left
   const Vec2 normal(-std::sin(alpha), std::cos(alpha));
   ContactWorld s;
-  s.world.addRod(Rod("rod", RodModel::SuperClothoid, test::straight(2, L, alpha, Vec2(0, 0)),
-                     rodMaterial(), test::freeLeftEnd()));
+  s.world.addRod(Rod("rod", RodModel::SuperClothoid,
+                     test::straightShape(RodModel::SuperClothoid, 2, L, alpha, Vec2(0, 0)),
+                     rodMaterial(), test::freeEnd()));
   s.hook->addObstacle(Obstacle::ground(0.0, mu, normal));
   s.install();
   const Vec2 start = s.world.rod(0).position(0.0);
@@ -112,8 +114,8 @@ TEST(Friction, DroppedRodAndBallDoNotPenetrate) {
     ContactWorld s;
     const double L = 0.6;
     s.world.addRod(Rod("rod", RodModel::SuperClothoid,
-                       test::straight(4, L, 0.35, Vec2(0.0, 0.15)), rodMaterial(),
-                       test::freeLeftEnd()));
+                       test::straightShape(RodModel::SuperClothoid, 4, L, 0.35, Vec2(0.0, 0.15)),
+                       rodMaterial(), test::freeEnd()));
     const Obstacle ground = Obstacle::ground(0.0, 0.4);
     s.hook->addObstacle(ground);
     s.install();
@@ -129,7 +131,7 @@ TEST(Friction, DroppedRodAndBallDoNotPenetrate) {
     ContactWorld s;
     const double R = 0.1;
     Rod ball("ball", RodModel::SuperClothoid, test::ring(4, R, Vec2(0.0, 0.2)), rodMaterial(),
-             test::freeLeftEnd());
+             test::freeEnd());
     const double L = ball.length();
     test::setRigidVelocity(ball, Vec2(0.5, 0.0), -3.0, Vec2(0.0, 0.2 + R));
     s.world.addRod(std::move(ball));
@@ -167,7 +169,7 @@ BallRun ballOnIncline(double mu, double duration) {
   mat.bendingStiffness = 0.5;  // a stiff ball: the closed forms are for a rigid ring
   mat.internalDamping = 0.02;
   s.world.addRod(Rod("ball", RodModel::SuperClothoid, test::ring(4, R, Vec2(0, 0), normal), mat,
-                     test::freeLeftEnd()));
+                     test::freeEnd()));
   for (const BilateralConstraint& c : loopConstraints(0, s.world.rod(0).curve(), 2))
     s.hook->addConstraint(c);
   const Obstacle incline = Obstacle::ground(0.0, mu, normal);
@@ -227,11 +229,13 @@ TEST(Friction, RodRestsOnAnotherRod) {
   ContactWorld s;
   Material stiff = rodMaterial();
   stiff.bendingStiffness = 50.0;
-  s.world.addRod(Rod("beam", RodModel::SuperClothoid, test::straight(3, 1.0, 0.0, Vec2(0.0, 0.5)),
-                     stiff, LeftEnd{}));
+  s.world.addRod(Rod("beam", RodModel::SuperClothoid,
+                     test::straightShape(RodModel::SuperClothoid, 3, 1.0, 0.0, Vec2(0.0, 0.5)), stiff,
+                     LeftEnd{}));
   s.world.addRod(Rod("stick", RodModel::SuperClothoid,
-                     test::straight(2, L, 0.0, Vec2(0.4, 0.5 + 2 * radius + 0.05)), rodMaterial(),
-                     test::freeLeftEnd()));
+                     test::straightShape(RodModel::SuperClothoid, 2, L, 0.0,
+                                         Vec2(0.4, 0.5 + 2 * radius + 0.05)),
+                     rodMaterial(), test::freeEnd()));
   s.hook->options().rodContact = true;
   s.hook->options().radius = radius;
   s.hook->options().rodFriction = 0.8;

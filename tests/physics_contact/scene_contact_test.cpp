@@ -14,8 +14,9 @@ struct SceneFixture {
   World world;
   SceneDef scene;
   explicit SceneFixture(const std::string& members) {
-    world.addRod(Rod("a", RodModel::SuperClothoid, test::straight(2, 1.0, 0.0, Vec2(0, 0.5)),
-                     Material{}, test::freeLeftEnd()));
+    world.addRod(Rod("a", RodModel::SuperClothoid,
+                     test::straightShape(RodModel::SuperClothoid, 2, 1.0, 0.0, Vec2(0, 0.5)), Material{},
+                     test::freeEnd()));
     world.addRod(Rod("chain", RodModel::RigidChain,
                      AngleBasisCurve(CurveModel::Polyline, Vec2(1, 0.5), 0.0, {0.5, 0.5}, {0.2}),
                      Material{}));

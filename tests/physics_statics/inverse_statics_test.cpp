@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "superclothoid/physics/world.h"
+#include "test_rods.h"
 
 namespace sc {
 namespace {
@@ -19,10 +20,7 @@ constexpr double kGreenhill = 7.837347;
 
 double criticalLoad(RodModel model, std::size_t n) {
   const double L = 1.0;
-  const std::vector<double> lengths(n, L / static_cast<double>(n));
-  const AngleBasisCurve column(toCurveModel(model), Vec2(0, 0), M_PI / 2, lengths,
-                               std::vector<double>(coordinateCount(toCurveModel(model), n), 0.0));
-  const Rod rod("column", model, column, Material{1.0, 1.0});
+  const Rod rod("column", model, test::straightShape(model, n, L, M_PI / 2), Material{1.0, 1.0});
   const StabilityReport report = analyzeStability(rod, kGravity);
   return 9.81 * L * L * L / report.threshold;  // rhoS g L^3 / EI at EI / rhoS = threshold
 }

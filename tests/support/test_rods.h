@@ -1,5 +1,6 @@
 #pragma once
-// Shared rods for the physics tests.
+// Rods shared by the physics, contact and inverse-statics tests: a generic curved shape, the
+// straight rod, a free left end.
 #include <cmath>
 #include <vector>
 
@@ -27,6 +28,7 @@ inline AngleBasisCurve curvedShape(RodModel model, std::size_t N, double L = 1.0
   return AngleBasisCurve(cm, Vec2(0.3, -0.2), 0.4, lengths, c);
 }
 
+// A straight rod of N equal elements, length L, from `origin` at angle theta0.
 inline AngleBasisCurve straightShape(RodModel model, std::size_t N, double L, double theta0 = 0.0,
                                      Vec2 origin = Vec2(0, 0)) {
   const CurveModel cm = toCurveModel(model);
@@ -34,6 +36,7 @@ inline AngleBasisCurve straightShape(RodModel model, std::size_t N, double L, do
                          std::vector<double>(sc::coordinateCount(cm, N), 0.0));
 }
 
+// A left end free in position and angle.
 inline LeftEnd freeEnd() {
   LeftEnd end;
   end.x.mode = end.y.mode = end.angle.mode = EndMode::Free;
