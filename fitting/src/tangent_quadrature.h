@@ -5,11 +5,13 @@
 
 #include <cmath>
 
+#include "superclothoid/geometry/gauss_legendre.h"
+
 namespace sc::fit_detail {
 
-// Gauss-Legendre rules on [0, 1] for the tangent integrals int t(u) u^k du (k <= 2). On an
-// interval of length h where |curvature| <= kappa and the curvature slope is kappa', the
-// n-point rule's relative error on t = exp(i theta) is below c_n tau^(2n), with
+// Gauss-Legendre rules on [0, 1] (the project's table, gauss_legendre.h) for the tangent
+// integrals int t(u) u^k du (k <= 2). On an interval of length h where |curvature| <= kappa
+// and the curvature slope is kappa', the n-point rule's relative error on t = exp(i theta) is below c_n tau^(2n), with
 // c_n = (n!)^4 / ((2n + 1) ((2n)!)^3) (c_2 = 2.3e-4, c_3 = 5.0e-7, c_4 = 5.6e-10,
 // c_5 = 3.9e-13) and tau = (kappa + s_n sqrt|kappa'|) h: h^(2n) times the 2n-th derivative
 // of exp(i theta) is at most tau^(2n), (kappa h)^(2n) from the linear part of the angle,
@@ -21,37 +23,24 @@ namespace sc::fit_detail {
 template <int Nodes>
 struct Gauss;
 template <>
-struct Gauss<2> {
+struct Gauss<2> : GaussLegendre<2> {
   static constexpr double maxTau = 8e-3;
   static constexpr double slopeFactor = 1.32;
-  static constexpr double nodes[2] = {0.21132486540518713, 0.78867513459481287};
-  static constexpr double weights[2] = {0.5, 0.5};
 };
 template <>
-struct Gauss<3> {
+struct Gauss<3> : GaussLegendre<3> {
   static constexpr double maxTau = 0.089;
   static constexpr double slopeFactor = 1.58;
-  static constexpr double nodes[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-  static constexpr double weights[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 };
 template <>
-struct Gauss<4> {
+struct Gauss<4> : GaussLegendre<4> {
   static constexpr double maxTau = 0.44;
   static constexpr double slopeFactor = 1.79;
-  static constexpr double nodes[4] = {0.069431844202973712, 0.33000947820757187,
-                                      0.66999052179242813, 0.93056815579702629};
-  static constexpr double weights[4] = {0.17392742256872693, 0.32607257743127307,
-                                        0.32607257743127307, 0.17392742256872693};
 };
 template <>
-struct Gauss<5> {
+struct Gauss<5> : GaussLegendre<5> {
   static constexpr double maxTau = 0.5;
   static constexpr double slopeFactor = 1.99;
-  static constexpr double nodes[5] = {0.046910077030668004, 0.23076534494715845, 0.5,
-                                      0.76923465505284155, 0.95308992296933200};
-  static constexpr double weights[5] = {0.11846344252809454, 0.23931433524968324,
-                                        0.28444444444444444, 0.23931433524968324,
-                                        0.11846344252809454};
 };
 
 // An interval as the rules see it: both parts of tau (above) without the factor s_n.

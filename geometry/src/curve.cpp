@@ -7,19 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "superclothoid/geometry/gauss_legendre.h"
+
 namespace sc {
 namespace {
 
-// 10-point Gauss-Legendre rule on [0, 1] (nodes and weights).
+// The 10-point Gauss-Legendre rule on [0, 1].
 constexpr int kGaussPoints = 10;
-constexpr std::array<double, kGaussPoints> kGaussNodes = {
-    0.013046735741414128, 0.067468316655507732, 0.16029521585048778, 0.28330230293537639,
-    0.42556283050918442,  0.57443716949081558,  0.71669769706462361, 0.83970478414951222,
-    0.93253168334449232,  0.98695326425858587};
-constexpr std::array<double, kGaussPoints> kGaussWeights = {
-    0.033335672154344069, 0.074725674575290297, 0.10954318125799102, 0.13463335965499818,
-    0.14776211235737644,  0.14776211235737644,  0.13463335965499818, 0.10954318125799102,
-    0.074725674575290297, 0.033335672154344069};
+using Gauss = GaussLegendre<kGaussPoints>;
 // Largest tangent turn per quadrature interval (radians): with 10 Gauss points the rule is
 // then exact to rounding for the analytic integrands of the Jacobian.
 constexpr double kMaxTurnPerInterval = 0.5;
@@ -334,8 +329,8 @@ AngleBasisCurve::Jacobian AngleBasisCurve::positionJacobian(double s) const {
     Vec2 flat(0, 0);   // int (r(s) - r(s'))               (arcs)
     for (int p = 0; p < pieces; ++p) {
       for (int g = 0; g < kGaussPoints; ++g) {
-        const double u = (p + kGaussNodes[g]) * h;
-        const Vec2 d = (r - el.position(u)) * (kGaussWeights[g] * h);
+        const double u = (p + Gauss::nodes[g]) * h;
+        const Vec2 d = (r - el.position(u)) * (Gauss::weights[g] * h);
         flat += d;
         const double w = u / el.length;
         right += d * w;

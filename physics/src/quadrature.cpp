@@ -1,9 +1,9 @@
 #include "quadrature.h"
 
 #include <array>
-#include <cmath>
-#include <numbers>
 #include <stdexcept>
+
+#include "superclothoid/geometry/gauss_legendre.h"
 
 namespace sc::detail {
 namespace {
@@ -20,24 +20,10 @@ void legendre(int n, double y, std::vector<double>& p) {
 GaussRule build(int n) {
   GaussRule rule;
   rule.points = n;
-  rule.nodes.resize(n);
-  rule.weights.resize(n);
+  const GaussLegendreRule table = gaussLegendre(n);
+  rule.nodes.assign(table.nodes.begin(), table.nodes.end());
+  rule.weights.assign(table.weights.begin(), table.weights.end());
   std::vector<double> p;
-  // Newton on P_n from the Chebyshev-like initial guesses; nodes on [-1, 1] then mapped.
-  for (int i = 0; i < n; ++i) {
-    double y = -std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    for (int it = 0; it < 100; ++it) {
-      legendre(n, y, p);
-      const double dp = n * (y * p[n] - p[n - 1]) / (y * y - 1.0);
-      const double dy = p[n] / dp;
-      y -= dy;
-      if (std::abs(dy) < 1e-17) break;
-    }
-    legendre(n, y, p);
-    const double dp = n * (y * p[n] - p[n - 1]) / (y * y - 1.0);
-    rule.nodes[i] = 0.5 * (y + 1.0);
-    rule.weights[i] = 1.0 / ((1.0 - y * y) * dp * dp);  // 2 / ((1-y^2) P'^2), halved for [0,1]
-  }
   // partial = W Vinv with V_gk = P_k(y_g), Vinv_kg = (2k+1) w_g P_k(y_g) (discrete
   // orthogonality, exact for k < n), W_gk = int_0^{x_g} P_k(2x-1) dx.
   Eigen::MatrixXd W(n, n), Vinv(n, n);

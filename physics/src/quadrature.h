@@ -1,8 +1,11 @@
 #pragma once
-// Internal: Gauss-Legendre rules on [0, 1] and their spectral integration matrices.
+// Internal: Gauss-Legendre rules on [0, 1] (the nodes and weights of the geometry library's
+// table, gauss_legendre.h) and their spectral integration matrices.
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "superclothoid/geometry/gauss_legendre.h"
 
 namespace sc::detail {
 
@@ -15,7 +18,7 @@ struct GaussRule {
   Eigen::MatrixXd partial;
 };
 
-constexpr int kMaxGaussPoints = 16;
+constexpr int kMaxGaussPoints = kMaxGaussLegendrePoints;
 // points in 1..kMaxGaussPoints; built once, thread-safe.
 const GaussRule& gaussRule(int points);
 
