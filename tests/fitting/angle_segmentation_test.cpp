@@ -22,6 +22,9 @@ using fit_detail::AngleSegmentation;
 constexpr double kRidgeRelTol = 5e-5;
 // Lengths and positions are sums of chord lengths: rounding only.
 constexpr double kLengthTol = 1e-9;
+// Where the exact solution is zero (or a constant angle), the normal equations of samples of
+// O(100) abscissae solve it to rounding.
+constexpr double kExactTol = 1e-12;
 
 // Points at chord spacing `chord` along arcs of curvatures kappa[k], chords[k] chords each,
 // from the origin heading along x.
@@ -66,8 +69,8 @@ TEST(AngleSegmentation, LineHasZeroCurvature) {
     AngleSegmentation segmentation(points, model);
     const AngleBasisCurve curve = segmentation.initialCurve(2);
     // Constant angle samples: the exact solution has zero coordinates, whatever the ridge.
-    for (double c : curve.coordinates()) EXPECT_NEAR(c, 0.0, 1e-12) << curveModelName(model);
-    EXPECT_NEAR(curve.startAngle(), std::atan2(1.5, 2.0), 1e-12);
+    for (double c : curve.coordinates()) EXPECT_NEAR(c, 0.0, kExactTol) << curveModelName(model);
+    EXPECT_NEAR(curve.startAngle(), std::atan2(1.5, 2.0), kExactTol);
   }
 }
 

@@ -25,6 +25,8 @@ double footTol(double length) { return kConvergedStep * length; }
 constexpr double kDistanceTol = 1e-11;
 // A foot carried by Gauss moves stays on the exact curve to the rules' accuracy.
 constexpr double kOnCurveTol = 1e-11;
+// An abscissa is a node's plus a local u: one rounding of O(1) numbers.
+constexpr double kAbscissaTol = 1e-15;
 
 // The unit normal of the curve at s (left of the tangent).
 Vec2 normalAt(const AngleBasisCurve& c, double s) { return perp(c.tangent(s)); }
@@ -61,7 +63,7 @@ TEST(FootProjection, LineFeetAreOrthogonalAndClampedAtTheEnds) {
     // Beyond the end: the foot is the end, marked clamped.
     const CurvePoint end = fit_detail::projectFoot(*curve, origin + 5.0 * dir + 0.2 * perp(dir), 3.0, 12);
     EXPECT_TRUE(end.clamped);
-    EXPECT_NEAR(end.s(*curve), curve->length(), 1e-15);
+    EXPECT_NEAR(end.s(*curve), curve->length(), kAbscissaTol);
   }
 }
 
@@ -132,7 +134,7 @@ TEST(FootProjection, GaussMovesLandOnTheExactCurve) {
   part = fit_detail::tangentMoments(c.element(q.element), q.u);
   ASSERT_TRUE(fit_detail::crossNode(c, 0.08, q, &part, &full));
   EXPECT_EQ(q.element, 2u);
-  EXPECT_NEAR(q.s(c), s0 + 0.08, 1e-15);
+  EXPECT_NEAR(q.s(c), s0 + 0.08, kAbscissaTol);
   EXPECT_NEAR((q.r - c.position(s0 + 0.08)).norm(), 0.0, kOnCurveTol);
   EXPECT_NEAR((part.t2 - fit_detail::tangentMoments(c.element(2), q.u).t2).norm(), 0.0, kOnCurveTol);
   ASSERT_TRUE(fit_detail::crossNode(c, -0.1, q, &part, &full));
@@ -156,7 +158,8 @@ TEST(FootProjection, PointDistancesAreTheOffsets) {
   const std::vector<double> d = fit_detail::pointDistances(arc, points);
   ASSERT_EQ(d.size(), points.size());
   // Distances of a 100-unit curve: the positions carry 1e-12 of its length.
-  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], std::abs(offsets[i]), 1e-12 * arc.length());
+  const double distanceTol = 1e-12 * arc.length();
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_NEAR(d[i], std::abs(offsets[i]), distanceTol);
 }
 
 }  // namespace

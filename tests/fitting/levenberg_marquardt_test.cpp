@@ -76,7 +76,9 @@ TEST(LevenbergMarquardt, FindsTheRosenbrockMinimum) {
   EXPECT_TRUE(out.converged());
   EXPECT_NEAR(p[0], 1.0, kRosenbrockTol);
   EXPECT_NEAR(p[1], 1.0, kRosenbrockTol);
-  EXPECT_NEAR(out.initialCost, 0.5 * (4.4 * 4.4 + 2.2 * 2.2), 1e-12);  // r = (-4.4, 2.2) at the start
+  // r = (-4.4, 2.2) at the start: 1/2 |r|^2 to rounding.
+  constexpr double kCostTol = 1e-12;
+  EXPECT_NEAR(out.initialCost, 0.5 * (4.4 * 4.4 + 2.2 * 2.2), kCostTol);
   EXPECT_GT(out.iterations, 1);
 }
 

@@ -91,8 +91,10 @@ TEST(SplineCost, ClosureResidualsOfACircleVanish) {
   std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
   ASSERT_EQ(r.size(), data.points.size() + 2 + 3);
   ASSERT_TRUE(cost.evaluate(p.data(), r.data(), nullptr));
-  // r(L) - r0 and theta(L) - theta0 - 2 pi: zero to the rounding of the exact evaluation.
-  for (std::size_t k = r.size() - 3; k < r.size(); ++k) EXPECT_NEAR(r[k], 0.0, 1e-12) << "closure row " << k;
+  // r(L) - r0 and theta(L) - theta0 - 2 pi, weighted by 10: zero to the rounding of the exact
+  // evaluation of a unit-sized circle.
+  constexpr double kClosureTol = 1e-12;
+  for (std::size_t k = r.size() - 3; k < r.size(); ++k) EXPECT_NEAR(r[k], 0.0, kClosureTol) << "closure row " << k;
 }
 
 class SplineCostJacobian : public ::testing::TestWithParam<std::tuple<CurveModel, bool, bool>> {};

@@ -104,8 +104,9 @@ TEST(TangentSweep, ConsecutiveIntervalsFollowTheExactEvaluation) {
     worstTangent = std::max(worstTangent, (t - el.tangent(b)).norm());
   }
   EXPECT_LT(worstPosition, kRuleTol);
-  // The small rotations drift by ~1e-16 per interval.
-  EXPECT_LT(worstTangent, kStretches * 1e-15);
+  // Each small rotation leaves the tangent off unit length and direction by ~1e-16.
+  constexpr double kDriftPerInterval = 1e-15;
+  EXPECT_LT(worstTangent, kStretches * kDriftPerInterval);
 }
 
 // Each n-point rule at the top of its range, over intervals of several lengths h and three

@@ -15,6 +15,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // A few roundings of angles of O(10) rad.
 constexpr double kAngleTol = 1e-14;
+// A number of turns recovered from a difference of angles of O(100) rad: 1e-14 of a turn.
+constexpr double kTurnsTol = 1e-14;
+// Unwrapping 120 chord angles: each step rounds once, the errors do not accumulate beyond a
+// few ulps of 2 pi * 3.
+constexpr double kUnwrapTol = 1e-13;
 
 TEST(Angles, TurnAngleIsSignedAndScaleFree) {
   EXPECT_NEAR(turnAngle(Vec2(1, 0), Vec2(0, 1)), 0.5 * kPi, kAngleTol);
@@ -39,7 +44,7 @@ TEST(Angles, DifferenceIsTheShortWayRound) {
     EXPECT_LE(std::abs(d), kPi);
     // a - b - d is a whole number of turns.
     const double turns = (a - b - d) / (2.0 * kPi);
-    EXPECT_NEAR(turns, std::round(turns), 1e-14 * std::abs(turns) + 1e-15);
+    EXPECT_NEAR(turns, std::round(turns), kTurnsTol);
   }
 }
 
@@ -51,7 +56,7 @@ TEST(Angles, UnwrapNearStaysWithinHalfATurn) {
     const double u = unwrapNear(angle, reference);
     EXPECT_LE(std::abs(u - reference), kPi + kAngleTol);
     const double turns = (angle - u) / (2.0 * kPi);
-    EXPECT_NEAR(turns, std::round(turns), 1e-14);
+    EXPECT_NEAR(turns, std::round(turns), kTurnsTol);
   }
   // One turn is subtracted exactly as angle - 2 pi, as a loop that subtracts turns does.
   EXPECT_EQ(unwrapNear(3.0, -3.0), 3.0 - 2.0 * kPi);
@@ -70,7 +75,7 @@ TEST(Angles, UnwrappingAPolygonRecoversItsWinding) {
     const Vec2 d = b - a;
     double theta = std::atan2(d.y(), d.x());
     if (i > 0) theta = unwrapNear(theta, previous);
-    EXPECT_NEAR(theta, 0.5 * kPi + (i + 0.5) * step, 1e-13) << "chord " << i;
+    EXPECT_NEAR(theta, 0.5 * kPi + (i + 0.5) * step, kUnwrapTol) << "chord " << i;
     previous = theta;
   }
 }

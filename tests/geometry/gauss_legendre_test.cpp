@@ -60,8 +60,9 @@ TEST(GaussLegendre, NodesAreSymmetricAndAscending) {
       if (g > 0) {
         EXPECT_GT(rule.nodes[g], rule.nodes[g - 1]);
       }
-      // x and 1 - x are each correctly rounded: their sum is 1 to an ulp of 1.
-      EXPECT_NEAR(rule.nodes[g] + rule.nodes[n - 1 - g], 1.0, 2.3e-16);
+      // x and 1 - x are each correctly rounded, and so is their sum: 1 to about an ulp of 1.
+      constexpr double kSymmetryTol = 2.3e-16;
+      EXPECT_NEAR(rule.nodes[g] + rule.nodes[n - 1 - g], 1.0, kSymmetryTol);
       EXPECT_EQ(rule.weights[g], rule.weights[n - 1 - g]);
     }
   }
