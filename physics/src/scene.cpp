@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "superclothoid/geometry/angles.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/inverse_statics.h"
 
@@ -45,8 +46,7 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
     s[i] = s[i - 1] + d.norm();
     double a = std::atan2(d.y(), d.x());
     if (!ang.empty()) {
-      while (a - ang.back() > std::numbers::pi) a -= 2 * std::numbers::pi;
-      while (a - ang.back() < -std::numbers::pi) a += 2 * std::numbers::pi;
+      a = unwrapNear(a, ang.back());
     }
     ang.push_back(a);
     mid.push_back(0.5 * (s[i] + s[i - 1]));
@@ -96,8 +96,7 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
         lengths[e] = std::max(d.norm(), 1e-9 * L);
         double a = std::atan2(d.y(), d.x());
         if (e > 0) {
-          while (a - angles[e - 1] > std::numbers::pi) a -= 2 * std::numbers::pi;
-          while (a - angles[e - 1] < -std::numbers::pi) a += 2 * std::numbers::pi;
+          a = unwrapNear(a, angles[e - 1]);
         }
         angles[e] = a;
       }

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "superclothoid/geometry/angles.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/scene.h"
 
@@ -78,8 +79,7 @@ void addConstraint(const ConstraintDef& c, const World& world, const std::string
         const double drawn = ca.angle(sa) - rb.curve().angle(sb);
         double offset = drawn;
         if (c.offset) {
-          offset = *c.offset;
-          offset += 2.0 * std::numbers::pi * std::round((drawn - offset) / (2.0 * std::numbers::pi));
+          offset = unwrapNear(*c.offset, drawn);
         }
         add(jointConstraint(ConstraintQuantity::Angle, pa, pb, offset));
       }
