@@ -10,6 +10,10 @@
 #include "support/progress.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
+using namespace sc::pipeline;
 namespace {
 
 using pipeline::AnimateOptions;

@@ -11,6 +11,9 @@
 #include "superclothoid/study/compare.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::study;
 namespace {
 
 struct CompareCliOptions {

@@ -9,6 +9,7 @@
 #include "superclothoid/geometry/curves_file.h"
 
 namespace sc::app {
+using namespace sc::geometry;
 namespace {
 
 struct EvalOptions {

@@ -13,6 +13,8 @@
 #include "superclothoid/geometry/curves_file.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
 struct FitCommandOptions {

@@ -10,6 +10,9 @@
 #include "superclothoid/render/plot_fits.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::render;
 namespace {
 
 struct PlotOptions {

@@ -17,6 +17,10 @@
 #include "superclothoid/render/trajectory.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
+using namespace sc::io;
 namespace {
 
 struct RenderCommandOptions {

@@ -12,6 +12,11 @@
 #include "superclothoid/pipeline/animate.h"
 
 namespace sc::app {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
+using namespace sc::io;
+using namespace sc::pipeline;
 namespace {
 
 struct SimulateOptions {

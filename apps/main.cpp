@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     if (!sub->parsed()) continue;
     try {
       return run();
-    } catch (const sc::InputError& e) {
+    } catch (const sc::geometry::InputError& e) {
       std::cerr << "superclothoid " << sub->get_name() << ": " << e.what() << "\n";
       return kExitUsage;
     } catch (const std::exception& e) {

@@ -6,6 +6,12 @@
 #include "superclothoid/fitting/fit.h"
 #include "superclothoid/fitting/sketch.h"
 
+// The libraries this program uses, under the sc:: names it writes.
+namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
+}  // namespace sc
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
@@ -18,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const sc::StrokeFit fit = sc::fitStroke(stroke.points, options, stroke.closed);
       if (fit.status != sc::FitStatus::Skipped && !(fit.rmsError >= 0.0)) __builtin_trap();
     }
-  } catch (const sc::InputError&) {
+  } catch (const sc::geometry::InputError&) {
   }
   return 0;
 }

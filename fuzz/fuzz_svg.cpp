@@ -5,6 +5,12 @@
 
 #include "superclothoid/fitting/sketch.h"
 
+// The libraries this program uses, under the sc:: names it writes.
+namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
+}  // namespace sc
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
@@ -12,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& stroke : sketch.strokes)
       for (const auto& p : stroke.points)
         if (!p.allFinite()) __builtin_trap();  // the reader promises finite points
-  } catch (const sc::InputError&) {
+  } catch (const sc::geometry::InputError&) {
   }
   return 0;
 }

@@ -13,7 +13,8 @@
 
 namespace {
 
-using namespace sc;
+using namespace sc::geometry;
+using namespace sc::physics;
 
 constexpr double kStep = 1e-3;
 constexpr int kStepsPerIteration = 1000;

@@ -18,7 +18,8 @@
 
 namespace {
 
-using namespace sc;
+using namespace sc::geometry;
+using namespace sc::fitting;
 
 struct CorpusStroke {
   std::vector<Vec2> points;

@@ -8,6 +8,11 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/fresnel.h"
 
+// The libraries this program uses, under the sc:: names it writes.
+namespace sc {
+using namespace sc::geometry;
+}  // namespace sc
+
 namespace {
 
 // Arguments cycle through a fixed table so that branch prediction does not learn one case.

@@ -15,13 +15,19 @@
 
 #include "superclothoid/physics/world.h"
 
+// The libraries this program uses, under the sc:: names it writes.
+namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+}  // namespace sc
+
 namespace {
 
 sc::World makeWorld(sc::RodModel model, std::size_t N) {
   const sc::CurveModel cm = sc::toCurveModel(model);
   const sc::AngleBasisCurve shape(cm, sc::Vec2(0, 0), 0.0,
                                   std::vector<double>(N, 1.0 / static_cast<double>(N)),
-                                  std::vector<double>(sc::coordinateCount(cm, N), 0.0));
+                                  std::vector<double>(sc::geometry::coordinateCount(cm, N), 0.0));
   sc::World world(sc::Vec2(0, -9.81));
   sc::Material material{1.0, 10.0 / 9.81, 0.001, 0.0, 0.0};
   sc::Rod rod("bench", model, shape, material);

@@ -15,7 +15,8 @@
 
 namespace {
 
-using namespace sc;
+using namespace sc::geometry;
+using namespace sc::render;
 
 constexpr int kRods = 20;
 constexpr int kFrames = 60;

@@ -10,7 +10,8 @@
 #include "fit_internal.h"
 #include "superclothoid/geometry/angles.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 AngleSegmentation::AngleSegmentation(const std::vector<Vec2>& points, CurveModel model)
     : model_(model), origin_(points.front()) {
@@ -158,4 +159,4 @@ AngleBasisCurve AngleSegmentation::initialCurve(int segments) {
   return AngleBasisCurve(model_, origin_, theta0, std::move(lengths), std::move(coords));
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -9,7 +9,8 @@
 
 #include "superclothoid/geometry/curve.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 // Segmentation of the tangent-angle profile theta(s) of `points` by dynamic programming:
 // the break abscissae (polyline arc length, 0 and L included) that minimize the squared error
@@ -40,4 +41,4 @@ class AngleSegmentation {
   std::vector<std::vector<int>> back_;
 };
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

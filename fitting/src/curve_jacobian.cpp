@@ -4,7 +4,8 @@
 #include <cmath>
 #include <utility>
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 CurveJacobian::CurveJacobian(const AngleBasisCurve& curve, bool closed, const std::vector<Moments>& full)
     : curve_(curve), closed_(closed), full_(full) {
@@ -184,4 +185,4 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& cur
   return jac;
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -21,7 +21,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "tangent_sweep.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed);
 AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
@@ -72,4 +73,4 @@ class CurveJacobian {
 Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& curve, bool closed,
                                                       std::size_t element, double u, bool atEnd);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -16,9 +16,10 @@
 #include "spline_fit.h"
 #include "superclothoid/geometry/angles.h"
 
-namespace sc {
+namespace sc::fitting {
+using namespace sc::geometry;
 
-using namespace fit_detail;
+using namespace detail;
 
 namespace {
 
@@ -473,4 +474,4 @@ SketchFit fitSketch(const Sketch& sketch, const FitOptions& options) {
   return out;
 }
 
-}  // namespace sc
+}  // namespace sc::fitting

@@ -9,7 +9,8 @@
 
 #include "superclothoid/geometry/curve.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 // Drop points within `minSpacing` of the previous kept point (the last point is kept and
 // replaces its predecessor if they are too close).
@@ -28,4 +29,4 @@ double estimateNoise(const std::vector<Vec2>& points);
 std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, double angle,
                                bool closed, double noise = 0.0);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -6,7 +6,8 @@
 
 #include "fit_internal.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 CurvePoint pointAt(const AngleBasisCurve& curve, double s) {
   CurvePoint q;
@@ -184,4 +185,4 @@ std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vect
   return out;
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -9,7 +9,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "tangent_sweep.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 // A point of the curve: element, local abscissa, position and unit tangent.
 struct CurvePoint {
@@ -82,4 +83,4 @@ std::vector<CurvePoint> projectFeet(const AngleBasisCurve& curve, const std::vec
 // the reported errors.
 std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vector<Vec2>& points);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

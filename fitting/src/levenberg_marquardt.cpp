@@ -8,7 +8,7 @@
 #include <Eigen/Dense>
 #include <ceres/tiny_solver.h>
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
 namespace {
 
 // TinySolver evaluates the Jacobian exactly at the start and at every accepted point, so the
@@ -95,4 +95,4 @@ bool evaluates(const LeastSquaresProblem& problem, const Eigen::VectorXd& p) {
   return problem.evaluate(p.data(), r.data(), nullptr);
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
 
 // A least-squares problem as the solver sees it: min 1/2 |r(p)|^2.
 class LeastSquaresProblem {
@@ -53,4 +53,4 @@ SolveOutcome solveLeastSquares(const LeastSquaresProblem& problem, Eigen::Vector
 // Whether `problem` can be evaluated at p (a solve starts only from such a point).
 bool evaluates(const LeastSquaresProblem& problem, const Eigen::VectorXd& p);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

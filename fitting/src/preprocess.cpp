@@ -6,7 +6,8 @@
 #include "fit_internal.h"
 #include "superclothoid/geometry/angles.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 std::vector<Vec2> dropRepeatedPoints(const std::vector<Vec2>& points, double minSpacing) {
   std::vector<Vec2> kept;
@@ -151,4 +152,4 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
   return corners;
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -8,7 +8,8 @@
 
 #include "superclothoid/fitting/sketch.h"
 
-namespace sc {
+namespace sc::fitting {
+using namespace sc::geometry;
 
 Sketch parseSketchJson(const JsonView& root) {
   root.requireObject();
@@ -64,4 +65,4 @@ Sketch readSketch(const std::filesystem::path& file) {
   throw InputError(file.string(), "", "unknown sketch format '" + ext + "' (expected .json or .svg)");
 }
 
-}  // namespace sc
+}  // namespace sc::fitting

@@ -6,7 +6,8 @@
 #include <exception>
 #include <numbers>
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 namespace {
 
 // Weight of the closure penalty residuals relative to a point residual (normalized units).
@@ -266,4 +267,4 @@ void SplineCost::closureJacobian(const AngleBasisCurve& curve, const CurveJacobi
                                 : Eigen::RowVectorXd::Zero(a.size());
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

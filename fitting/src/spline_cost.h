@@ -30,7 +30,8 @@
 #include "levenberg_marquardt.h"
 #include "superclothoid/geometry/curve.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 class SplineCost final : public LeastSquaresProblem {
  public:
@@ -83,4 +84,4 @@ class SplineCost final : public LeastSquaresProblem {
   mutable bool haveFeet_ = false;
 };
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -22,7 +22,8 @@
 #include "levenberg_marquardt.h"
 #include "spline_cost.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 namespace {
 
 // Make the closure of a closed curve exact: minimum-norm Newton steps on
@@ -183,4 +184,4 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   return result;
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -6,7 +6,8 @@
 
 #include "superclothoid/geometry/curve.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 // How a fit ended: with the converged optimum of its projected-feet solve, or not.
 enum class SplineFitEnd {
@@ -51,4 +52,4 @@ struct SplineFitSettings {
 SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve& initial,
                           const SplineFitSettings& settings);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -13,7 +13,8 @@
 
 #include "superclothoid/fitting/sketch.h"
 
-namespace sc {
+namespace sc::fitting {
+using namespace sc::geometry;
 namespace {
 
 // Guards against adversarial files (fuzzing): flattening stops being meaningful long before.
@@ -640,4 +641,4 @@ Sketch parseSvg(const std::string& text, const std::string& source) {
   return SvgReader(source).read(text);
 }
 
-}  // namespace sc
+}  // namespace sc::fitting

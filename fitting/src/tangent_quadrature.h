@@ -7,7 +7,8 @@
 
 #include "superclothoid/geometry/gauss_legendre.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 // Gauss-Legendre rules on [0, 1] (the project's table, gauss_legendre.h) for the tangent
 // integrals int t(u) u^k du (k <= 2). On an interval of length h where |curvature| <= kappa
@@ -85,4 +86,4 @@ inline void smallAngleUnit(double x, double& cs, double& sn) {
   }
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -1,6 +1,7 @@
 #include "tangent_sweep.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 Moments tangentMoments(const ClothoidElement& el, double u) {
   Moments m;
@@ -16,4 +17,4 @@ std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
   return full;
 }
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -13,7 +13,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "tangent_quadrature.h"
 
-namespace sc::fit_detail {
+namespace sc::fitting::detail {
+using namespace sc::geometry;
 
 constexpr double kMaxTauPerInterval = Gauss<5>::maxTau;
 
@@ -117,4 +118,4 @@ Moments tangentMoments(const ClothoidElement& el, double u);
 // not use them).
 std::vector<Moments> elementMoments(const AngleBasisCurve& curve);
 
-}  // namespace sc::fit_detail
+}  // namespace sc::fitting::detail

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace sc {
+namespace sc::geometry {
 namespace {
 
 // A first split so that no piece turns more than this (radians); the tolerance test then
@@ -76,4 +76,4 @@ std::vector<CubicBezier> toCubicBeziers(const AngleBasisCurve& curve, double tol
   return out;
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -2,7 +2,7 @@
 
 #include "superclothoid/geometry/fresnel.h"
 
-namespace sc {
+namespace sc::geometry {
 
 Vec2 ClothoidElement::position(double u) const {
   // theta(t u) = startAngle + (curvature u) t + (curvatureSlope u^2) t^2 / 2, t in [0, 1]:
@@ -12,4 +12,4 @@ Vec2 ClothoidElement::position(double u) const {
   return start + u * Vec2(xy.c, xy.s);
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

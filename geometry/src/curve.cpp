@@ -9,7 +9,7 @@
 
 #include "superclothoid/geometry/gauss_legendre.h"
 
-namespace sc {
+namespace sc::geometry {
 namespace {
 
 // The 10-point Gauss-Legendre rule on [0, 1].
@@ -91,7 +91,7 @@ void AngleBasisCurve::validate(CurveModel model, std::span<const double> lengths
       throw std::invalid_argument("element lengths must be finite and > 0, got " +
                                   std::to_string(l));
   }
-  const std::size_t expected = sc::coordinateCount(model, lengths.size());
+  const std::size_t expected = sc::geometry::coordinateCount(model, lengths.size());
   if (coordinateCount != expected)
     throw std::invalid_argument(std::string(curveModelName(model)) + " with " +
                                 std::to_string(lengths.size()) + " elements needs " +
@@ -377,4 +377,4 @@ AngleBasisCurve AngleBasisCurve::reversed() const {
                          std::move(lengths), std::move(coords));
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace sc {
+namespace sc::geometry {
 
 AngleBasisCurve parseCurve(const JsonView& view, std::optional<CurveModel> modelFallback) {
   view.requireObject();
@@ -107,4 +107,4 @@ void writeCurvesFile(const std::filesystem::path& file, const CurvesDocument& do
   writeFileAtomically(file, toJson(document).dump(2) + "\n");
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

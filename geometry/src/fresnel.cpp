@@ -24,7 +24,7 @@
 #include <complex>
 #include <numbers>
 
-namespace sc {
+namespace sc::geometry {
 namespace {
 
 using Complex = std::complex<double>;
@@ -279,4 +279,4 @@ FresnelPair generalizedFresnel(double a, double b, double c) {
   return {f.real(), negate ? -f.imag() : f.imag()};
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

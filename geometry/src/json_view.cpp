@@ -7,7 +7,7 @@
 #include <sstream>
 #include <system_error>
 
-namespace sc {
+namespace sc::geometry {
 namespace {
 
 std::string typeName(const nlohmann::json& j) {
@@ -262,4 +262,4 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& t
   }
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

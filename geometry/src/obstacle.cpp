@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace sc {
+namespace sc::geometry {
 
 Obstacle Obstacle::ground(double y, double friction, Vec2 normal) {
   return halfPlane(Vec2(0.0, y), normal, friction);
@@ -59,4 +59,4 @@ double obstacleGap(const Obstacle& o, const Vec2& p, Vec2* normal) {
   return 0.0;
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -7,6 +7,7 @@
 #include "superclothoid/geometry/obstacle.h"
 
 namespace sc::io::detail {
+using namespace sc::geometry;
 
 // {"type": "halfplane", "point", "normal"} | {"type": "segment", "a", "b"} |
 // {"type": "circle", "center", "radius"}, each with "friction" (default 0.5).

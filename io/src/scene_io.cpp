@@ -9,6 +9,8 @@
 #include "json_parts.h"
 
 namespace sc::io {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 using json = nlohmann::json;

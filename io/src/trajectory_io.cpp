@@ -7,6 +7,9 @@
 #include "superclothoid/geometry/curves_file.h"
 
 namespace sc::io {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
 namespace {
 
 using json = nlohmann::json;

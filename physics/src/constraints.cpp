@@ -8,7 +8,8 @@
 
 #include "superclothoid/physics/rod.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 namespace {
 
@@ -150,4 +151,4 @@ void evaluateConstraint(const BilateralConstraint& c,
   out.push_back(std::move(row));
 }
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -11,7 +11,8 @@
 
 #include <Eigen/Cholesky>
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 std::string ContactOptions::validate() const {
   auto nonNegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
@@ -473,4 +474,4 @@ double constraintViolation(const World& world, const std::vector<BilateralConstr
   return worst;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -18,7 +18,8 @@
 
 #include "superclothoid/physics/contact.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 int gaussSeidel(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                 const Eigen::VectorXd& friction, int sweeps, double tolerance, Eigen::VectorXd& r);
@@ -229,4 +230,4 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
   return sol;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

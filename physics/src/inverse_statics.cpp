@@ -13,7 +13,8 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/statics.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 namespace {
 
 // The free coordinates that enter the static problem: all curvatures, plus theta0 when it
@@ -197,4 +198,4 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
   return result;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

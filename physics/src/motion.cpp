@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace sc {
+namespace sc::physics {
 
 Motion Motion::constant(double value) {
   Motion m;
@@ -104,4 +104,4 @@ double Motion::acceleration(double t) const {
   return 0.0;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

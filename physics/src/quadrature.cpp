@@ -5,7 +5,8 @@
 
 #include "superclothoid/geometry/gauss_legendre.h"
 
-namespace sc::detail {
+namespace sc::physics::detail {
+using namespace sc::geometry;
 namespace {
 
 // Legendre P_0..P_{n} at y (three-term recurrence).
@@ -52,4 +53,4 @@ const GaussRule& gaussRule(int points) {
   return rules[points - 1];
 }
 
-}  // namespace sc::detail
+}  // namespace sc::physics::detail

@@ -7,7 +7,8 @@
 
 #include "superclothoid/geometry/gauss_legendre.h"
 
-namespace sc::detail {
+namespace sc::physics::detail {
+using namespace sc::geometry;
 
 struct GaussRule {
   int points = 0;
@@ -22,4 +23,4 @@ constexpr int kMaxGaussPoints = kMaxGaussLegendrePoints;
 // points in 1..kMaxGaussPoints; built once, thread-safe.
 const GaussRule& gaussRule(int points);
 
-}  // namespace sc::detail
+}  // namespace sc::physics::detail

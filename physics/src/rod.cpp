@@ -8,7 +8,8 @@
 
 #include "quadrature.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 CurveModel toCurveModel(RodModel model) {
   switch (model) {
@@ -45,7 +46,7 @@ std::optional<RodModel> parseRodModel(std::string_view name) {
 
 Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& l) {
   const std::size_t n = l.size();
-  const std::size_t m = sc::coordinateCount(toCurveModel(model), n);
+  const std::size_t m = sc::geometry::coordinateCount(toCurveModel(model), n);
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   switch (model) {
     case RodModel::SuperClothoid:
@@ -460,4 +461,4 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
   out.gravityEnergy = gravityEnergy;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

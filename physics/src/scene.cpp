@@ -10,7 +10,8 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/inverse_statics.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 namespace {
 
 // A motion given relative to the drawn value of its coordinate, made absolute.
@@ -206,4 +207,4 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
   return out;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

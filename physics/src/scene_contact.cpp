@@ -9,7 +9,8 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/scene.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 namespace {
 
 // An abscissa in [0, L] of `rod`; `where` names it in messages.
@@ -114,4 +115,4 @@ std::shared_ptr<ConstraintContactHook> installConstraintsAndContact(World& world
   return hook;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -9,7 +9,8 @@
 
 #include "quadrature.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 namespace {
 
 // Walk Gauss points of every element (split where the angle turns a lot) and call
@@ -185,4 +186,4 @@ StaticsResult solveStatics(Rod& rod, const Vec2& gravity, double t, const Static
   return result;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

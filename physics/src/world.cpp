@@ -11,7 +11,8 @@
 
 #include "superclothoid/geometry/input_error.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 std::size_t World::addRod(Rod rod) {
   rods_.push_back(std::move(rod));
@@ -197,4 +198,4 @@ void World::advanceTo(double tEnd) {
   stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -12,6 +12,9 @@
 #include "superclothoid/render/sequence.h"
 
 namespace sc::pipeline {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
 namespace {
 
 using Clock = std::chrono::steady_clock;

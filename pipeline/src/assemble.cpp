@@ -19,6 +19,10 @@
 #include "superclothoid/pipeline/model_choice.h"
 
 namespace sc::pipeline {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
+using namespace sc::render;
 namespace {
 
 using Clock = std::chrono::steady_clock;

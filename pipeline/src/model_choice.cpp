@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <algorithm>
 
-namespace sc {
+namespace sc::pipeline {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 // kFrontTimeStep and the rows of kFront, generated into the build tree from the study's
@@ -70,4 +72,4 @@ int elementsForRod(const ModelChoice& choice, int fitSegments) {
   return std::max(choice.elements, std::max(1, fitSegments));
 }
 
-}  // namespace sc
+}  // namespace sc::pipeline

@@ -12,7 +12,8 @@
 #include "cairo_util.h"
 #include "superclothoid/render/frame_renderer.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 void setColor(cairo_t* cr, const Rgba& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
@@ -280,4 +281,4 @@ std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend) {
   return std::make_unique<CairoRenderer>();
 }
 
-}  // namespace sc
+}  // namespace sc::render

@@ -9,7 +9,8 @@
 
 #include "superclothoid/render/frame_renderer.h"
 
-namespace sc::detail {
+namespace sc::render::detail {
+using namespace sc::geometry;
 
 cairo_surface_t* imageToSurface(const Image& image);  // caller destroys
 Image surfaceToImage(cairo_surface_t* surface);       // an ARGB32 image surface
@@ -27,4 +28,4 @@ enum class PictureFormat { Png, Svg, Pdf };
 void writePicture(const std::filesystem::path& file, PictureFormat format, int width, int height,
                   const std::function<void(cairo_t*)>& draw, const std::string& what);
 
-}  // namespace sc::detail
+}  // namespace sc::render::detail

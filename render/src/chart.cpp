@@ -12,7 +12,8 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -422,4 +423,4 @@ void Chart::writeSvg(const std::filesystem::path& file, int width, int height) c
                        [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
 }
 
-}  // namespace sc
+}  // namespace sc::render

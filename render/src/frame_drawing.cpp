@@ -6,7 +6,8 @@
 #include "superclothoid/render/chart.h"
 #include "superclothoid/render/frame_renderer.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 using StyleMap = std::map<std::string, StyleValue>;
@@ -305,4 +306,4 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
   return d;
 }
 
-}  // namespace sc
+}  // namespace sc::render

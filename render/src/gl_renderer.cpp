@@ -19,7 +19,8 @@
 #include "superclothoid/geometry/angles.h"
 #include "superclothoid/render/frame_renderer.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 // glcorearb.h declares no pointer types for the OpenGL 1.1 entry points.
@@ -402,4 +403,4 @@ Image GlRenderer::render(const FrameDrawing& d) {
   return image;
 }
 
-}  // namespace sc
+}  // namespace sc::render

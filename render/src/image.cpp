@@ -10,7 +10,8 @@
 #include "cairo_util.h"
 #include "superclothoid/geometry/input_error.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 namespace {
 
@@ -86,4 +87,4 @@ Image readPng(const std::filesystem::path& file) {
   return out;
 }
 
-}  // namespace sc
+}  // namespace sc::render

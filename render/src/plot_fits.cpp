@@ -12,7 +12,8 @@
 #include "superclothoid/render/chart.h"
 #include "cairo_util.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -134,4 +135,4 @@ void plotFits(const std::vector<std::vector<Vec2>>& strokes, const std::vector<F
       "picture");
 }
 
-}  // namespace sc
+}  // namespace sc::render

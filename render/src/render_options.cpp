@@ -4,7 +4,8 @@
 
 #include "superclothoid/geometry/input_error.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 std::string_view renderBackendName(RenderBackend backend) {
   return backend == RenderBackend::Cairo ? "cairo" : "gl";
@@ -55,4 +56,4 @@ std::string RenderOptions::validate() const {
   return "";
 }
 
-}  // namespace sc
+}  // namespace sc::render

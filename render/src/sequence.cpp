@@ -16,7 +16,8 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/render/frame_renderer.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 std::string shellQuote(const std::string& s) {
@@ -189,4 +190,4 @@ VideoStatus encodeVideo(const std::filesystem::path& framesDir, double fps,
   return status;
 }
 
-}  // namespace sc
+}  // namespace sc::render

@@ -5,7 +5,8 @@
 #include <cmath>
 
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 namespace {
 
 // Linear blend of two curves with the same model and lengths; std::nullopt otherwise.
@@ -73,4 +74,4 @@ TrajectoryFrame Trajectory::at(double t) const {
   return f;
 }
 
-}  // namespace sc
+}  // namespace sc::render

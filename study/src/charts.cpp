@@ -8,6 +8,10 @@
 #include "superclothoid/study/format.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
+using namespace sc::render;
 namespace {
 
 std::string name(RodModel m) { return std::string(rodModelName(m)); }

@@ -12,6 +12,8 @@
 #include <thread>
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 double threadCpuSeconds() {
   timespec ts{};

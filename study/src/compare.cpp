@@ -10,6 +10,9 @@
 #include "superclothoid/study/tables.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 void runCompare(const CompareOptions& options) {
   const auto wallStart = std::chrono::steady_clock::now();

@@ -7,6 +7,9 @@
 #include "superclothoid/physics/world.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 Fig1Track runFig1Track(const CorpusStroke& stroke, CurveModel fitModel, const Fig1Options& o) {
   Fig1Track track;

@@ -9,6 +9,9 @@
 #include "superclothoid/fitting/sketch.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 namespace {
 
 double polylineLength(const std::vector<Vec2>& p) {

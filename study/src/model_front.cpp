@@ -5,6 +5,8 @@
 #include <sstream>
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 // Six significant digits, as the model-choice table has always carried.

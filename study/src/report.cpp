@@ -10,6 +10,9 @@
 #include "superclothoid/study/format.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 // Embedded from study/templates/RESULTS.md.in by study/cmake/embed_text.cmake.
 extern const std::string_view kResultsTemplate;

@@ -8,6 +8,8 @@
 #include "superclothoid/physics/world.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 const char* stabilityClassName(StabilityClass c) {
   switch (c) {

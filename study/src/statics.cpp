@@ -6,6 +6,8 @@
 #include "superclothoid/physics/statics.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 void validate(const StaticsStudyOptions& o) {

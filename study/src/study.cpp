@@ -1,6 +1,9 @@
 #include "superclothoid/study/study.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 StudyOptions fullStudyOptions(const std::filesystem::path& sketchDir, int threads) {
   StudyOptions o;  // the defaults are the published grids

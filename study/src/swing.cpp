@@ -9,6 +9,8 @@
 #include "superclothoid/physics/world.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -8,6 +8,9 @@
 #include "superclothoid/study/model_front.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 namespace {
 
 std::string name(RodModel m) { return std::string(rodModelName(m)); }

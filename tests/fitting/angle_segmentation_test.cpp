@@ -11,9 +11,11 @@
 #include "angle_segmentation.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
-using fit_detail::AngleSegmentation;
+using fitting::detail::AngleSegmentation;
 
 // The initial curve's linear least squares adds a ridge of 1e-6 of its mean diagonal to the
 // coordinates (angle_segmentation.cpp): on exact data a coordinate is biased by about 1e-6

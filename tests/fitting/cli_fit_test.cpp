@@ -8,6 +8,7 @@
 #include "superclothoid/geometry/curves_file.h"
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 const std::string kSource = SUPERCLOTHOID_SOURCE_DIR;

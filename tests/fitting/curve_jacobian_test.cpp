@@ -9,11 +9,12 @@
 #include "synthetic.h"
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
-using fit_detail::footJacobian;
-using fit_detail::packParameters;
-using fit_detail::unpackParameters;
+using fitting::detail::footJacobian;
+using fitting::detail::packParameters;
+using fitting::detail::unpackParameters;
 
 // positionJacobian is accurate to ~1e-14 relative and so is ours: both integrate the same
 // smooth integrands with 10-point Gauss rules; 1e-10 absolute on a unit-sized curve leaves
@@ -92,8 +93,8 @@ TEST_P(JacobianTest, EndAngleMatchesFiniteDifferences) {
   const AngleBasisCurve curve =
       unpackParameters(packParameters(testCurve(model, 4, 13), closed), model, closed, elements);
   const Eigen::VectorXd p = packParameters(curve, closed);
-  const std::vector<fit_detail::Moments> full = fit_detail::elementMoments(curve);
-  const fit_detail::CurveJacobian cj(curve, closed, full);
+  const std::vector<fitting::detail::Moments> full = fitting::detail::elementMoments(curve);
+  const fitting::detail::CurveJacobian cj(curve, closed, full);
   ASSERT_EQ(cj.parameterCount(), static_cast<std::size_t>(p.size()));
   Eigen::RowVectorXd row(p.size());
   cj.endAngle(row);

@@ -13,6 +13,8 @@
 #include "synthetic.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -23,7 +25,7 @@ double rmsToTruth(const std::vector<CurveRecord>& pieces, const AngleBasisCurve&
   std::size_t n = 0;
   for (const CurveRecord& piece : pieces) {
     const std::vector<Vec2> samples = piece.curve.sample(800);
-    for (double d : fit_detail::pointDistances(truth, samples)) {
+    for (double d : fitting::detail::pointDistances(truth, samples)) {
       sum += d * d;
       ++n;
     }
@@ -327,15 +329,15 @@ TEST(Convergence, AnIterationCapOfOneShowsAsNotConverged) {
 TEST(Convergence, FitSplineSaysHowItsSolveEnded) {
   const AngleBasisCurve truth(CurveModel::Clothoid, Vec2(0, 0), 0.3, {0.5, 0.5}, {2.0, -1.5, 1.0});
   const std::vector<Vec2> points = truth.sample(40);
-  fit_detail::AngleSegmentation segmentation(points, CurveModel::Clothoid);
+  fitting::detail::AngleSegmentation segmentation(points, CurveModel::Clothoid);
   const AngleBasisCurve initial = segmentation.initialCurve(2);
-  fit_detail::SplineFitSettings settings;
-  const fit_detail::SplineFitResult converged = fit_detail::fitSpline(points, initial, settings);
-  EXPECT_EQ(converged.end, fit_detail::SplineFitEnd::Converged);
+  fitting::detail::SplineFitSettings settings;
+  const fitting::detail::SplineFitResult converged = fitting::detail::fitSpline(points, initial, settings);
+  EXPECT_EQ(converged.end, fitting::detail::SplineFitEnd::Converged);
   EXPECT_TRUE(converged.converged());
   settings.maxIterations = 1;
-  const fit_detail::SplineFitResult cut = fit_detail::fitSpline(points, initial, settings);
-  EXPECT_EQ(cut.end, fit_detail::SplineFitEnd::IterationLimit);
+  const fitting::detail::SplineFitResult cut = fitting::detail::fitSpline(points, initial, settings);
+  EXPECT_EQ(cut.end, fitting::detail::SplineFitEnd::IterationLimit);
   EXPECT_FALSE(cut.converged());
   EXPECT_GT(cut.rms, converged.rms);
 }

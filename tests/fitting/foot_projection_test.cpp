@@ -10,11 +10,13 @@
 #include "foot_projection.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
-using fit_detail::CurvePoint;
-using fit_detail::kConvergedStep;
-using fit_detail::Moments;
+using fitting::detail::CurvePoint;
+using fitting::detail::kConvergedStep;
+using fitting::detail::Moments;
 
 // Newton stops once its remaining step is below kConvergedStep of the length (the promise of
 // foot_projection.h): the foot abscissa is that close, and the distance, stationary at the
@@ -39,7 +41,7 @@ TEST(FootProjection, ArcFeetAreRadial) {
     for (double rho : {0.5 * radius, 0.9 * radius, 1.4 * radius}) {
       const Vec2 p = centre + rho * Vec2(std::sin(phi), -std::cos(phi));
       for (double start : {phi - 0.3, phi + 0.2}) {
-        const CurvePoint q = fit_detail::projectFoot(arc, p, radius * start, 12);
+        const CurvePoint q = fitting::detail::projectFoot(arc, p, radius * start, 12);
         EXPECT_NEAR(q.s(arc), radius * phi, footTol(arc.length())) << "phi " << phi << " rho " << rho;
         EXPECT_NEAR((q.r - p).norm(), std::abs(rho - radius), kDistanceTol);
         EXPECT_FALSE(q.clamped);
@@ -56,12 +58,12 @@ TEST(FootProjection, LineFeetAreOrthogonalAndClampedAtTheEnds) {
     for (double along : {0.3, 1.5, 2.9}) {
       const Vec2 p = origin + along * dir + 0.7 * perp(dir);
       // Newton steps are clamped to a quarter of the length: start within it.
-      const CurvePoint q = fit_detail::projectFoot(*curve, p, along + 0.5, 12);
+      const CurvePoint q = fitting::detail::projectFoot(*curve, p, along + 0.5, 12);
       EXPECT_NEAR(q.s(*curve), along, footTol(curve->length())) << curveModelName(curve->model());
       EXPECT_NEAR((q.r - p).norm(), 0.7, kDistanceTol);
     }
     // Beyond the end: the foot is the end, marked clamped.
-    const CurvePoint end = fit_detail::projectFoot(*curve, origin + 5.0 * dir + 0.2 * perp(dir), 3.0, 12);
+    const CurvePoint end = fitting::detail::projectFoot(*curve, origin + 5.0 * dir + 0.2 * perp(dir), 3.0, 12);
     EXPECT_TRUE(end.clamped);
     EXPECT_NEAR(end.s(*curve), curve->length(), kAbscissaTol);
   }
@@ -83,7 +85,7 @@ TEST(FootProjection, ClothoidFeetAreWhereThePointsWereSetOff) {
     const double offset = 0.2 * uni(rng);  // radius of curvature >= 1 / 1.5
     const Vec2 p = c.position(s) + offset * normalAt(c, s);
     // Started from up to 0.1 away: the Newton moves cross nodes.
-    const CurvePoint q = fit_detail::projectFoot(c, p, s + 0.1 * uni(rng), 12);
+    const CurvePoint q = fitting::detail::projectFoot(c, p, s + 0.1 * uni(rng), 12);
     EXPECT_NEAR(q.s(c), s, footTol(c.length())) << "point " << i;
     EXPECT_NEAR(normalAt(c, q.s(c)).dot(q.r - p), -offset, kDistanceTol) << "point " << i;
     EXPECT_NEAR((q.r - c.position(q.s(c))).norm(), 0.0, kOnCurveTol);
@@ -102,7 +104,7 @@ TEST(FootProjection, ProjectFeetMatchesTheFeetOneByOne) {
     starts.push_back(std::clamp(s + 0.02 * std::sin(3.0 * i), 0.0, c.length()));
     points.push_back(c.position(s) + 0.1 * std::cos(2.0 * i) * normalAt(c, s));
   }
-  const std::vector<CurvePoint> feet = fit_detail::projectFeet(c, points, starts, 8);
+  const std::vector<CurvePoint> feet = fitting::detail::projectFeet(c, points, starts, 8);
   for (int i = 1; i + 1 < n; ++i) {
     EXPECT_NEAR(feet[i].s(c), truth[i], footTol(c.length())) << "point " << i;
     EXPECT_NEAR((feet[i].r - c.position(feet[i].s(c))).norm(), 0.0, kOnCurveTol);
@@ -111,38 +113,38 @@ TEST(FootProjection, ProjectFeetMatchesTheFeetOneByOne) {
 
 TEST(FootProjection, GaussMovesLandOnTheExactCurve) {
   const AngleBasisCurve c = testSpline();
-  const std::vector<Moments> full = fit_detail::elementMoments(c);
+  const std::vector<Moments> full = fitting::detail::elementMoments(c);
   // Within element 1.
-  CurvePoint q = fit_detail::pointAt(c, c.nodeAbscissae()[1] + 0.05);
-  Moments part = fit_detail::tangentMoments(c.element(1), 0.05);
+  CurvePoint q = fitting::detail::pointAt(c, c.nodeAbscissae()[1] + 0.05);
+  Moments part = fitting::detail::tangentMoments(c.element(1), 0.05);
   // A short move (its tau, 0.35, within the 5-point rule's 0.5).
-  ASSERT_TRUE(fit_detail::stepWithin<true>(c.element(1), 0.08, q, part));
+  ASSERT_TRUE(fitting::detail::stepWithin<true>(c.element(1), 0.08, q, part));
   EXPECT_EQ(q.element, 1u);
   EXPECT_NEAR((q.r - c.position(c.nodeAbscissae()[1] + 0.13)).norm(), 0.0, kOnCurveTol);
   EXPECT_NEAR((q.t - c.tangent(c.nodeAbscissae()[1] + 0.13)).norm(), 0.0, kOnCurveTol);
-  const Moments exact = fit_detail::tangentMoments(c.element(1), q.u);
+  const Moments exact = fitting::detail::tangentMoments(c.element(1), q.u);
   EXPECT_NEAR((part.t1 - exact.t1).norm() + (part.t2 - exact.t2).norm(), 0.0, kOnCurveTol);
   // Out of the element, or too long for one rule: refused, q unchanged.
   const CurvePoint before = q;
-  EXPECT_FALSE(fit_detail::stepWithin<true>(c.element(1), 0.25, q, part));
-  EXPECT_FALSE(fit_detail::stepWithin<true>(c.element(1), -0.12, q, part));
+  EXPECT_FALSE(fitting::detail::stepWithin<true>(c.element(1), 0.25, q, part));
+  EXPECT_FALSE(fitting::detail::stepWithin<true>(c.element(1), -0.12, q, part));
   EXPECT_EQ(q.u, before.u);
 
   // Across node 2 forwards, then back across it with the whole moments of element 1.
   const double s0 = c.nodeAbscissae()[2] - 0.03;
-  q = fit_detail::pointAt(c, s0);
-  part = fit_detail::tangentMoments(c.element(q.element), q.u);
-  ASSERT_TRUE(fit_detail::crossNode(c, 0.08, q, &part, &full));
+  q = fitting::detail::pointAt(c, s0);
+  part = fitting::detail::tangentMoments(c.element(q.element), q.u);
+  ASSERT_TRUE(fitting::detail::crossNode(c, 0.08, q, &part, &full));
   EXPECT_EQ(q.element, 2u);
   EXPECT_NEAR(q.s(c), s0 + 0.08, kAbscissaTol);
   EXPECT_NEAR((q.r - c.position(s0 + 0.08)).norm(), 0.0, kOnCurveTol);
-  EXPECT_NEAR((part.t2 - fit_detail::tangentMoments(c.element(2), q.u).t2).norm(), 0.0, kOnCurveTol);
-  ASSERT_TRUE(fit_detail::crossNode(c, -0.1, q, &part, &full));
+  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(2), q.u).t2).norm(), 0.0, kOnCurveTol);
+  ASSERT_TRUE(fitting::detail::crossNode(c, -0.1, q, &part, &full));
   EXPECT_EQ(q.element, 1u);
   EXPECT_NEAR((q.r - c.position(s0 - 0.02)).norm(), 0.0, kOnCurveTol);
-  EXPECT_NEAR((part.t2 - fit_detail::tangentMoments(c.element(1), q.u).t2).norm(), 0.0, kOnCurveTol);
+  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(1), q.u).t2).norm(), 0.0, kOnCurveTol);
   // Moving back needs the whole moments of the element before.
-  EXPECT_FALSE(fit_detail::crossNode(c, -0.4, q, &part, nullptr));
+  EXPECT_FALSE(fitting::detail::crossNode(c, -0.4, q, &part, nullptr));
 }
 
 TEST(FootProjection, PointDistancesAreTheOffsets) {
@@ -155,7 +157,7 @@ TEST(FootProjection, PointDistancesAreTheOffsets) {
     offsets.push_back(0.5 * std::sin(1.3 * i));
     points.push_back(arc.position(s) + offsets.back() * normalAt(arc, s));
   }
-  const std::vector<double> d = fit_detail::pointDistances(arc, points);
+  const std::vector<double> d = fitting::detail::pointDistances(arc, points);
   ASSERT_EQ(d.size(), points.size());
   // Distances of a 100-unit curve: the positions carry 1e-12 of its length.
   const double distanceTol = 1e-12 * arc.length();

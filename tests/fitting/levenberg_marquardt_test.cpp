@@ -9,11 +9,12 @@
 #include "levenberg_marquardt.h"
 
 namespace sc {
+using namespace sc::fitting;
 namespace {
 
-using fit_detail::LeastSquaresProblem;
-using fit_detail::SolveEnd;
-using fit_detail::SolveSettings;
+using fitting::detail::LeastSquaresProblem;
+using fitting::detail::SolveEnd;
+using fitting::detail::SolveSettings;
 
 // Rosenbrock as least squares: r = (10 (y - x^2), 1 - x). Evaluations fail where x > wall.
 class Rosenbrock final : public LeastSquaresProblem {
@@ -71,7 +72,7 @@ TEST(LevenbergMarquardt, FindsTheRosenbrockMinimum) {
   const Rosenbrock problem;
   Eigen::VectorXd p(2);
   p << -1.2, 1.0;
-  const auto out = fit_detail::solveLeastSquares(problem, p, {100, 1e-12, 0.0});
+  const auto out = fitting::detail::solveLeastSquares(problem, p, {100, 1e-12, 0.0});
   EXPECT_EQ(out.end, SolveEnd::Converged);
   EXPECT_TRUE(out.converged());
   EXPECT_NEAR(p[0], 1.0, kRosenbrockTol);
@@ -85,7 +86,7 @@ TEST(LevenbergMarquardt, FindsTheRosenbrockMinimum) {
 TEST(LevenbergMarquardt, LineFitReachesTheNormalEquations) {
   const LineFit problem;
   Eigen::VectorXd p = Eigen::VectorXd::Zero(2);
-  const auto out = fit_detail::solveLeastSquares(problem, p, {50, 1e-10, 0.0});
+  const auto out = fitting::detail::solveLeastSquares(problem, p, {50, 1e-10, 0.0});
   EXPECT_TRUE(out.converged());
   EXPECT_NEAR(p[0], 0.7, kLineTol);
   EXPECT_NEAR(p[1], 1.2, kLineTol);
@@ -96,7 +97,7 @@ TEST(LevenbergMarquardt, StopsAtTheIterationLimit) {
   Eigen::VectorXd p(2);
   p << -1.2, 1.0;
   // Rosenbrock's valley takes ~20 steps from (-1.2, 1): two are not enough.
-  const auto out = fit_detail::solveLeastSquares(problem, p, {2, 1e-12, 0.0});
+  const auto out = fitting::detail::solveLeastSquares(problem, p, {2, 1e-12, 0.0});
   EXPECT_EQ(out.end, SolveEnd::IterationLimit);
   EXPECT_FALSE(out.converged());
   EXPECT_GT(std::abs(p[0] - 1.0), 0.1);
@@ -107,12 +108,12 @@ TEST(LevenbergMarquardt, StopsAHopelessSolve) {
   // it is hopeless, and the solve stops once its steps gain less than 1% of the cost.
   const LineFit problem;
   Eigen::VectorXd p = Eigen::VectorXd::Zero(2);
-  const auto out = fit_detail::solveLeastSquares(problem, p, {50, 0.0, 0.5});
+  const auto out = fitting::detail::solveLeastSquares(problem, p, {50, 0.0, 0.5});
   EXPECT_EQ(out.end, SolveEnd::Hopeless);
   EXPECT_FALSE(out.converged());
   // Not when the target is above the minimum cost.
   p.setZero();
-  EXPECT_EQ(fit_detail::solveLeastSquares(problem, p, {50, 1e-10, 2.0}).end, SolveEnd::Converged);
+  EXPECT_EQ(fitting::detail::solveLeastSquares(problem, p, {50, 1e-10, 2.0}).end, SolveEnd::Converged);
 }
 
 TEST(LevenbergMarquardt, StepsIntoAFailingRegionAreRejected) {
@@ -121,13 +122,13 @@ TEST(LevenbergMarquardt, StepsIntoAFailingRegionAreRejected) {
   const Rosenbrock problem(1.05);
   Eigen::VectorXd p(2);
   p << -1.2, 1.0;
-  ASSERT_TRUE(fit_detail::evaluates(problem, p));
-  const auto out = fit_detail::solveLeastSquares(problem, p, {200, 1e-12, 0.0});
+  ASSERT_TRUE(fitting::detail::evaluates(problem, p));
+  const auto out = fitting::detail::solveLeastSquares(problem, p, {200, 1e-12, 0.0});
   EXPECT_TRUE(out.converged());
   EXPECT_NEAR(p[0], 1.0, kRosenbrockTol);
   Eigen::VectorXd outside(2);
   outside << 2.0, 0.0;
-  EXPECT_FALSE(fit_detail::evaluates(problem, outside));
+  EXPECT_FALSE(fitting::detail::evaluates(problem, outside));
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include "superclothoid/fitting/sketch.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
 // Straight commands and transforms are exact up to rounding of a few operations.

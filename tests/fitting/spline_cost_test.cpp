@@ -12,9 +12,11 @@
 #include "spline_cost.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
-using fit_detail::SplineCost;
+using fitting::detail::SplineCost;
 
 // Distances of O(1) from Gauss-carried positions (1e-12 relative per interval) and feet
 // converged far below kConvergedStep by the warm re-projections.
@@ -53,7 +55,7 @@ OffsetPoints offsetPoints(const AngleBasisCurve& curve, int count) {
 }
 
 std::size_t parameterCount(const AngleBasisCurve& curve, bool closed) {
-  return static_cast<std::size_t>(fit_detail::packParameters(curve, closed).size());
+  return static_cast<std::size_t>(fitting::detail::packParameters(curve, closed).size());
 }
 
 TEST(SplineCost, ProjectedResidualsAreTheSignedDistances) {
@@ -61,8 +63,8 @@ TEST(SplineCost, ProjectedResidualsAreTheSignedDistances) {
     const AngleBasisCurve curve = testCurve(model);
     const OffsetPoints data = offsetPoints(curve, 25);
     const SplineCost cost(data.points, model, false, curve.elementCount(), parameterCount(curve, false), 0.0,
-                          fit_detail::cumulativeLength(data.points));
-    const Eigen::VectorXd p = fit_detail::packParameters(curve, false);
+                          fitting::detail::cumulativeLength(data.points));
+    const Eigen::VectorXd p = fitting::detail::packParameters(curve, false);
     std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
     ASSERT_EQ(r.size(), data.points.size() + 2);
     // Twice: the second evaluation starts from the feet of the first (as inside a solve).
@@ -86,8 +88,8 @@ TEST(SplineCost, ClosureResidualsOfACircleVanish) {
                                std::vector<double>(5, 1.0 / radius));
   const OffsetPoints data = offsetPoints(circle, 20);
   const SplineCost cost(data.points, CurveModel::Clothoid, true, 4, parameterCount(circle, true), 1.0,
-                        fit_detail::cumulativeLength(data.points));
-  const Eigen::VectorXd p = fit_detail::packParameters(circle, true);
+                        fitting::detail::cumulativeLength(data.points));
+  const Eigen::VectorXd p = fitting::detail::packParameters(circle, true);
   std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
   ASSERT_EQ(r.size(), data.points.size() + 2 + 3);
   ASSERT_TRUE(cost.evaluate(p.data(), r.data(), nullptr));
@@ -103,15 +105,15 @@ TEST_P(SplineCostJacobian, MatchesFiniteDifferences) {
   const auto [model, closed, fixedFeet] = GetParam();
   // A closed clothoid shares its end curvatures: round-trip through the parameters.
   const AngleBasisCurve raw = testCurve(model);
-  const AngleBasisCurve curve = fit_detail::unpackParameters(fit_detail::packParameters(raw, closed), model,
+  const AngleBasisCurve curve = fitting::detail::unpackParameters(fitting::detail::packParameters(raw, closed), model,
                                                              closed, raw.elementCount());
   const OffsetPoints data = offsetPoints(curve, 21);
-  std::vector<double> feet = fit_detail::cumulativeLength(data.points);
+  std::vector<double> feet = fitting::detail::cumulativeLength(data.points);
   if (fixedFeet)
     for (double& f : feet) f /= feet.back();
   const SplineCost cost(data.points, model, closed, curve.elementCount(), parameterCount(curve, closed), 0.0,
                         feet, fixedFeet);
-  const Eigen::VectorXd p = fit_detail::packParameters(curve, closed);
+  const Eigen::VectorXd p = fitting::detail::packParameters(curve, closed);
   const Eigen::Index rows = cost.NumResiduals(), cols = cost.NumParameters();
   Eigen::VectorXd r(rows), rp(rows), rm(rows);
   Eigen::MatrixXd jac(rows, cols);
@@ -139,15 +141,15 @@ TEST(SplineCost, RefusesCurvesThatCannotBeEvaluated) {
   const AngleBasisCurve curve = testCurve(CurveModel::Clothoid);
   const OffsetPoints data = offsetPoints(curve, 10);
   const SplineCost cost(data.points, CurveModel::Clothoid, false, 3, parameterCount(curve, false), 0.0,
-                        fit_detail::cumulativeLength(data.points));
+                        fitting::detail::cumulativeLength(data.points));
   std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
-  Eigen::VectorXd p = fit_detail::packParameters(curve, false);
+  Eigen::VectorXd p = fitting::detail::packParameters(curve, false);
   p[3] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(cost.evaluate(p.data(), r.data(), nullptr));
-  p = fit_detail::packParameters(curve, false);
+  p = fitting::detail::packParameters(curve, false);
   p[p.size() - 1] = 31.0;  // a length of e^31 stroke lengths
   EXPECT_FALSE(cost.evaluate(p.data(), r.data(), nullptr));
-  p = fit_detail::packParameters(curve, false);
+  p = fitting::detail::packParameters(curve, false);
   p[4] = 1e12;  // an element that turns by ~1e11 rad
   EXPECT_FALSE(cost.evaluate(p.data(), r.data(), nullptr));
 }

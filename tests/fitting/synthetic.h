@@ -8,6 +8,7 @@
 #include "superclothoid/geometry/curve.h"
 
 namespace sc::test {
+using namespace sc::geometry;
 
 struct SyntheticStroke {
   AngleBasisCurve truth;

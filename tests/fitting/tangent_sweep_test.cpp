@@ -12,10 +12,12 @@
 #include "tangent_sweep.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::fitting;
 namespace {
 
-using fit_detail::Gauss;
-using fit_detail::Moments;
+using fitting::detail::Gauss;
+using fitting::detail::Moments;
 using Complex = std::complex<long double>;
 
 // The rules are exact for polynomial integrands (a line's t u^k, k <= 2): rounding only, a few
@@ -49,7 +51,7 @@ TEST(TangentSweep, LineMomentsAreTheClosedForms) {
   const ClothoidElement line{Vec2(1.0, 2.0), 0.3, 0.0, 0.0, 2.0};
   const Vec2 t = line.tangent(0.0);
   for (double u : {0.01, 0.5, 1.3, 2.0}) {
-    const Moments m = fit_detail::tangentMoments(line, u);
+    const Moments m = fitting::detail::tangentMoments(line, u);
     EXPECT_NEAR((m.t0 - u * t).norm(), 0.0, kPolynomialTol);
     EXPECT_NEAR((m.t1 - (u * u / 2.0) * t).norm(), 0.0, kPolynomialTol);
     EXPECT_NEAR((m.t2 - (u * u * u / 3.0) * t).norm(), 0.0, kPolynomialTol);
@@ -68,7 +70,7 @@ TEST(TangentSweep, ArcMomentsAreTheClosedForms) {
     const Complex i0 = (eu - 1.0L) / ik;
     const Complex i1 = lu * eu / ik - i0 / ik;
     const Complex i2 = lu * lu * eu / ik - 2.0L * i1 / ik;
-    const Moments m = fit_detail::tangentMoments(arc, u);
+    const Moments m = fitting::detail::tangentMoments(arc, u);
     EXPECT_NEAR((m.t0 - toVec(e0 * i0)).norm(), 0.0, kRuleTol) << "u = " << u;
     EXPECT_NEAR((m.t1 - toVec(e0 * i1)).norm(), 0.0, kMomentTol) << "u = " << u;
     EXPECT_NEAR((m.t2 - toVec(e0 * i2)).norm(), 0.0, kMomentTol) << "u = " << u;
@@ -82,7 +84,7 @@ TEST(TangentSweep, ClothoidMomentsMatchTheReferenceQuadrature) {
     const ClothoidElement el{Vec2(uni(rng), uni(rng)), 3.0 * uni(rng), 4.0 * uni(rng), 6.0 * uni(rng),
                              1.0 + 0.5 * uni(rng)};
     const double u = el.length * (0.5 + 0.5 * std::abs(uni(rng)));
-    const Moments m = fit_detail::tangentMoments(el, u);
+    const Moments m = fitting::detail::tangentMoments(el, u);
     EXPECT_NEAR((m.t0 - referenceMoment(el, u, 0)).norm(), 0.0, kRuleTol) << "element " << i;
     EXPECT_NEAR((m.t1 - referenceMoment(el, u, 1)).norm(), 0.0, kMomentTol) << "element " << i;
     EXPECT_NEAR((m.t2 - referenceMoment(el, u, 2)).norm(), 0.0, kMomentTol) << "element " << i;
@@ -99,7 +101,7 @@ TEST(TangentSweep, ConsecutiveIntervalsFollowTheExactEvaluation) {
   double worstPosition = 0.0, worstTangent = 0.0;
   for (int k = 0; k < kStretches; ++k) {
     const double a = el.length * k / kStretches, b = el.length * (k + 1) / kStretches;
-    fit_detail::integrateTangent<false>(el, a, b, t, m);
+    fitting::detail::integrateTangent<false>(el, a, b, t, m);
     worstPosition = std::max(worstPosition, (el.start + m.t0 - el.position(b)).norm());
     worstTangent = std::max(worstTangent, (t - el.tangent(b)).norm());
   }
@@ -127,10 +129,10 @@ void expectRuleMeetsItsBound() {
                                       {Vec2(0, 0), 0.2, -0.5 * centred * h, centred, h},
                                       {Vec2(0, 0), 0.2, 0.0, rising, h}};
     for (const ClothoidElement& el : shapes) {
-      ASSERT_TRUE(fit_detail::gaussFits<N>(fit_detail::intervalSize(el, 0.0, h))) << "h = " << h;
+      ASSERT_TRUE(fitting::detail::gaussFits<N>(fitting::detail::intervalSize(el, 0.0, h))) << "h = " << h;
       Vec2 t = el.tangent(0.0);
       Moments m;
-      fit_detail::gaussInterval<N, false>(el, 0.0, h, t, m);
+      fitting::detail::gaussInterval<N, false>(el, 0.0, h, t, m);
       EXPECT_LT((m.t0 - referenceMoment(el, h, 0)).norm() / h, kRuleTol)
           << N << " points, h = " << h << ", slope " << el.curvatureSlope;
     }
@@ -146,7 +148,7 @@ TEST(TangentSweep, EachRuleMeetsItsBoundUpToItsMaxTau) {
 
 TEST(TangentSweep, ElementMomentsAreTheWholeElements) {
   const AngleBasisCurve clothoid(CurveModel::Clothoid, Vec2(0, 0), 0.3, {0.4, 0.7, 0.5}, {1.0, -2.0, 0.5, 3.0});
-  const std::vector<Moments> full = fit_detail::elementMoments(clothoid);
+  const std::vector<Moments> full = fitting::detail::elementMoments(clothoid);
   ASSERT_EQ(full.size(), 3u);
   for (std::size_t e = 0; e < full.size(); ++e) {
     const ClothoidElement& el = clothoid.element(e);
@@ -155,7 +157,7 @@ TEST(TangentSweep, ElementMomentsAreTheWholeElements) {
   }
   // A polyline's Jacobian uses no moments: they are left zero.
   const AngleBasisCurve polyline(CurveModel::Polyline, Vec2(0, 0), 0.3, {0.4, 0.7}, {0.5});
-  for (const Moments& m : fit_detail::elementMoments(polyline)) EXPECT_EQ(m.t0.norm() + m.t1.norm() + m.t2.norm(), 0.0);
+  for (const Moments& m : fitting::detail::elementMoments(polyline)) EXPECT_EQ(m.t0.norm() + m.t1.norm() + m.t2.norm(), 0.0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 constexpr double kPi = std::numbers::pi;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 // Distance from p to the curve: dense sampling then Newton projection on arc length

@@ -9,6 +9,7 @@
 #include "reference_quadrature.h"
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 // Positions are sums of O(length) terms computed to ~1e-15 relative.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 // The Jacobian against central finite differences to 1e-7 relative. With step

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 CurvesDocument parse(const std::string& text) {

@@ -9,6 +9,7 @@
 #include "reference_quadrature.h"
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 using test::integrate;

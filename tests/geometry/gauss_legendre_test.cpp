@@ -10,6 +10,7 @@
 #include "reference_quadrature.h"
 
 namespace sc {
+using namespace sc::geometry;
 namespace {
 
 // The table is correctly rounded and the long-double reference is good to ~1e-19: they agree

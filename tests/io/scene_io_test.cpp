@@ -7,6 +7,9 @@
 #include "superclothoid/io/scene_io.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::io;
 namespace {
 
 namespace fs = std::filesystem;

@@ -7,6 +7,10 @@
 #include "superclothoid/render/trajectory.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
+using namespace sc::io;
 namespace {
 
 constexpr const char* kTrajectory = R"({

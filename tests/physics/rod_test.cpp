@@ -10,6 +10,8 @@
 #include "test_rods.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 constexpr RodModel kModels[] = {RodModel::SuperClothoid, RodModel::SuperCircle,

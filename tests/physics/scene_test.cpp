@@ -10,6 +10,9 @@
 #include "superclothoid/physics/scene.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::io;
 namespace {
 
 const char* kScene = R"({

@@ -9,6 +9,8 @@
 #include "test_rods.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 Rod softCantilever(std::size_t N = 4) {

@@ -16,6 +16,8 @@
 #include "test_rods.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 constexpr double kG = 9.81;

@@ -9,6 +9,8 @@
 #include "superclothoid/physics/constraints.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 // Central differences with step 1e-6 on O(1) functions: truncation ~1e-12, rounding ~1e-10.

@@ -9,6 +9,8 @@
 #include "superclothoid/physics/contact.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 // Converged Newton lands on the piecewise-linear solution up to rounding.

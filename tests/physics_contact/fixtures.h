@@ -12,6 +12,8 @@
 #include "test_rods.h"
 
 namespace sc::test {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 // A circle of radius R as a closed super-clothoid of N elements, starting at its lowest point
 // relative to `up` (unit), going counter-clockwise: the falling ball of the paper (N = 4).

@@ -9,6 +9,8 @@
 #include "fixtures.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 constexpr double kG = 9.81;

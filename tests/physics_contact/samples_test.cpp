@@ -9,6 +9,9 @@
 #include "superclothoid/physics/scene.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::io;
 namespace {
 
 struct SampleCase {

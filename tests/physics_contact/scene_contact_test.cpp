@@ -7,6 +7,9 @@
 #include "superclothoid/physics/scene.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::io;
 namespace {
 
 // A world with rods "a" (super-clothoid, L = 1) and "chain" (rigid chain, L = 1), and a scene

@@ -11,6 +11,8 @@
 #include "test_rods.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
 namespace {
 
 const Vec2 kGravity(0.0, -9.81);

@@ -10,6 +10,11 @@
 #include "superclothoid/pipeline/animate.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
+using namespace sc::io;
+using namespace sc::pipeline;
 namespace {
 
 namespace fs = std::filesystem;

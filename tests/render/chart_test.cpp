@@ -11,6 +11,8 @@
 #include "superclothoid/render/image.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::render;
 namespace {
 
 TEST(Chart, LinearTicksUseOneTwoFiveSteps) {
@@ -58,6 +60,8 @@ TEST(Chart, PngAndSvgFiles) {
 #include "superclothoid/render/plot_fits.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::render;
 namespace {
 
 TEST(PlotFits, WritesThePictureAndRejectsUnknownFormats) {

@@ -8,6 +8,7 @@
 #include "superclothoid/render/image.h"
 
 namespace sc {
+using namespace sc::render;
 namespace {
 
 namespace fs = std::filesystem;
@@ -78,6 +79,7 @@ TEST(RenderCli, VideoWhenFfmpegIsPresent) {
 }  // namespace sc
 
 namespace sc {
+using namespace sc::render;
 namespace {
 
 TEST(PlotCli, DrawsACurvesFile) {

@@ -11,6 +11,8 @@
 #include "superclothoid/render/trajectory.h"
 
 namespace sc::test {
+using namespace sc::geometry;
+using namespace sc::render;
 
 constexpr double kPpm = 1000.0;  // px per metre of the test scenes
 

@@ -9,6 +9,8 @@
 #include "superclothoid/render/frame_renderer.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::render;
 namespace {
 
 using test::kPpm;

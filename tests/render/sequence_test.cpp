@@ -14,6 +14,8 @@
 #include "superclothoid/render/sequence.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::render;
 namespace {
 
 // A rod swinging for `duration` seconds, recorded at 10 frames per second.
@@ -162,6 +164,8 @@ TEST(Video, EncodesMp4AndGifWhenFfmpegIsPresent) {
 }  // namespace sc
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::render;
 namespace {
 
 TEST(Background, PictureIsScaledUnderTheRodsInBothBackends) {

@@ -13,6 +13,10 @@
 #include "superclothoid/study/template.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
+using namespace sc::study;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

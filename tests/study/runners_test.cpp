@@ -14,6 +14,10 @@
 #include "superclothoid/study/swing.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
+using namespace sc::study;
 namespace {
 
 // ----- swing ----------------------------------------------------------------------------

@@ -18,6 +18,10 @@
 #include "superclothoid/study/swing.h"
 
 namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::pipeline;
+using namespace sc::study;
 namespace {
 
 // ----- model choice ---------------------------------------------------------------------

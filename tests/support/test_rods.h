@@ -7,6 +7,8 @@
 #include "superclothoid/physics/rod.h"
 
 namespace sc::test {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 // A curved rod of N elements, length L, with varied curvatures (a generic configuration).
 inline AngleBasisCurve curvedShape(RodModel model, std::size_t N, double L = 1.0,
@@ -19,7 +21,7 @@ inline AngleBasisCurve curvedShape(RodModel model, std::size_t N, double L = 1.0
   }
   for (double& l : lengths) l *= L / total;
   const CurveModel cm = toCurveModel(model);
-  std::vector<double> c(sc::coordinateCount(cm, N));
+  std::vector<double> c(sc::geometry::coordinateCount(cm, N));
   for (std::size_t j = 0; j < c.size(); ++j) {
     const double x = static_cast<double>(j) / std::max<std::size_t>(1, c.size());
     c[j] = bend * (1.5 * std::cos(3.0 * x + 0.2) - 0.4);
@@ -33,7 +35,7 @@ inline AngleBasisCurve straightShape(RodModel model, std::size_t N, double L, do
                                      Vec2 origin = Vec2(0, 0)) {
   const CurveModel cm = toCurveModel(model);
   return AngleBasisCurve(cm, origin, theta0, std::vector<double>(N, L / static_cast<double>(N)),
-                         std::vector<double>(sc::coordinateCount(cm, N), 0.0));
+                         std::vector<double>(sc::geometry::coordinateCount(cm, N), 0.0));
 }
 
 // A left end free in position and angle.

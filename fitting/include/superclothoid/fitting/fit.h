@@ -21,7 +21,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/curves_file.h"
 
-namespace sc {
+namespace sc::fitting {
+using namespace sc::geometry;
 
 struct FitOptions {
   CurveModel model = CurveModel::Clothoid;
@@ -102,4 +103,4 @@ struct SketchFit {
 // in the reports only.
 SketchFit fitSketch(const Sketch& sketch, const FitOptions& options);
 
-}  // namespace sc
+}  // namespace sc::fitting

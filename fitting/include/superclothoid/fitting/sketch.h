@@ -19,7 +19,8 @@
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::fitting {
+using namespace sc::geometry;
 
 struct SketchStroke {
   std::string name;
@@ -47,4 +48,4 @@ Sketch parseSvg(const std::string& text, const std::string& source = "<svg>");
 // Write a sketch as JSON (the format parseSketchJson reads).
 std::string sketchToJson(const Sketch& sketch);
 
-}  // namespace sc
+}  // namespace sc::fitting

@@ -7,7 +7,7 @@
 
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 // The signed angle that turns direction `from` onto direction `to` (counter-clockwise
 // positive), in [-pi, pi]; neither vector needs to be unit.
@@ -36,4 +36,4 @@ inline double wrapAngle(double angle) {
   return a;
 }
 
-}  // namespace sc
+}  // namespace sc::geometry

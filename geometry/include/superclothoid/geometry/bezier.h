@@ -5,7 +5,7 @@
 
 #include "superclothoid/geometry/curve.h"
 
-namespace sc {
+namespace sc::geometry {
 
 struct CubicBezier {
   Vec2 p0, p1, p2, p3;
@@ -22,4 +22,4 @@ struct CubicBezier {
 // are corners. Throws std::invalid_argument for tolerance <= 0.
 std::vector<CubicBezier> toCubicBeziers(const AngleBasisCurve& curve, double tolerance);
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -4,7 +4,7 @@
 
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 struct ClothoidElement {
   Vec2 start{0.0, 0.0};     // position at u = 0 (curve units)
@@ -25,4 +25,4 @@ struct ClothoidElement {
   double endAngle() const { return angle(length); }
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -20,7 +20,7 @@
 #include "superclothoid/geometry/clothoid.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 enum class CurveModel { Clothoid, Arcs, Polyline };
 
@@ -130,4 +130,4 @@ class AngleBasisCurve {
   std::vector<ClothoidElement> elements_;
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -19,7 +19,7 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/json_view.h"
 
-namespace sc {
+namespace sc::geometry {
 
 struct CurveRecord {
   std::string name;
@@ -56,4 +56,4 @@ void writeCurvesFile(const std::filesystem::path& file, const CurvesDocument& do
 AngleBasisCurve parseCurve(const JsonView& view,
                            std::optional<CurveModel> modelFallback = std::nullopt);
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -9,7 +9,7 @@
 // A clothoid element of length l, start angle theta, curvature k and curvature slope k'
 // ends at r0 + l (X, Y)(k' l^2, k l, theta).
 
-namespace sc {
+namespace sc::geometry {
 
 struct FresnelPair {
   double c = 0.0;  // C(x), or X(a, b, c) for the generalized integrals
@@ -26,4 +26,4 @@ FresnelPair fresnel(double x);
 // differences of Fresnel integrals lose all digits), and standard Fresnel integrals otherwise.
 FresnelPair generalizedFresnel(double a, double b, double c);
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <span>
 
-namespace sc {
+namespace sc::geometry {
 
 constexpr int kMaxGaussLegendrePoints = 16;
 
@@ -171,4 +171,4 @@ struct GaussLegendre {
   }();
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace sc {
+namespace sc::geometry {
 
 class InputError : public std::runtime_error {
  public:
@@ -45,4 +45,4 @@ class NumericalFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

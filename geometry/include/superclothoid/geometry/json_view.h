@@ -18,7 +18,7 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 class JsonView {
  public:
@@ -89,4 +89,4 @@ class JsonView {
 // failure never leaves a partial file behind. Throws std::runtime_error naming the file.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -4,7 +4,7 @@
 
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 struct Obstacle {
   enum class Kind {
@@ -29,4 +29,4 @@ struct Obstacle {
 // the obstacle to the point.
 double obstacleGap(const Obstacle& obstacle, const Vec2& p, Vec2* normal);
 
-}  // namespace sc
+}  // namespace sc::geometry

@@ -7,7 +7,7 @@
 #include <string>
 #include <variant>
 
-namespace sc {
+namespace sc::geometry {
 
 // A style value: a number (px, px^2) or a string (a colour "#rrggbb").
 using StyleValue = std::variant<double, std::string>;
@@ -21,4 +21,4 @@ struct RenderHints {
   std::map<std::string, StyleValue> style;
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

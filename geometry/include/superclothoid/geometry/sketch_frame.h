@@ -7,7 +7,7 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::geometry {
 
 struct SketchFrame {
   static constexpr double kDefaultPixelsPerMeter = 1000.0;
@@ -28,4 +28,4 @@ struct SketchFrame {
   }
 };
 
-}  // namespace sc
+}  // namespace sc::geometry

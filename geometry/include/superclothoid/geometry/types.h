@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-namespace sc {
+namespace sc::geometry {
 
 using Vec2 = Eigen::Vector2d;
 
@@ -24,7 +24,7 @@ struct BoundingBox {
   }
 };
 
-}  // namespace sc
+}  // namespace sc::geometry
 
 #include <cmath>
-inline sc::Vec2 sc::unitVector(double theta) { return {std::cos(theta), std::sin(theta)}; }
+inline sc::geometry::Vec2 sc::geometry::unitVector(double theta) { return {std::cos(theta), std::sin(theta)}; }

@@ -17,6 +17,8 @@
 #include "superclothoid/physics/scene.h"
 
 namespace sc::io {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 // A whole scene. Keys outside the physics scene are errors.
 SceneDef parseScene(const JsonView& root);

@@ -11,6 +11,9 @@
 #include "superclothoid/render/trajectory.h"
 
 namespace sc::io {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
 
 // Throws InputError (file + JSON path) for malformed input; `baseDir` resolves the
 // background picture, which must exist.

@@ -45,7 +45,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 class Rod;
 
@@ -105,4 +106,4 @@ void evaluateConstraint(const BilateralConstraint& c,
                         const std::vector<const AngleBasisCurve*>& curves, bool withGradient,
                         std::vector<ConstraintRow>& out);
 
-}  // namespace sc
+}  // namespace sc::physics

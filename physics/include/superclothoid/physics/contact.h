@@ -34,7 +34,8 @@
 #include "superclothoid/physics/constraints.h"
 #include "superclothoid/physics/world.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 struct ContactSolverOptions {
   int maxNewtonIterations = 30;
@@ -149,4 +150,4 @@ class ConstraintContactHook : public StepHook {
 // Max |C| over a set of constraints at the world's current state (m, rad, 1/m).
 double constraintViolation(const World& world, const std::vector<BilateralConstraint>& cs);
 
-}  // namespace sc
+}  // namespace sc::physics

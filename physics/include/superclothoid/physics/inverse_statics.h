@@ -21,7 +21,8 @@
 
 #include "superclothoid/physics/rod.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 struct StabilityReport {
   double muMin = 0.0;                // smallest eigenvalue of S x = mu T x (m^3 s^-2 ... : EI/rhoS units)
@@ -70,4 +71,4 @@ struct InverseStaticsResult {
 InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
                                          const InverseStaticsOptions& options = {});
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-namespace sc {
+namespace sc::physics {
 
 struct Motion {
   enum class Kind {
@@ -32,4 +32,4 @@ struct Motion {
   double acceleration(double t) const;  // d^2 value / dt^2 (0 at keyframe kinks)
 };
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -29,7 +29,8 @@
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/physics/motion.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 enum class RodModel { SuperClothoid, SuperCircle, RigidChain };
 
@@ -193,4 +194,4 @@ class Rod {
 // curvature block only; the rigid chain's root spring is not included).
 Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& lengths);
 
-}  // namespace sc
+}  // namespace sc::physics

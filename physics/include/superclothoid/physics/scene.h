@@ -21,7 +21,8 @@
 #include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/world.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 enum class RestShape {
   AsDrawn,         // c_rest = the drawn curvatures (the rod sags under gravity)
@@ -174,4 +175,4 @@ SimulationRecord simulateScene(const SceneDef& scene, const TrajectoryOptions& o
 // One frame of the world.
 FrameRecord recordFrame(const World& world, std::size_t samples);
 
-}  // namespace sc
+}  // namespace sc::physics

@@ -10,7 +10,8 @@
 
 #include "superclothoid/physics/rod.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 // -dE_g/dq for E_g = -rhoS int g . r ds, all n coordinates (N m per coordinate unit).
 // Along c_j: +rhoS int_0^L (L - s) (g . n(s)) G_j(s) ds; along theta0 the same with G = 1.
@@ -47,4 +48,4 @@ struct StaticsResult {
 StaticsResult solveStatics(Rod& rod, const Vec2& gravity, double t = 0.0,
                            const StaticsOptions& options = {});
 
-}  // namespace sc
+}  // namespace sc::physics

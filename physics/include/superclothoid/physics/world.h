@@ -25,7 +25,8 @@
 
 #include "superclothoid/physics/rod.h"
 
-namespace sc {
+namespace sc::physics {
+using namespace sc::geometry;
 
 // A force at one abscissa of one rod, active for from <= t < to.
 struct PointForce {
@@ -143,4 +144,4 @@ class World {
   int successStreak_ = 0;
 };
 
-}  // namespace sc
+}  // namespace sc::physics

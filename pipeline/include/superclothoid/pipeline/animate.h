@@ -25,6 +25,9 @@
 #include "superclothoid/render/trajectory.h"
 
 namespace sc::pipeline {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::render;
 
 struct AnimateOptions {
   std::filesystem::path input;         // sketch (.svg/.json with "strokes") or scene (.json)

@@ -17,7 +17,9 @@
 
 #include "superclothoid/physics/rod.h"
 
-namespace sc {
+namespace sc::pipeline {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 // One measured point of the front.
 struct FrontPoint {
@@ -51,4 +53,4 @@ ModelChoice chooseModel(double targetError, const std::vector<RodModel>& allowed
 // tolerance already fixes the shape's element count; dynamics may need more, not fewer).
 int elementsForRod(const ModelChoice& choice, int fitSegments);
 
-}  // namespace sc
+}  // namespace sc::pipeline

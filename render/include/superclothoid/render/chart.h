@@ -17,7 +17,8 @@
 
 typedef struct _cairo cairo_t;
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 enum class AxisScale { Linear, Log };
 
@@ -77,4 +78,4 @@ class Chart {
   static std::vector<double> ticks(double lo, double hi, AxisScale scale, int target = 6);
 };
 
-}  // namespace sc
+}  // namespace sc::render

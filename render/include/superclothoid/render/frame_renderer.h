@@ -15,7 +15,8 @@
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/trajectory.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 struct Rgba {
   double r = 0.0, g = 0.0, b = 0.0, a = 1.0;  // 0..1, unpremultiplied
@@ -130,4 +131,4 @@ class GlRenderer final : public FrameRenderer {
 
 std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend);
 
-}  // namespace sc
+}  // namespace sc::render

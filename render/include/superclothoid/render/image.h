@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace sc {
+namespace sc::render {
 
 struct Image {
   int width = 0;
@@ -28,4 +28,4 @@ void writePng(const std::filesystem::path& file, const Image& image, int compres
 // Throws InputError when the file is missing or not a PNG.
 Image readPng(const std::filesystem::path& file);
 
-}  // namespace sc
+}  // namespace sc::render

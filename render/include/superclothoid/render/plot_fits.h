@@ -10,7 +10,8 @@
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 struct FitPlotInput {
   std::string label;        // panel title, e.g. "clothoid" (default: the model of the curves)
@@ -30,4 +31,4 @@ void plotFits(const std::vector<std::vector<Vec2>>& strokes,
               const std::vector<FitPlotInput>& fits, const std::filesystem::path& output,
               const FitPlotOptions& options = {});
 
-}  // namespace sc
+}  // namespace sc::render

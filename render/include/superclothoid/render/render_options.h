@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-namespace sc {
+namespace sc::render {
 
 enum class RenderBackend { Cairo, Gl };
 std::string_view renderBackendName(RenderBackend backend);  // "cairo", "gl"
@@ -45,4 +45,4 @@ struct RenderOptions {
   std::string validate() const;
 };
 
-}  // namespace sc
+}  // namespace sc::render

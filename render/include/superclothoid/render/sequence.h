@@ -9,7 +9,8 @@
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/trajectory.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 // Called from worker threads (serialised): frames finished so far, and the total.
 using RenderProgress = std::function<void(int done, int total)>;
@@ -45,4 +46,4 @@ bool ffmpegAvailable();
 VideoStatus encodeVideo(const std::filesystem::path& framesDir, double fps,
                         const std::filesystem::path& output);
 
-}  // namespace sc
+}  // namespace sc::render

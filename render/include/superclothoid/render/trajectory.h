@@ -26,7 +26,8 @@
 #include "superclothoid/geometry/render_hints.h"
 #include "superclothoid/geometry/types.h"
 
-namespace sc {
+namespace sc::render {
+using namespace sc::geometry;
 
 // How a rod is drawn; everything optional falls back to RenderStyle.
 struct RodStyle {
@@ -82,4 +83,4 @@ struct Trajectory {
   TrajectoryFrame at(double t) const;
 };
 
-}  // namespace sc
+}  // namespace sc::render

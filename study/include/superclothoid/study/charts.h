@@ -9,6 +9,9 @@
 #include "superclothoid/study/study.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 // Throws std::runtime_error naming a file that cannot be written.
 void writeCharts(const StudyResults& results, const std::filesystem::path& dir);

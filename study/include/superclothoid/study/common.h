@@ -13,6 +13,8 @@
 #include "superclothoid/physics/rod.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 // Progress of a long study: one short line per stage. Runners call it from the calling
 // thread only; it may be empty.

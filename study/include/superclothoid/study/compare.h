@@ -8,6 +8,8 @@
 #include "superclothoid/study/common.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 struct CompareOptions {
   std::filesystem::path output;     // created if missing

@@ -14,6 +14,9 @@
 #include "superclothoid/study/fits.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 struct Fig1Options {
   double tolerance = 1.0;         // px RMS for both fits

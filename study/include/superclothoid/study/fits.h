@@ -12,6 +12,9 @@
 #include "superclothoid/study/common.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 struct CorpusStroke {
   std::string corpus;  // "synthetic" or the sketch file name

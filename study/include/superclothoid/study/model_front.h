@@ -26,6 +26,8 @@
 #include "superclothoid/study/swing.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 struct FrontEntry {
   RodModel model = RodModel::SuperClothoid;

@@ -11,6 +11,9 @@
 #include "superclothoid/study/template.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 // The text of study/templates/RESULTS.md.in.
 std::string_view resultsTemplate();

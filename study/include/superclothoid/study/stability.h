@@ -18,6 +18,8 @@
 #include "superclothoid/study/common.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 enum class StabilityClass { Stable = 0, Dissipated = 1, Diverged = 2, TooSlow = 3 };
 const char* stabilityClassName(StabilityClass c);  // "stable", ..., "too-slow"

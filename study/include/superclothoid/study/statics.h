@@ -13,6 +13,8 @@
 #include "superclothoid/study/swing.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 struct StaticsRun {
   RodModel model = RodModel::SuperClothoid;

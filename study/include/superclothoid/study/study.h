@@ -17,6 +17,9 @@
 #include "superclothoid/study/swing.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::fitting;
+using namespace sc::physics;
 
 struct StudyOptions {
   SwingStudyOptions swing;

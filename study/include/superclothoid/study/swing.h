@@ -17,6 +17,8 @@
 #include "superclothoid/study/common.h"
 
 namespace sc::study {
+using namespace sc::geometry;
+using namespace sc::physics;
 
 struct SwingScenario {
   double length = 0.4;           // L, m
