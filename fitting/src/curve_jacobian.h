@@ -5,8 +5,8 @@
 // curvature is its first, one parameter) and the logarithms of its element lengths, so that
 // lengths stay positive.
 //
-// dr/d(c, theta0, r0) is the column formula of DESIGN.md section 4, int_0^s n G_j ds',
-// evaluated from the three tangent moments int t u^k du (k = 0, 1, 2) of each element and of
+// dr/d(c, theta0, r0) is the column formula int_0^s n G_j ds' (docs/DESIGN.md, The
+// angle-basis curve; the paper's eq. 8), evaluated from the three tangent moments int t u^k du (k = 0, 1, 2) of each element and of
 // the point's own element up to the point (tangent_sweep.h): the same quantity as
 // AngleBasisCurve::positionJacobian, specialized so that all points of a fit share one pass.
 // dr/dl_e is taken at a fixed local abscissa of the point's element (any parametrization

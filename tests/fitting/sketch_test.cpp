@@ -231,7 +231,7 @@ TEST(Svg, HugeRadiiStayBounded) {
   EXPECT_LE(s.strokes[1].points.size(), 4097u);
 }
 
-// Regression (fuzz_svg, UBSan, session 4): an arc of a hugely eccentric ellipse (rx = 1.2e94,
+// Regression (found by fuzz_svg under UBSan): an arc of a hugely eccentric ellipse (rx = 1.2e94,
 // ry = 120) has a zero angular step and a zero sweep, and 0 / 0 went to the int piece count.
 TEST(Svg, ZeroSweepOfAHugeEllipseIsOnePiece) {
   const Sketch s = svg(

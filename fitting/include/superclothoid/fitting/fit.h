@@ -1,6 +1,6 @@
 #pragma once
 // Fitting a polyline stroke with a G2 piecewise clothoid (or a G1 arc spline, or a polyline)
-// by nonlinear least squares (DESIGN.md section 7; after Baran, Lehtinen and Popovic,
+// by nonlinear least squares (docs/DESIGN.md, Fitting; after Baran, Lehtinen and Popovic,
 // "Sketching Clothoid Splines Using Shortest Paths", Eurographics 2010, whose pipeline --
 // clean, split at corners, segment the curvature profile, optimize -- this follows, with
 // Levenberg-Marquardt (Ceres' TinySolver) in place of their linearized solve).

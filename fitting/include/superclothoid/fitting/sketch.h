@@ -1,5 +1,5 @@
 #pragma once
-// Sketches: the input of the pipeline (DESIGN.md section 8). A sketch is a canvas and a list
+// Sketches: the input of the pipeline (docs/FORMATS.md, Sketches). A sketch is a canvas and a list
 // of strokes, each a polyline in input units (pixels) with y pointing down, as in SVG.
 //
 //   JSON: {"width": W, "height": H, "strokes": [{"points": [[x, y], ...], "name", "closed",
