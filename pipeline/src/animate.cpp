@@ -10,6 +10,7 @@
 #include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/sequence.h"
+#include "stage_clock.h"
 
 namespace sc::pipeline {
 using namespace sc::geometry;
@@ -17,11 +18,8 @@ using namespace sc::physics;
 using namespace sc::render;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using detail::Clock;
+using detail::since;
 
 }  // namespace
 

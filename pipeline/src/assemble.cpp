@@ -16,6 +16,7 @@
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/pipeline/animate.h"
+#include "stage_clock.h"
 #include "superclothoid/pipeline/model_choice.h"
 
 namespace sc::pipeline {
@@ -25,11 +26,8 @@ using namespace sc::physics;
 using namespace sc::render;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using detail::Clock;
+using detail::since;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
