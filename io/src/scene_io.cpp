@@ -451,6 +451,12 @@ void readInteractions(const JsonView& root, SceneDef& scene) {
 
 SceneDef parseScene(const JsonView& root) {
   SceneDef scene;
+  root.requireObject();
+  for (const char* key : {"sketch", "defaults", "fit", "gust"})
+    if (root.has(key))
+      root.at(key).fail("a scene with a sketch (\"sketch\", \"defaults\", \"fit\", \"gust\") is "
+                        "built by `superclothoid animate`; `simulate` runs the scene it writes "
+                        "(DIR/scene.json)");
   readSettings(root, scene);
   const std::filesystem::path source(root.source());
   const std::filesystem::path baseDir = source.has_parent_path() ? source.parent_path() : ".";
