@@ -12,6 +12,7 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 endif()
 option(SUPERCLOTHOID_BUILD_TESTS "Build the GoogleTest suite" ${SUPERCLOTHOID_TOP_LEVEL})
 option(SUPERCLOTHOID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${SUPERCLOTHOID_TOP_LEVEL})
+option(SUPERCLOTHOID_WERROR "Treat compiler warnings as errors (scripts/test turns it on)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

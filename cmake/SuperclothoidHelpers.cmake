@@ -1,9 +1,13 @@
 # Shared build helpers: warnings, one-line test registration.
 
-# superclothoid_warnings(target): the project's warning set, clean by policy.
+# superclothoid_warnings(target): the project's warning set, clean by policy; errors with
+# SUPERCLOTHOID_WERROR (scripts/test).
 function(superclothoid_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+  if(SUPERCLOTHOID_WERROR)
+    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
+  endif()
 endfunction()
 
 # superclothoid_library(name SOURCES ... DEPS ...): a library target per folder,

@@ -1,8 +1,7 @@
 // Steps per second of one rod (semi-implicit Euler, one thread) for N = 1..32 elements and
 // each model, and the super-clothoid / super-circle cost ratio (issue 3, section 6).
 //
-//   build-physics/apps/bench/bench_physics --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   build/apps/bench/bench_physics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // The rod is a heavy cantilever (rhoS g L^3 / EI = 10) released from horizontal; each
 // benchmark iteration is one full step (assemble M, f, the step matrix, factor, solve,
