@@ -24,7 +24,8 @@ function(superclothoid_library name)
 endfunction()
 
 # superclothoid_test(name SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable,
-# registered with CTest test by test (gtest_discover_tests).
+# registered with CTest test by test (gtest_discover_tests). Every test also carries its
+# executable's name as a label, so `ctest -L '^fitting_tests$'` runs one executable.
 function(superclothoid_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -33,6 +34,15 @@ function(superclothoid_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  # Labels are set after discovery: gtest_discover_tests passes PROPERTIES on as one flat list,
+  # so a list of labels would keep only its first element.
+  set(labels ${ARG_LABELS} ${name})
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+    "if(NOT \"\${${name}_TESTS}\" STREQUAL \"\")\n"
+    "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
