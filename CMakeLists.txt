@@ -13,6 +13,7 @@ endif()
 option(SUPERCLOTHOID_BUILD_TESTS "Build the GoogleTest suite" ${SUPERCLOTHOID_TOP_LEVEL})
 option(SUPERCLOTHOID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${SUPERCLOTHOID_TOP_LEVEL})
 option(SUPERCLOTHOID_WERROR "Treat compiler warnings as errors (scripts/test turns it on)" OFF)
+option(SUPERCLOTHOID_SANITIZE "Build every target with ASan + UBSan, -O1 -g (scripts/test)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +21,19 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SuperclothoidHelpers)
+
+# ASan + UBSan on every target, compile and link; undefined behaviour aborts instead of printing
+# and going on. -O1 -g after the build type's flags: usable stacks at a tolerable speed.
+# The libFuzzer targets are built separately (fuzz/, scripts/fuzz).
+if(SUPERCLOTHOID_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "SUPERCLOTHOID_SANITIZE needs GCC or Clang")
+  endif()
+  set(SUPERCLOTHOID_SANITIZE_FLAGS
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${SUPERCLOTHOID_SANITIZE_FLAGS} -O1 -g)
+  add_link_options(${SUPERCLOTHOID_SANITIZE_FLAGS})
+endif()
 
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
