@@ -46,15 +46,14 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   for (const std::string& note : result.notes) std::cout << "note: " << note << "\n";
   double total = 0.0;
   for (const StageReport& s : result.stages) total += s.seconds;
-  std::cout << "total    " << std::fixed << std::setprecision(3) << std::setw(8) << total
-            << " s  " << result.frames << " frames in " << o.pipeline.outputDir.string()
+  std::cout << "total    " << std::fixed << std::setprecision(3) << std::setw(8) << total << " s  "
+            << result.frames << " frames in " << o.pipeline.outputDir.string()
             << (result.video.empty() ? "" : ", video " + result.video.string()) << "\n";
   return kExitOk;
 }
 
 const CommandRegistration kAnimate{
-    "animate",
-    "The whole pipeline: a sketch (SVG/JSON) or scene becomes frames and a video", 50,
+    "animate", "The whole pipeline: a sketch (SVG/JSON) or scene becomes frames and a video", 50,
     [](CLI::App& sub) -> CommandRun {
       auto o = std::make_shared<AnimateCommandOptions>();
       sub.add_option("input", o->pipeline.input, "Sketch (.svg, .json) or scene (.json)")
@@ -77,7 +76,8 @@ const CommandRegistration kAnimate{
       sub.add_option("--fps", o->fps, "Frames per second (default: scene, 30)")
           ->check(CLI::PositiveNumber)
           ->group("Simulation");
-      sub.add_flag("--no-gust", o->noGust, "No default gust for bare sketches")->group("Simulation");
+      sub.add_flag("--no-gust", o->noGust, "No default gust for bare sketches")
+          ->group("Simulation");
       sub.add_option("--gust", o->pipeline.gustStrength, "Gust strength, x weight per length")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber)
@@ -89,7 +89,8 @@ const CommandRegistration kAnimate{
           ->capture_default_str()
           ->check(CLI::Range(1.0001, 1000.0))
           ->group("Simulation");
-      sub.add_option("--samples", o->pipeline.samples, "Points per rod per frame in trajectory.json")
+      sub.add_option("--samples", o->pipeline.samples,
+                     "Points per rod per frame in trajectory.json")
           ->capture_default_str()
           ->check(CLI::Range(2, 100000))
           ->group("Simulation");

@@ -44,8 +44,7 @@ const CommandRegistration kEval{
     "eval", "Evaluate the curves of a curves file (length, bounding box, nodes, samples)", 90,
     [](CLI::App& sub) -> CommandRun {
       auto options = std::make_shared<EvalOptions>();
-      sub.add_option("curves", options->input, "Curves file (JSON, as written by fit)")
-          ->required();
+      sub.add_option("curves", options->input, "Curves file (JSON, as written by fit)")->required();
       sub.add_option("--samples,-n", options->samples, "Points per curve, uniform in arc length")
           ->capture_default_str()
           ->check(CLI::Range(2, 1000000));

@@ -39,7 +39,8 @@ std::string line(const StrokeReport& r) {
   out << "  segments " << std::setw(3) << r.segments;
   if (r.pieces > 1) out << " in " << r.pieces << " pieces";
   out << std::fixed << std::setprecision(3) << "  rms " << r.rmsError << "  max " << r.maxError
-      << "  noise " << r.noiseLevel << std::setprecision(2) << "  time " << r.seconds * 1e3 << " ms";
+      << "  noise " << r.noiseLevel << std::setprecision(2) << "  time " << r.seconds * 1e3
+      << " ms";
   if (r.status == FitStatus::ToleranceNotMet || r.status == FitStatus::NotConverged)
     out << "  (" << r.message << ")";
   return out.str();
@@ -68,18 +69,21 @@ int runFit(const FitCommandOptions& o) {
     FitOptions arcs = options;
     arcs.model = options.model == CurveModel::Arcs ? CurveModel::Clothoid : CurveModel::Arcs;
     const SketchFit other = fitSketch(sketch, arcs);
-    std::cout << "# stroke  " << curveModelName(options.model) << " vs " << curveModelName(arcs.model)
-              << " at tolerance " << options.tolerance << " px: segments (rms px)\n";
+    std::cout << "# stroke  " << curveModelName(options.model) << " vs "
+              << curveModelName(arcs.model) << " at tolerance " << options.tolerance
+              << " px: segments (rms px)\n";
     for (std::size_t i = 0; i < fit.reports.size(); ++i) {
       const StrokeReport& a = fit.reports[i];
       const StrokeReport& b = other.reports[i];
       std::ostringstream out;
-      out << std::left << std::setw(16) << a.name << std::right << std::fixed << std::setprecision(3);
+      out << std::left << std::setw(16) << a.name << std::right << std::fixed
+          << std::setprecision(3);
       if (a.status == FitStatus::Skipped) {
         out << "  skipped: " << a.message;
       } else {
-        out << "  " << curveModelName(options.model) << " " << std::setw(3) << a.segments << " (" << a.rmsError
-            << ")  " << curveModelName(arcs.model) << " " << std::setw(3) << b.segments << " (" << b.rmsError << ")";
+        out << "  " << curveModelName(options.model) << " " << std::setw(3) << a.segments << " ("
+            << a.rmsError << ")  " << curveModelName(arcs.model) << " " << std::setw(3)
+            << b.segments << " (" << b.rmsError << ")";
       }
       std::cout << out.str() << "\n";
     }
@@ -96,7 +100,9 @@ const CommandRegistration kFit{
       auto o = std::make_shared<FitCommandOptions>();
       sub.add_option("sketch", o->input, "Sketch file (.json or .svg)")->required();
       sub.add_option("-o,--output", o->output, "Curves file to write (JSON)");
-      sub.add_option("--model", o->model, "clothoid | arcs | polyline")->capture_default_str()->group("Fit");
+      sub.add_option("--model", o->model, "clothoid | arcs | polyline")
+          ->capture_default_str()
+          ->group("Fit");
       sub.add_option("--tolerance", o->tolerance, "Target RMS distance to the stroke (px)")
           ->capture_default_str()
           ->check(CLI::PositiveNumber)
@@ -105,16 +111,19 @@ const CommandRegistration kFit{
           ->capture_default_str()
           ->check(CLI::Range(0, 1000))
           ->group("Fit");
-      sub.add_option("--corner-angle", o->cornerAngle, "Turn (degrees) above which a vertex is a corner")
+      sub.add_option("--corner-angle", o->cornerAngle,
+                     "Turn (degrees) above which a vertex is a corner")
           ->capture_default_str()
           ->check(CLI::Range(1.0, 180.0))
           ->group("Fit");
       sub.add_flag("--no-corners", o->noCorners, "Never split strokes at corners")->group("Fit");
-      sub.add_option("--closed-threshold", o->closedThreshold, "Ends closer than this (px) close a stroke")
+      sub.add_option("--closed-threshold", o->closedThreshold,
+                     "Ends closer than this (px) close a stroke")
           ->capture_default_str()
           ->check(CLI::NonNegativeNumber)
           ->group("Fit");
-      sub.add_flag("--compare", o->compare, "Fit clothoids and arcs at the same tolerance, print both counts")
+      sub.add_flag("--compare", o->compare,
+                   "Fit clothoids and arcs at the same tolerance, print both counts")
           ->group("Output");
       return [o] { return runFit(*o); };
     }};

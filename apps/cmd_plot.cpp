@@ -49,7 +49,8 @@ const CommandRegistration kPlot{
       auto o = std::make_shared<PlotOptions>();
       sub.add_option("curves", o->curves, "Curves files (as written by fit), one panel each")
           ->required();
-      sub.add_option("--sketch", o->sketch, "The input sketch (JSON or SVG) to draw under the fits");
+      sub.add_option("--sketch", o->sketch,
+                     "The input sketch (JSON or SVG) to draw under the fits");
       sub.add_option("-o,--output", o->output, "Picture to write (.png or .svg)")
           ->capture_default_str();
       sub.add_option("--width", o->width, "Picture width (px)")

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
-#include "support/progress.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/sequence.h"
 #include "superclothoid/render/trajectory.h"
+#include "support/progress.h"
 
 namespace sc::app {
 using namespace sc::geometry;
@@ -43,7 +43,8 @@ struct RenderCommandOptions {
 int runRender(const RenderCommandOptions& o) {
   RenderOptions options;
   const auto backend = parseRenderBackend(o.backend);
-  if (!backend) throw InputError("--backend", "", "unknown back end \"" + o.backend + "\" (cairo or gl)");
+  if (!backend)
+    throw InputError("--backend", "", "unknown back end \"" + o.backend + "\" (cairo or gl)");
   options.backend = *backend;
   if (o.fps > 0.0) options.fps = o.fps;
   options.svg = o.svg;

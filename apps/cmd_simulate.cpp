@@ -41,8 +41,8 @@ int runSimulate(const SimulateOptions& options) {
       pipeline::trajectoryOf(scene, record, std::filesystem::path(options.scene).parent_path());
   writeFileAtomically(options.output, io::trajectoryToJson(trajectory, record).dump() + "\n");
   if (!options.quiet) {
-    std::cerr << "simulated " << scene.rods.size() << " rod(s), " << scene.duration << " s: "
-              << record.stats.steps << " steps, " << record.stats.retries << " retries, "
+    std::cerr << "simulated " << scene.rods.size() << " rod(s), " << scene.duration
+              << " s: " << record.stats.steps << " steps, " << record.stats.retries << " retries, "
               << record.stats.cpuSeconds << " s cpu, " << record.frames.size() << " frames -> "
               << options.output << "\n";
     for (const std::string& note : record.notes) std::cerr << "note: " << note << "\n";

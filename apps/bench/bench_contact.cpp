@@ -78,7 +78,8 @@ void run(benchmark::State& state, Setup setup, double friction) {
   state.SetItemsProcessed(steps);
   state.counters["contact_steps_%"] = steps ? 100.0 * double(contactSteps) / double(steps) : 0.0;
   state.counters["max_contacts"] = maxContacts;
-  state.counters["fallbacks_per_1000_steps"] = steps ? 1000.0 * double(fallbacks) / double(steps) : 0.0;
+  state.counters["fallbacks_per_1000_steps"] =
+      steps ? 1000.0 * double(fallbacks) / double(steps) : 0.0;
 }
 
 void BM_BallUnconstrained(benchmark::State& s) { run(s, Setup::Unconstrained, 0.0); }

@@ -81,7 +81,9 @@ class TableReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\n| N | super-clothoid steps/s | super-circle steps/s | rigid chain steps/s | clothoid/circle cost |\n");
+    std::printf(
+        "\n| N | super-clothoid steps/s | super-circle steps/s | rigid chain steps/s | "
+        "clothoid/circle cost |\n");
     std::printf("|---|---|---|---|---|\n");
     for (const char* n : {"1", "2", "4", "8", "10", "16", "32"}) {
       auto& r = rates_[n];

@@ -3,12 +3,13 @@
 // sequences written to disk as PNG on all cores. See docs/performance/render.md.
 //
 //   build-render/apps/bench/bench_render --benchmark_counters_tabular=true
-#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <thread>
+
+#include <benchmark/benchmark.h>
 
 #include "superclothoid/render/frame_renderer.h"
 #include "superclothoid/render/sequence.h"
@@ -71,8 +72,8 @@ void BM_BuildDrawing(benchmark::State& state) {
     FrameDrawing d = buildFrameDrawing(tr, tr.frames[i++ % kFrames], m, options, nullptr);
     benchmark::DoNotOptimize(d);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BuildDrawing)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -88,15 +89,21 @@ void BM_FrameInMemory(benchmark::State& state) {
     benchmark::DoNotOptimize(img);
   }
   state.SetLabel(state.range(0) ? "gl" : "cairo");
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FrameInMemory)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_FrameInMemory)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 void BM_PngEncode(benchmark::State& state) {
   const Trajectory& tr = scene();
   RenderOptions options;
-  const FrameDrawing d = buildFrameDrawing(tr, tr.frames[7], canvasMapping(tr, options), options, nullptr);
+  const FrameDrawing d =
+      buildFrameDrawing(tr, tr.frames[7], canvasMapping(tr, options), options, nullptr);
   const Image img = CairoRenderer().render(d);
   const auto file = std::filesystem::temp_directory_path() /
                     ("sc_bench_png_" + std::to_string(::getpid()) + ".png");
@@ -112,8 +119,8 @@ void BM_SequenceToDisk(benchmark::State& state) {
   RenderOptions options;
   options.backend = state.range(0) ? RenderBackend::Gl : RenderBackend::Cairo;
   options.threads = static_cast<int>(state.range(1));
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("sc_bench_seq_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sc_bench_seq_" + std::to_string(::getpid()));
   for (auto _ : state) {
     const SequenceResult r = renderSequence(tr, options, dir);
     benchmark::DoNotOptimize(r);

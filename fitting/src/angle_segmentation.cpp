@@ -25,8 +25,9 @@ AngleSegmentation::AngleSegmentation(const std::vector<Vec2>& points, CurveModel
     double a = std::atan2(d.y(), d.x());
     // Unwrap, but never by more than a quarter turn per step: corners were split off, so a
     // larger step is noise (a backward zigzag) and must not add a spurious full turn.
-    if (i > 0) a = previous + std::clamp(angleDifference(a, previous), -0.5 * std::numbers::pi,
-                                         0.5 * std::numbers::pi);
+    if (i > 0)
+      a = previous +
+          std::clamp(angleDifference(a, previous), -0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
     theta_[i] = a;
     previous = a;
     s_[i] = 0.5 * (knots_[i] + knots_[i + 1]);
@@ -36,7 +37,8 @@ AngleSegmentation::AngleSegmentation(const std::vector<Vec2>& points, CurveModel
   prefix_.assign(segs + 1, {});
   for (std::size_t i = 0; i < segs; ++i) {
     const double s = s_[i], t = theta_[i];
-    const std::array<double, 9> v = {1.0, s, s * s, s * s * s, s * s * s * s, t, t * s, t * s * s, t * t};
+    const std::array<double, 9> v = {1.0, s,     s * s,     s * s * s, s * s * s * s,
+                                     t,   t * s, t * s * s, t * t};
     for (int q = 0; q < 9; ++q) prefix_[i + 1][q] = prefix_[i][q] + v[q];
   }
   const std::size_t w = segs + 1;
@@ -55,7 +57,8 @@ int AngleSegmentation::maxSegments() const {
 
 Eigen::Vector3d AngleSegmentation::pieceFit(int i, int j, double* cost) const {
   std::array<double, 9> v;
-  for (int q = 0; q < 9; ++q) v[q] = prefix_[static_cast<std::size_t>(j)][q] - prefix_[static_cast<std::size_t>(i)][q];
+  for (int q = 0; q < 9; ++q)
+    v[q] = prefix_[static_cast<std::size_t>(j)][q] - prefix_[static_cast<std::size_t>(i)][q];
   Eigen::Vector3d coef = Eigen::Vector3d::Zero();
   const int d = std::min(degree_, j - i - 1);
   if (d <= 0) {
@@ -128,10 +131,12 @@ AngleBasisCurve AngleSegmentation::initialCurve(int segments) {
   bool valid = breaks.front() == 0;
   for (int k = 0; k < segments; ++k) valid = valid && breaks[k + 1] > breaks[k];
   if (!valid)
-    for (int k = 0; k <= segments; ++k) breaks[k] = static_cast<int>(std::lround(double(k) * m / segments));
+    for (int k = 0; k <= segments; ++k)
+      breaks[k] = static_cast<int>(std::lround(double(k) * m / segments));
   std::vector<double> lengths;
   for (int k = 0; k < segments; ++k)
-    lengths.push_back(knots_[static_cast<std::size_t>(breaks[k + 1])] - knots_[static_cast<std::size_t>(breaks[k])]);
+    lengths.push_back(knots_[static_cast<std::size_t>(breaks[k + 1])] -
+                      knots_[static_cast<std::size_t>(breaks[k])]);
   for (double& l : lengths) l = std::max(l, 1e-9 * knots_.back());
   // With the breaks chosen, theta(s) = theta0 + sum_j c_j G_j(s) is linear in (theta0, c): fit
   // it to the angle samples by least squares, with a small ridge on c (relative to the data
@@ -144,7 +149,8 @@ AngleBasisCurve AngleSegmentation::initialCurve(int segments) {
   Eigen::VectorXd row(cols);
   for (std::size_t i = 0; i < s_.size(); ++i) {
     row[0] = 1.0;
-    for (std::size_t j = 0; j < mc; ++j) row[static_cast<Eigen::Index>(j + 1)] = shape.basisIntegral(j, s_[i]);
+    for (std::size_t j = 0; j < mc; ++j)
+      row[static_cast<Eigen::Index>(j + 1)] = shape.basisIntegral(j, s_[i]);
     ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
     atb += row * theta_[i];
   }

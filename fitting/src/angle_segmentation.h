@@ -37,7 +37,7 @@ class AngleSegmentation {
   int minPiece_;
   std::vector<std::array<double, 9>> prefix_;  // sums of s^k (k<=4), theta s^k (k<=2), theta^2
   std::vector<double> pieceCosts_;             // (M+1) x (M+1), row i, column j
-  std::vector<std::vector<double>> cost_;            // cost_[k][j]: best k pieces on [0, j)
+  std::vector<std::vector<double>> cost_;      // cost_[k][j]: best k pieces on [0, j)
   std::vector<std::vector<int>> back_;
 };
 

@@ -7,7 +7,8 @@
 namespace sc::fitting::detail {
 using namespace sc::geometry;
 
-CurveJacobian::CurveJacobian(const AngleBasisCurve& curve, bool closed, const std::vector<Moments>& full)
+CurveJacobian::CurveJacobian(const AngleBasisCurve& curve, bool closed,
+                             const std::vector<Moments>& full)
     : curve_(curve), closed_(closed), full_(full) {
   // The element end tangents (start tangents for polylines) that every later point uses:
   // one sincos per element instead of one per element and point.
@@ -37,7 +38,8 @@ CurveJacobian::CurveJacobian(const AngleBasisCurve& curve, bool closed, const st
       if (e > 0) a += riseFull(e - 1);
       coordAffine_[e] = {a, g};
       const double mean = 0.5 * (k[e] + k[e + 1]);
-      const Vec2 d = tangents_[e] - ((k[e + 1] - k[e]) / (2.0 * l * l)) * perp(f.t2) - mean * perp(nodes[e + 1]);
+      const Vec2 d = tangents_[e] - ((k[e + 1] - k[e]) / (2.0 * l * l)) * perp(f.t2) -
+                     mean * perp(nodes[e + 1]);
       lengthAffine_[e] = {l * d, l * mean};
     } else {
       coordAffine_[e] = {perp(f.t1) - l * perp(nodes[e + 1]), l};
@@ -51,7 +53,8 @@ std::size_t CurveJacobian::coordinateParams() const {
   return (closed_ && curve_.model() == CurveModel::Clothoid) ? m - 1 : m;
 }
 
-void CurveJacobian::position(std::size_t ep, double u, bool atEnd, const Vec2& r, const Moments& part,
+void CurveJacobian::position(std::size_t ep, double u, bool atEnd, const Vec2& r,
+                             const Moments& part,
                              Eigen::Ref<Eigen::Matrix<double, 2, Eigen::Dynamic>> jac) const {
   const AngleBasisCurve& c = curve_;
   const std::size_t m = c.coordinateCount();
@@ -167,8 +170,8 @@ void unpackShape(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, b
     lengths[e] = std::exp(p[static_cast<Eigen::Index>(3 + stored + e)]);
 }
 
-AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
-                                 std::size_t elements) {
+AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model,
+                                 bool closed, std::size_t elements) {
   std::vector<double> lengths, coords;
   unpackShape(p, model, closed, elements, lengths, coords);
   return AngleBasisCurve(model, Vec2(p[0], p[1]), p[2], std::move(lengths), std::move(coords));
@@ -180,7 +183,8 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> footJacobian(const AngleBasisCurve& cur
   const CurveJacobian cj(curve, closed, full);
   Eigen::Matrix<double, 2, Eigen::Dynamic> jac(2, static_cast<Eigen::Index>(cj.parameterCount()));
   const Vec2 r = curve.element(element).position(u);
-  const Moments part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(element), u);
+  const Moments part =
+      curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(element), u);
   cj.position(element, u, atEnd, r, part, jac);
   return jac;
 }

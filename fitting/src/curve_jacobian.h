@@ -25,8 +25,8 @@ namespace sc::fitting::detail {
 using namespace sc::geometry;
 
 Eigen::VectorXd packParameters(const AngleBasisCurve& curve, bool closed);
-AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
-                                 std::size_t elements);
+AngleBasisCurve unpackParameters(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model,
+                                 bool closed, std::size_t elements);
 // The lengths and coordinates of p (unpackParameters without the curve), into reused vectors.
 void unpackShape(const Eigen::Ref<const Eigen::VectorXd>& p, CurveModel model, bool closed,
                  std::size_t elements, std::vector<double>& lengths, std::vector<double>& coords);

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <iomanip>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -179,7 +179,8 @@ std::vector<Vec2> runMeans(const std::vector<Vec2>& raw, int count, double* run)
 // Fit one corner-free piece in its own normalized frame: `raw` are its input points (the
 // errors are reported on them), `noise` the stroke's estimated noise level (the
 // model-selection floor).
-PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool closed, double noise) {
+PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool closed,
+                  double noise) {
   PieceFit out;
   // The fit points. A sparse stroke is fitted on its own points (interpolating would put
   // points on its chords, off the curve). A dense one is resampled by arc length, or, where
@@ -238,8 +239,8 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
   // points but not on all of them continues the scan there.
   ScanResult scan;
   bool chosen = false;
-  const bool coarse = !average && options.segments == 0 &&
-                      static_cast<int>(fitPoints.size()) >= 2 * kScanPoints;
+  const bool coarse =
+      !average && options.segments == 0 && static_cast<int>(fitPoints.size()) >= 2 * kScanPoints;
   if (coarse) {
     const std::vector<Vec2> scanPoints = resample(normalized(raw), kScanPoints);
     const ScanResult c = scanSegments(scanPoints, options, settings, target, fitNoise, first,
@@ -281,7 +282,8 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
 }  // namespace
 
 std::string FitOptions::validate() const {
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fieldError("tolerance", "finite and > 0", tolerance);
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance))
+    return fieldError("tolerance", "finite and > 0", tolerance);
   if (segments < 0) return fieldError("segments", ">= 0", segments);
   if (maxSegments < 1) return fieldError("maxSegments", ">= 1", maxSegments);
   if (!(cornerAngleDegrees > 0.0 && cornerAngleDegrees <= 180.0))
@@ -321,7 +323,8 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
   for (const Vec2& p : input) box.extend(p);
   const double diagonal = (box.max - box.min).norm();
   // Near-repeated: closer than rounding noise of the stroke's own size.
-  const double minSpacing = 1e-9 * std::max({diagonal, box.max.cwiseAbs().maxCoeff(), box.min.cwiseAbs().maxCoeff()});
+  const double minSpacing =
+      1e-9 * std::max({diagonal, box.max.cwiseAbs().maxCoeff(), box.min.cwiseAbs().maxCoeff()});
   std::vector<Vec2> points = dropRepeatedPoints(input, minSpacing);
   if (points.size() < 2 || !(diagonal > 0.0)) {
     fit.status = FitStatus::Skipped;
@@ -349,10 +352,10 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
     std::vector<int> found;
     if (!options.detectCorners || pts.size() < 3) return found;
     const double len = cumulativeLength(pts).back();
-    const double window = std::min(std::max({0.03 * len, 15.0 * fit.noiseLevel, 2.0 * options.tolerance}),
-                                   0.2 * len);
-    return detectCorners(pts, window, options.cornerAngleDegrees * std::numbers::pi / 180.0, isClosed,
-                         fit.noiseLevel);
+    const double window =
+        std::min(std::max({0.03 * len, 15.0 * fit.noiseLevel, 2.0 * options.tolerance}), 0.2 * len);
+    return detectCorners(pts, window, options.cornerAngleDegrees * std::numbers::pi / 180.0,
+                         isClosed, fit.noiseLevel);
   };
   Denoised smooth = denoise(points, clusterSpan);
   std::vector<int> corners = findCorners(smooth.points, closed);
@@ -430,8 +433,8 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
     fit.message = m.str();
   } else if (!allMet) {
     fit.status = FitStatus::ToleranceNotMet;
-    fit.message = "RMS above the target with " + std::to_string(options.maxSegments) +
-                  " segments per piece";
+    fit.message =
+        "RMS above the target with " + std::to_string(options.maxSegments) + " segments per piece";
   }
   return fit;
 }

@@ -78,7 +78,8 @@ bool crossNode(const AngleBasisCurve& curve, double delta, CurvePoint& q, Moment
     return false;
   }
   const ClothoidElement& el = curve.element(at.element);
-  if (!(part != nullptr ? stepWithin<true>(el, rest, at, m) : stepWithin<false>(el, rest, at, m))) return false;
+  if (!(part != nullptr ? stepWithin<true>(el, rest, at, m) : stepWithin<false>(el, rest, at, m)))
+    return false;
   q = at;
   if (part != nullptr) *part = m;
   return true;
@@ -111,13 +112,16 @@ CurvePoint refineFoot(const AngleBasisCurve& curve, const Vec2& p, CurvePoint q,
       jumped = true;
     }
     const ClothoidElement& now = curve.element(q.element);
-    const double remaining = delta * delta * (std::abs(now.curvatureAt(q.u)) +
-                                              std::abs(now.curvatureSlope) * (d.norm() + std::abs(delta)));
+    const double remaining = delta * delta *
+                             (std::abs(now.curvatureAt(q.u)) +
+                              std::abs(now.curvatureSlope) * (d.norm() + std::abs(delta)));
     if (remaining <= kConvergedStep * total) break;
   }
   if (part != nullptr && jumped) {
     if (partStale != nullptr) *partStale = true;
-    else *part = curve.model() == CurveModel::Polyline ? Moments{} : tangentMoments(curve.element(q.element), q.u);
+    else
+      *part = curve.model() == CurveModel::Polyline ? Moments{}
+                                                    : tangentMoments(curve.element(q.element), q.u);
   }
   q.clamped = s <= 0.0 || s >= total;
   return q;
@@ -128,7 +132,8 @@ std::vector<CurvePoint> projectFeet(const AngleBasisCurve& curve, const std::vec
   std::vector<CurvePoint> out(points.size());
   const double total = curve.length();
   if (curve.model() == CurveModel::Polyline) {
-    for (std::size_t i = 1; i + 1 < points.size(); ++i) out[i] = projectFoot(curve, points[i], s[i], iterations);
+    for (std::size_t i = 1; i + 1 < points.size(); ++i)
+      out[i] = projectFoot(curve, points[i], s[i], iterations);
     return out;
   }
   const auto& nodes = curve.nodeAbscissae();

@@ -48,9 +48,11 @@ class SolverAdapter {
     if (accepted_ > 0) {
       const double gain = last_ - cost;
       if (gain <= functionTolerance_ * last_) stop_ = Stop::Converged;
-      else if (hopelessCost_ > 0.0 && trials_ >= 3 && cost > hopelessCost_ && gain < kHopelessGain * cost)
+      else if (hopelessCost_ > 0.0 && trials_ >= 3 && cost > hopelessCost_ &&
+               gain < kHopelessGain * cost)
         stop_ = Stop::Hopeless;
-      if (stop_ != Stop::None) std::fill_n(jacobian, static_cast<std::size_t>(rows) * NumParameters(), 0.0);
+      if (stop_ != Stop::None)
+        std::fill_n(jacobian, static_cast<std::size_t>(rows) * NumParameters(), 0.0);
     }
     last_ = cost;
     ++accepted_;

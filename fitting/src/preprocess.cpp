@@ -24,7 +24,8 @@ std::vector<Vec2> dropRepeatedPoints(const std::vector<Vec2>& points, double min
 
 std::vector<double> cumulativeLength(const std::vector<Vec2>& points) {
   std::vector<double> s(points.size(), 0.0);
-  for (std::size_t i = 1; i < points.size(); ++i) s[i] = s[i - 1] + (points[i] - points[i - 1]).norm();
+  for (std::size_t i = 1; i < points.size(); ++i)
+    s[i] = s[i - 1] + (points[i] - points[i - 1]).norm();
   return s;
 }
 
@@ -128,9 +129,8 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
     if (narrow <= 0.8 * angle) continue;
     // The vertex stands out of the chord by more than the noise could push it.
     const Vec2 chord = b - a;
-    const double offset = chord.norm() > 0.0
-                              ? std::abs(perp(chord.normalized()).dot(p - a))
-                              : (p - a).norm();
+    const double offset =
+        chord.norm() > 0.0 ? std::abs(perp(chord.normalized()).dot(p - a)) : (p - a).norm();
     if (offset <= 5.0 * noise) continue;
     // The vertex itself must turn: a corner sits on a vertex of the polyline.
     turn[k] = narrow;

@@ -62,7 +62,8 @@ Sketch readSketch(const std::filesystem::path& file) {
     text << in.rdbuf();
     return parseSvg(text.str(), file.string());
   }
-  throw InputError(file.string(), "", "unknown sketch format '" + ext + "' (expected .json or .svg)");
+  throw InputError(file.string(), "",
+                   "unknown sketch format '" + ext + "' (expected .json or .svg)");
 }
 
 }  // namespace sc::fitting

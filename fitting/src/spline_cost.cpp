@@ -45,8 +45,9 @@ double signedDistance(const CurvePoint& q, const Vec2& point) {
 
 }  // namespace
 
-SplineCost::SplineCost(const std::vector<Vec2>& points, CurveModel model, bool closed, std::size_t elements,
-                       std::size_t parameters, double turns, std::vector<double> feet, bool fixedFeet)
+SplineCost::SplineCost(const std::vector<Vec2>& points, CurveModel model, bool closed,
+                       std::size_t elements, std::size_t parameters, double turns,
+                       std::vector<double> feet, bool fixedFeet)
     : fixedFeet_(fixedFeet),
       points_(points),
       model_(model),
@@ -109,8 +110,9 @@ bool SplineCost::evaluate(const double* parameters, double* residuals, double* j
     }
     sweepPoints(curve);
     for (std::size_t i = 1; i + 1 < np && !fixedFeet_; ++i) {
-      foot_[i] = model_ == CurveModel::Polyline ? projectFoot(curve, points_[i], warm_[i], 4)
-                                                : refineFoot(curve, points_[i], foot_[i], 4, &part_[i], &full_, &stale_[i]);
+      foot_[i] = model_ == CurveModel::Polyline
+                     ? projectFoot(curve, points_[i], warm_[i], 4)
+                     : refineFoot(curve, points_[i], foot_[i], 4, &part_[i], &full_, &stale_[i]);
       feet_[i] = foot_[i].s(curve);
     }
     if (!fixedFeet_) feet_[np - 1] = total;
@@ -263,8 +265,8 @@ void SplineCost::closureJacobian(const AngleBasisCurve& curve, const CurveJacobi
   Eigen::RowVectorXd a(static_cast<Eigen::Index>(parameters_));
   cj.endAngle(a);
   a[2] = 0.0;
-  jac.row(row + 2) = closeAngle ? Eigen::RowVectorXd(kClosureWeight * a)
-                                : Eigen::RowVectorXd::Zero(a.size());
+  jac.row(row + 2) =
+      closeAngle ? Eigen::RowVectorXd(kClosureWeight * a) : Eigen::RowVectorXd::Zero(a.size());
 }
 
 }  // namespace sc::fitting::detail

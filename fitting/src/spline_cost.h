@@ -41,7 +41,8 @@ class SplineCost final : public LeastSquaresProblem {
   // (feet_ in curve units) and the residuals are normal distances. `points` must outlive the
   // cost; `parameters` is the size of p.
   SplineCost(const std::vector<Vec2>& points, CurveModel model, bool closed, std::size_t elements,
-             std::size_t parameters, double turns, std::vector<double> feet, bool fixedFeet = false);
+             std::size_t parameters, double turns, std::vector<double> feet,
+             bool fixedFeet = false);
 
   int NumResiduals() const override { return rows_; }
   int NumParameters() const override { return static_cast<int>(parameters_); }

@@ -34,8 +34,8 @@ AngleBasisCurve projectClosure(const AngleBasisCurve& start, double turns) {
   const std::size_t elements = curve.elementCount();
   for (int it = 0; it < 8; ++it) {
     const Vec2 gap = curve.nodePositions().back() - curve.origin();
-    const double turn = curve.nodeAngle(elements) - curve.startAngle() -
-                        2.0 * std::numbers::pi * turns;
+    const double turn =
+        curve.nodeAngle(elements) - curve.startAngle() - 2.0 * std::numbers::pi * turns;
     const bool closeAngle = curve.model() != CurveModel::Polyline;
     const Eigen::Vector3d g(gap.x(), gap.y(), closeAngle ? turn : 0.0);
     if (g.norm() < 1e-14) break;
@@ -44,7 +44,8 @@ AngleBasisCurve projectClosure(const AngleBasisCurve& start, double turns) {
     const Eigen::Index np = static_cast<Eigen::Index>(cj.parameterCount());
     Eigen::MatrixXd jg = Eigen::MatrixXd::Zero(3, np);
     Eigen::Matrix<double, 2, Eigen::Dynamic> pj(2, np);
-    cj.position(elements - 1, curve.lengths().back(), true, curve.nodePositions().back(), full.back(), pj);
+    cj.position(elements - 1, curve.lengths().back(), true, curve.nodePositions().back(),
+                full.back(), pj);
     jg.topRows(2) = pj;
     Eigen::RowVectorXd a(np);
     cj.endAngle(a);
@@ -75,13 +76,14 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   std::vector<double> feet = cumulativeLength(points);
   double turns = 0.0;
   if (settings.closed) {
-    turns = std::round((initial.nodeAngle(elements) - initial.startAngle()) /
-                       (2.0 * std::numbers::pi));
+    turns =
+        std::round((initial.nodeAngle(elements) - initial.startAngle()) / (2.0 * std::numbers::pi));
   }
   int iterations = 0;
   SplineFitEnd end = SplineFitEnd::Failed;  // until the projected-feet solve runs
   // The hopeless rule's cost: 1/2 sum r^2 over the points' residuals at RMS stopAboveRms.
-  const double hopelessCost = 0.5 * settings.stopAboveRms * settings.stopAboveRms * static_cast<double>(points.size());
+  const double hopelessCost =
+      0.5 * settings.stopAboveRms * settings.stopAboveRms * static_cast<double>(points.size());
 
   // Phase 1: fixed feet (fractions of the length), alternated with re-projection. Robust far
   // from the optimum: the curve must visit the points in order, so it cannot loop or stretch.
@@ -92,7 +94,10 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     SplineCost fixed(points, settings.model, settings.closed, elements,
                      static_cast<std::size_t>(p.size()), turns, phi, true);
     if (!evaluates(fixed, p)) break;
-    iterations += solveLeastSquares(fixed, p, {settings.alternationIterations, settings.functionTolerance, hopelessCost}).iterations;
+    iterations +=
+        solveLeastSquares(
+            fixed, p, {settings.alternationIterations, settings.functionTolerance, hopelessCost})
+            .iterations;
     // Its result is a curve of finite points, which the projected cost evaluates too.
     startEvaluates = true;
     AngleBasisCurve curve;
@@ -120,7 +125,8 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // RMS of the projected-feet phase's start (the phase-1 curve), when it ran.
   double startRms = -1.0;
   if (startEvaluates || evaluates(cost, p)) {
-    const SolveOutcome outcome = solveLeastSquares(cost, p, {settings.maxIterations, settings.functionTolerance, hopelessCost});
+    const SolveOutcome outcome = solveLeastSquares(
+        cost, p, {settings.maxIterations, settings.functionTolerance, hopelessCost});
     iterations += outcome.iterations;
     switch (outcome.end) {
       case SolveEnd::Converged: end = SplineFitEnd::Converged; break;
@@ -147,7 +153,8 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
     const std::vector<CurvePoint> projected = projectFeet(out.curve, points, s, 8);
     double sum = 0.0, worst = 0.0;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      const CurvePoint q = i > 0 && i + 1 < points.size() ? projected[i] : pointAt(out.curve, i == 0 ? 0.0 : total);
+      const CurvePoint q =
+          i > 0 && i + 1 < points.size() ? projected[i] : pointAt(out.curve, i == 0 ? 0.0 : total);
       const double d = (q.r - points[i]).norm();
       sum += d * d;
       worst = std::max(worst, d);
@@ -165,13 +172,15 @@ SplineFitResult fitSpline(const std::vector<Vec2>& points, const AngleBasisCurve
   // the length, phase 1's own errors need not be measured.
   // (Open curves: phase 1's length is the sum of its element lengths, exp of the parameters.)
   if (secondOk && !settings.closed && result.rms <= startRms * (1.0 - 1e-6)) {
-    const double firstLength = afterPhase1.tail(static_cast<Eigen::Index>(elements)).array().exp().sum();
+    const double firstLength =
+        afterPhase1.tail(static_cast<Eigen::Index>(elements)).array().exp().sum();
     if (std::abs(result.curve.length() - firstLength) <= 0.1 * firstLength) return result;
   }
   SplineFitResult first = result;
   const bool firstOk = finish(afterPhase1, phi, first);
-  if (firstOk && (!secondOk || !(result.rms <= first.rms) ||
-                  std::abs(result.curve.length() - first.curve.length()) > 0.1 * first.curve.length())) {
+  if (firstOk &&
+      (!secondOk || !(result.rms <= first.rms) ||
+       std::abs(result.curve.length() - first.curve.length()) > 0.1 * first.curve.length())) {
     first.iterations = result.iterations;
     first.end = SplineFitEnd::FixedFeet;
     return first;

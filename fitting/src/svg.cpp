@@ -57,12 +57,14 @@ class SvgReader {
                        std::string("XML error: ") + parsed.description());
     const pugi::xml_node root = doc.document_element();
     if (localName(root) != "svg")
-      throw InputError(source_, "<" + std::string(root.name()) + ">", "the root element is not <svg>");
+      throw InputError(source_, "<" + std::string(root.name()) + ">",
+                       "the root element is not <svg>");
     Affine canvas;
     const std::string rootWhere = "svg";
     std::optional<double> width, height;
     if (auto w = root.attribute("width")) width = length(w.value(), rootWhere + " attribute width");
-    if (auto h = root.attribute("height")) height = length(h.value(), rootWhere + " attribute height");
+    if (auto h = root.attribute("height"))
+      height = length(h.value(), rootWhere + " attribute height");
     if (auto vb = root.attribute("viewBox")) {
       const std::vector<double> v = numberList(vb.value(), rootWhere + " attribute viewBox");
       if (v.size() != 4 || !(v[2] > 0.0) || !(v[3] > 0.0))
@@ -94,9 +96,11 @@ class SvgReader {
   // ---- numbers ------------------------------------------------------------------------
 
   // Scan one SVG number at text[pos...]; returns false when none is there.
-  bool scanNumber(std::string_view text, std::size_t& pos, double& value, const std::string& where) const {
+  bool scanNumber(std::string_view text, std::size_t& pos, double& value,
+                  const std::string& where) const {
     std::size_t i = pos;
-    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',')) ++i;
+    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ','))
+      ++i;
     const std::size_t start = i;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
     std::size_t digits = 0;
@@ -129,13 +133,16 @@ class SvgReader {
     std::size_t pos = 0;
     double v;
     while (scanNumber(text, pos, v, where)) out.push_back(v);
-    while (pos < text.size() && (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ',')) ++pos;
+    while (pos < text.size() &&
+           (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ','))
+      ++pos;
     if (pos != text.size())
       fail(where, "unexpected '" + std::string(text.substr(pos, 12)) + "' in a list of numbers");
     return out;
   }
 
-  double number(const pugi::xml_node& node, const char* attr, const std::string& where, double fallback) const {
+  double number(const pugi::xml_node& node, const char* attr, const std::string& where,
+                double fallback) const {
     const pugi::xml_attribute a = node.attribute(attr);
     if (!a) return fallback;
     return length(a.value(), where + " attribute " + attr);
@@ -145,14 +152,18 @@ class SvgReader {
   double length(std::string_view text, const std::string& where) const {
     std::size_t pos = 0;
     double v;
-    if (!scanNumber(text, pos, v, where)) fail(where, "expected a number, got '" + std::string(text) + "'");
+    if (!scanNumber(text, pos, v, where))
+      fail(where, "expected a number, got '" + std::string(text) + "'");
     std::string unit(text.substr(pos));
-    unit.erase(std::remove_if(unit.begin(), unit.end(), [](unsigned char c) { return std::isspace(c); }), unit.end());
+    unit.erase(
+        std::remove_if(unit.begin(), unit.end(), [](unsigned char c) { return std::isspace(c); }),
+        unit.end());
     static const std::map<std::string, double> kUnits = {
-        {"", 1.0}, {"px", 1.0}, {"pt", 96.0 / 72.0}, {"pc", 16.0}, {"mm", 96.0 / 25.4},
-        {"cm", 96.0 / 2.54}, {"in", 96.0}};
+        {"", 1.0},           {"px", 1.0},         {"pt", 96.0 / 72.0}, {"pc", 16.0},
+        {"mm", 96.0 / 25.4}, {"cm", 96.0 / 2.54}, {"in", 96.0}};
     const auto it = kUnits.find(unit);
-    if (it == kUnits.end()) fail(where, "unsupported unit '" + unit + "' (expected px, pt, pc, mm, cm or in)");
+    if (it == kUnits.end())
+      fail(where, "unsupported unit '" + unit + "' (expected px, pt, pc, mm, cm or in)");
     return v * it->second;
   }
 
@@ -162,13 +173,16 @@ class SvgReader {
     Affine total;
     std::size_t pos = 0;
     auto skipSpace = [&] {
-      while (pos < text.size() && (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ',')) ++pos;
+      while (pos < text.size() &&
+             (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ','))
+        ++pos;
     };
     while (true) {
       skipSpace();
       if (pos >= text.size()) break;
       std::size_t nameEnd = pos;
-      while (nameEnd < text.size() && std::isalpha(static_cast<unsigned char>(text[nameEnd]))) ++nameEnd;
+      while (nameEnd < text.size() && std::isalpha(static_cast<unsigned char>(text[nameEnd])))
+        ++nameEnd;
       const std::string name(text.substr(pos, nameEnd - pos));
       pos = nameEnd;
       skipSpace();
@@ -205,7 +219,8 @@ class SvgReader {
         need({1});
         t.a << 1.0, 0.0, std::tan(v[0] * deg), 1.0;
       } else {
-        fail(where, "unknown transform '" + name + "' (expected matrix, translate, scale, rotate, skewX, skewY)");
+        fail(where, "unknown transform '" + name +
+                        "' (expected matrix, translate, scale, rotate, skewX, skewY)");
       }
       if (!t.a.allFinite() || !t.b.allFinite()) fail(where, name + "() is not finite");
       total = total.then(t);
@@ -214,8 +229,11 @@ class SvgReader {
   }
 
   static std::optional<std::string> colour(std::string value) {
-    value.erase(std::remove_if(value.begin(), value.end(), [](unsigned char c) { return std::isspace(c); }), value.end());
-    std::transform(value.begin(), value.end(), value.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    value.erase(
+        std::remove_if(value.begin(), value.end(), [](unsigned char c) { return std::isspace(c); }),
+        value.end());
+    std::transform(value.begin(), value.end(), value.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     auto hex = [](int v) {
       static const char* digits = "0123456789abcdef";
       return std::string{digits[(v >> 4) & 15], digits[v & 15]};
@@ -238,11 +256,13 @@ class SvgReader {
       return std::nullopt;
     }
     static const std::map<std::string, std::string> kNamed = {
-        {"black", "#000000"}, {"white", "#ffffff"}, {"red", "#ff0000"}, {"green", "#008000"},
-        {"blue", "#0000ff"}, {"gray", "#808080"}, {"grey", "#808080"}, {"brown", "#a52a2a"},
-        {"orange", "#ffa500"}, {"yellow", "#ffff00"}, {"purple", "#800080"}, {"pink", "#ffc0cb"},
+        {"black", "#000000"},     {"white", "#ffffff"},       {"red", "#ff0000"},
+        {"green", "#008000"},     {"blue", "#0000ff"},        {"gray", "#808080"},
+        {"grey", "#808080"},      {"brown", "#a52a2a"},       {"orange", "#ffa500"},
+        {"yellow", "#ffff00"},    {"purple", "#800080"},      {"pink", "#ffc0cb"},
         {"darkgreen", "#006400"}, {"forestgreen", "#228b22"}, {"olive", "#808000"},
-        {"navy", "#000080"}, {"maroon", "#800000"}, {"teal", "#008080"}, {"silver", "#c0c0c0"}};
+        {"navy", "#000080"},      {"maroon", "#800000"},      {"teal", "#008080"},
+        {"silver", "#c0c0c0"}};
     const auto it = kNamed.find(value);
     if (it != kNamed.end()) return it->second;
     return std::nullopt;
@@ -285,7 +305,8 @@ class SvgReader {
   void addPoints(std::size_t count) {
     total_ += count;
     if (total_ > kMaxPointsPerDocument)
-      fail(current_, "more than " + std::to_string(kMaxPointsPerDocument) + " points after flattening");
+      fail(current_,
+           "more than " + std::to_string(kMaxPointsPerDocument) + " points after flattening");
   }
 
   static int piecesFor(double bound, double tol) {
@@ -294,7 +315,8 @@ class SvgReader {
     return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(kMaxPiecesPerCurve)));
   }
 
-  void cubic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3, double tol) {
+  void cubic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3,
+             double tol) {
     // |B''| <= 6 max(|p0 - 2p1 + p2|, |p1 - 2p2 + p3|); chord error <= |B''| / (8 n^2).
     const double m = 6.0 * std::max((p0 - 2 * p1 + p2).norm(), (p1 - 2 * p2 + p3).norm());
     const int n = piecesFor(m / 8.0, tol);
@@ -305,7 +327,8 @@ class SvgReader {
     }
   }
 
-  void quadratic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2, double tol) {
+  void quadratic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2,
+                 double tol) {
     const double m = 2.0 * (p0 - 2 * p1 + p2).norm();
     const int n = piecesFor(m / 8.0, tol);
     addPoints(static_cast<std::size_t>(n));
@@ -363,7 +386,8 @@ class SvgReader {
     for (int i = 1; i <= n; ++i) {
       const double t = theta1 + dtheta * i / n;
       const Vec2 e(rx * std::cos(t), ry * std::sin(t));
-      out.push_back(i == n ? p1 : Vec2(centre + Vec2(c * e.x() - s * e.y(), s * e.x() + c * e.y())));
+      out.push_back(i == n ? p1
+                           : Vec2(centre + Vec2(c * e.x() - s * e.y(), s * e.x() + c * e.y())));
     }
   }
 
@@ -379,7 +403,8 @@ class SvgReader {
     stroke.closed = closed;
     stroke.color = st.stroke;
     if (st.width) stroke.width = *st.width * std::sqrt(std::abs(xf.a.determinant()));
-    if (stroke.width && !(*stroke.width > 0.0 && std::isfinite(*stroke.width))) stroke.width.reset();
+    if (stroke.width && !(*stroke.width > 0.0 && std::isfinite(*stroke.width)))
+      stroke.width.reset();
     for (const Vec2& p : stroke.points)
       if (!p.allFinite()) fail(current_, "a transformed point is not finite");
     sketch_.strokes.push_back(std::move(stroke));
@@ -394,7 +419,8 @@ class SvgReader {
     Vec2 pen(0, 0), start(0, 0), lastControl(0, 0);
     char lastCommand = 0;
     auto flush = [&] {
-      emit(std::move(current), closed, xf, st, subpath == 0 ? name : name + "." + std::to_string(subpath));
+      emit(std::move(current), closed, xf, st,
+           subpath == 0 ? name : name + "." + std::to_string(subpath));
       if (current.size() >= 2 || true) ++subpath;
       current.clear();
       closed = false;
@@ -402,11 +428,14 @@ class SvgReader {
     std::size_t pos = 0;
     char command = 0;
     auto read = [&](double& v) {
-      if (!scanNumber(d, pos, v, where)) fail(where, std::string("command ") + command + " expects more numbers");
+      if (!scanNumber(d, pos, v, where))
+        fail(where, std::string("command ") + command + " expects more numbers");
     };
     auto readFlag = [&](bool& flag) {
-      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ',')) ++pos;
-      if (pos >= d.size() || (d[pos] != '0' && d[pos] != '1')) fail(where, "arc flag must be 0 or 1");
+      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ','))
+        ++pos;
+      if (pos >= d.size() || (d[pos] != '0' && d[pos] != '1'))
+        fail(where, "arc flag must be 0 or 1");
       flag = d[pos] == '1';
       ++pos;
     };
@@ -417,7 +446,8 @@ class SvgReader {
       }
     };
     while (true) {
-      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ',')) ++pos;
+      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ','))
+        ++pos;
       if (pos >= d.size()) break;
       const char c = d[pos];
       if (std::isalpha(static_cast<unsigned char>(c))) {
@@ -475,7 +505,8 @@ class SvgReader {
           double v[6];
           for (double& x : v) read(x);
           ensureStarted();
-          const Vec2 p1 = base + Vec2(v[0], v[1]), p2 = base + Vec2(v[2], v[3]), p3 = base + Vec2(v[4], v[5]);
+          const Vec2 p1 = base + Vec2(v[0], v[1]), p2 = base + Vec2(v[2], v[3]),
+                     p3 = base + Vec2(v[4], v[5]);
           cubic(current, pen, p1, p2, p3, tol);
           lastControl = p2;
           pen = p3;
@@ -485,7 +516,8 @@ class SvgReader {
           double v[4];
           for (double& x : v) read(x);
           ensureStarted();
-          const char prev = static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
+          const char prev =
+              static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
           const Vec2 p1 = (prev == 'C' || prev == 'S') ? Vec2(2 * pen - lastControl) : pen;
           const Vec2 p2 = base + Vec2(v[0], v[1]), p3 = base + Vec2(v[2], v[3]);
           cubic(current, pen, p1, p2, p3, tol);
@@ -507,7 +539,8 @@ class SvgReader {
           double v[2];
           for (double& x : v) read(x);
           ensureStarted();
-          const char prev = static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
+          const char prev =
+              static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
           const Vec2 p1 = (prev == 'Q' || prev == 'T') ? Vec2(2 * pen - lastControl) : pen;
           const Vec2 p2 = base + Vec2(v[0], v[1]);
           quadratic(current, pen, p1, p2, tol);
@@ -543,8 +576,7 @@ class SvgReader {
           pen = start;
           break;
         }
-        default:
-          fail(where, "unknown path command '" + std::string(1, command) + "'");
+        default: fail(where, "unknown path command '" + std::string(1, command) + "'");
       }
       lastCommand = command;
     }
@@ -552,19 +584,24 @@ class SvgReader {
   }
 
   std::vector<Vec2> pointsAttribute(const pugi::xml_node& node, const std::string& where) {
-    const std::vector<double> v = numberList(node.attribute("points").value(), where + " attribute points");
-    if (v.size() % 2 != 0) fail(where + " attribute points", "expected an even count of numbers, got " + std::to_string(v.size()));
+    const std::vector<double> v =
+        numberList(node.attribute("points").value(), where + " attribute points");
+    if (v.size() % 2 != 0)
+      fail(where + " attribute points",
+           "expected an even count of numbers, got " + std::to_string(v.size()));
     addPoints(v.size() / 2);
     std::vector<Vec2> out;
     for (std::size_t i = 0; i + 1 < v.size(); i += 2) out.emplace_back(v[i], v[i + 1]);
     return out;
   }
 
-  std::vector<Vec2> ellipse(const Vec2& c, double rx, double ry, double tol, const std::string& where) {
+  std::vector<Vec2> ellipse(const Vec2& c, double rx, double ry, double tol,
+                            const std::string& where) {
     if (!(rx > 0.0) || !(ry > 0.0)) fail(where, "radius must be > 0");
     const double r = std::max(rx, ry);
     const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    const int n = static_cast<int>(std::clamp(std::ceil(2.0 * std::numbers::pi / step), 8.0, double(kMaxPiecesPerCurve)));
+    const int n = static_cast<int>(
+        std::clamp(std::ceil(2.0 * std::numbers::pi / step), 8.0, double(kMaxPiecesPerCurve)));
     addPoints(static_cast<std::size_t>(n) + 1);
     std::vector<Vec2> out;
     for (int i = 0; i <= n; ++i) {
@@ -575,13 +612,15 @@ class SvgReader {
   }
 
   void walk(const pugi::xml_node& node, const Affine& parent, const Style& parentStyle, int depth) {
-    if (depth > kMaxDepth) fail(current_, "elements nested deeper than " + std::to_string(kMaxDepth));
+    if (depth > kMaxDepth)
+      fail(current_, "elements nested deeper than " + std::to_string(kMaxDepth));
     for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling()) {
       if (child.type() != pugi::node_element) continue;
       const std::string tag = localName(child);
-      static const char* kSkipped[] = {"defs", "clipPath", "mask", "symbol", "marker", "pattern",
-                                       "metadata", "title", "desc", "style", "text", "script",
-                                       "linearGradient", "radialGradient", "filter", "image"};
+      static const char* kSkipped[] = {"defs",           "clipPath",       "mask",     "symbol",
+                                       "marker",         "pattern",        "metadata", "title",
+                                       "desc",           "style",          "text",     "script",
+                                       "linearGradient", "radialGradient", "filter",   "image"};
       if (std::find(std::begin(kSkipped), std::end(kSkipped), tag) != std::end(kSkipped)) continue;
       const int ordinal = ++counts_[tag];
       std::string where = tag + "#" + std::to_string(ordinal);
@@ -590,7 +629,8 @@ class SvgReader {
       current_ = where;
       const std::string name = id.empty() ? tag + std::to_string(ordinal) : id;
       Affine xf = parent;
-      if (auto t = child.attribute("transform")) xf = parent.then(transform(t.value(), where + " attribute transform"));
+      if (auto t = child.attribute("transform"))
+        xf = parent.then(transform(t.value(), where + " attribute transform"));
       const Style st = style(child, parentStyle, where);
       const double tol = kSvgFlatteningTolerance / std::max(xf.maxScale(), 1e-300);
       if (tag == "g" || tag == "svg" || tag == "a" || tag == "switch") {
@@ -609,19 +649,22 @@ class SvgReader {
         emit({a, b}, false, xf, st, name);
       } else if (tag == "rect") {
         const double x = number(child, "x", where, 0.0), y = number(child, "y", where, 0.0);
-        const double w = number(child, "width", where, 0.0), h = number(child, "height", where, 0.0);
+        const double w = number(child, "width", where, 0.0),
+                     h = number(child, "height", where, 0.0);
         if (!(w > 0.0) || !(h > 0.0)) continue;  // SVG: a zero-size rect is not rendered
         addPoints(5);
         emit({{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}, {x, y}}, true, xf, st, name);
       } else if (tag == "circle") {
         const double r = number(child, "r", where, 0.0);
         if (!(r > 0.0)) continue;
-        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, r, r, tol, where),
+        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, r, r, tol,
+                     where),
              true, xf, st, name);
       } else if (tag == "ellipse") {
         const double rx = number(child, "rx", where, 0.0), ry = number(child, "ry", where, 0.0);
         if (!(rx > 0.0) || !(ry > 0.0)) continue;
-        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, rx, ry, tol, where),
+        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, rx, ry,
+                     tol, where),
              true, xf, st, name);
       }
       // Other elements draw no strokes.

@@ -13,7 +13,8 @@ Moments tangentMoments(const ClothoidElement& el, double u) {
 std::vector<Moments> elementMoments(const AngleBasisCurve& curve) {
   std::vector<Moments> full(curve.elementCount());
   if (curve.model() != CurveModel::Polyline)
-    for (std::size_t e = 0; e < full.size(); ++e) full[e] = tangentMoments(curve.element(e), curve.lengths()[e]);
+    for (std::size_t e = 0; e < full.size(); ++e)
+      full[e] = tangentMoments(curve.element(e), curve.lengths()[e]);
   return full;
 }
 

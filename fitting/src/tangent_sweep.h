@@ -76,8 +76,8 @@ inline IntervalSize intervalSize(const ClothoidElement& el, double a, double b) 
 // The same with the cheapest rule accurate on the interval (the 5-point rule when none of the
 // others fits, which needs size.tau() <= 0.5).
 template <bool moments>
-inline void tangentInterval(const ClothoidElement& el, double x0, double h, const IntervalSize& size,
-                            Vec2& t, Moments& m) {
+inline void tangentInterval(const ClothoidElement& el, double x0, double h,
+                            const IntervalSize& size, Vec2& t, Moments& m) {
   if (gaussFits<2>(size)) gaussInterval<2, moments>(el, x0, h, t, m);
   else if (gaussFits<3>(size)) gaussInterval<3, moments>(el, x0, h, t, m);
   else if (gaussFits<4>(size)) gaussInterval<4, moments>(el, x0, h, t, m);
@@ -103,7 +103,8 @@ void integrateTangent(const ClothoidElement& el, double a, double b, Vec2& t, Mo
   }
   // Clamped in floating point (tangentMoments of a foot of a wild curve).
   const double wanted = std::ceil(tau / kMaxTauPerInterval);
-  const int pieces = wanted >= 1.0 ? (wanted < kMaxPieces ? static_cast<int>(wanted) : kMaxPieces) : 1;
+  const int pieces =
+      wanted >= 1.0 ? (wanted < kMaxPieces ? static_cast<int>(wanted) : kMaxPieces) : 1;
   const double h = (b - a) / pieces;
   for (int p = 0; p < pieces; ++p) {
     const double x0 = a + p * h;

@@ -20,9 +20,8 @@ constexpr int kMaxDepth = 40;
 CubicBezier hermite(const ClothoidElement& el, double u0, double u1) {
   const double h = u1 - u0;
   const double turn = el.angle(u1) - el.angle(u0);
-  const double handle = std::abs(turn) < 1e-8
-                            ? h / 3.0
-                            : (4.0 / 3.0) * std::tan(turn / 4.0) / turn * h;
+  const double handle =
+      std::abs(turn) < 1e-8 ? h / 3.0 : (4.0 / 3.0) * std::tan(turn / 4.0) / turn * h;
   const Vec2 p0 = el.position(u0);
   const Vec2 p3 = el.position(u1);
   return {p0, p0 + handle * el.tangent(u0), p3 - handle * el.tangent(u1), p3};

@@ -23,7 +23,8 @@ void requireFinite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " is not finite");
 }
 
-void requireFiniteValues(const Vec2& origin, double startAngle, std::span<const double> coordinates) {
+void requireFiniteValues(const Vec2& origin, double startAngle,
+                         std::span<const double> coordinates) {
   requireFinite(origin.x(), "r0.x");
   requireFinite(origin.y(), "r0.y");
   requireFinite(startAngle, "theta0");
@@ -261,14 +262,13 @@ double AngleBasisCurve::basisValue(std::size_t j, double s) const {
   switch (model_) {
     case CurveModel::Clothoid: {
       // Hat function at node j: rises on element j-1, falls on element j.
-      if (j > 0 && s >= nodes_[j - 1] && s <= nodes_[j]) return (s - nodes_[j - 1]) / lengths_[j - 1];
+      if (j > 0 && s >= nodes_[j - 1] && s <= nodes_[j])
+        return (s - nodes_[j - 1]) / lengths_[j - 1];
       if (j < n && s >= nodes_[j] && s <= nodes_[j + 1]) return (nodes_[j + 1] - s) / lengths_[j];
       return 0.0;
     }
-    case CurveModel::Arcs:
-      return (s >= nodes_[j] && s <= nodes_[j + 1]) ? 1.0 : 0.0;
-    case CurveModel::Polyline:
-      return 0.0;
+    case CurveModel::Arcs: return (s >= nodes_[j] && s <= nodes_[j + 1]) ? 1.0 : 0.0;
+    case CurveModel::Polyline: return 0.0;
   }
   return 0.0;
 }
@@ -290,10 +290,8 @@ double AngleBasisCurve::basisIntegral(std::size_t j, double s) const {
       }
       return g;
     }
-    case CurveModel::Arcs:
-      return std::clamp(s - nodes_[j], 0.0, lengths_[j]);
-    case CurveModel::Polyline:
-      return s >= nodes_[j + 1] ? 1.0 : 0.0;
+    case CurveModel::Arcs: return std::clamp(s - nodes_[j], 0.0, lengths_[j]);
+    case CurveModel::Polyline: return s >= nodes_[j + 1] ? 1.0 : 0.0;
   }
   return 0.0;
 }
@@ -321,7 +319,8 @@ AngleBasisCurve::Jacobian AngleBasisCurve::positionJacobian(double s) const {
   for (std::size_t e = 0; e < elements_.size() && nodes_[e] < sc; ++e) {
     const ClothoidElement& el = elements_[e];
     const double uEnd = std::min(sc, nodes_[e + 1]) - nodes_[e];
-    const double turn = std::abs(el.curvature) * uEnd + 0.5 * std::abs(el.curvatureSlope) * uEnd * uEnd;
+    const double turn =
+        std::abs(el.curvature) * uEnd + 0.5 * std::abs(el.curvatureSlope) * uEnd * uEnd;
     const int pieces = std::clamp(static_cast<int>(std::ceil(turn / kMaxTurnPerInterval)), 1, 256);
     const double h = uEnd / pieces;
     Vec2 left(0, 0);   // int (r(s) - r(s')) * (1 - u/l)   (falling part, coordinate e)
@@ -365,16 +364,16 @@ AngleBasisCurve AngleBasisCurve::mapped(double scale, bool flipY, const Vec2& of
   const double coordScale = model_ == CurveModel::Polyline ? sign : sign / scale;
   for (double& c : coords) c *= coordScale;
   const Vec2 origin(scale * origin_.x() + offset.x(), sign * scale * origin_.y() + offset.y());
-  return AngleBasisCurve(model_, origin, sign * startAngle_, std::move(lengths),
-                         std::move(coords));
+  return AngleBasisCurve(model_, origin, sign * startAngle_, std::move(lengths), std::move(coords));
 }
 
 AngleBasisCurve AngleBasisCurve::reversed() const {
   std::vector<double> lengths(lengths_.rbegin(), lengths_.rend());
   std::vector<double> coords(coordinates_.rbegin(), coordinates_.rend());
   for (double& c : coords) c = -c;
-  return AngleBasisCurve(model_, nodePositions_.back(), nodeAngle(elements_.size()) + std::numbers::pi,
-                         std::move(lengths), std::move(coords));
+  return AngleBasisCurve(model_, nodePositions_.back(),
+                         nodeAngle(elements_.size()) + std::numbers::pi, std::move(lengths),
+                         std::move(coords));
 }
 
 }  // namespace sc::geometry

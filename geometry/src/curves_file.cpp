@@ -26,8 +26,8 @@ AngleBasisCurve parseCurve(const JsonView& view, std::optional<CurveModel> model
   const std::size_t expected = coordinateCount(*model, lengths.size());
   if (kappa.size() != expected)
     kappaView.fail("a " + std::string(curveModelName(*model)) + " curve with " +
-                   std::to_string(lengths.size()) + " elements needs " +
-                   std::to_string(expected) + " values, got " + std::to_string(kappa.size()));
+                   std::to_string(lengths.size()) + " elements needs " + std::to_string(expected) +
+                   " values, got " + std::to_string(kappa.size()));
   try {
     return AngleBasisCurve(*model, r0, theta0, std::move(lengths), std::move(kappa));
   } catch (const std::invalid_argument& e) {
@@ -60,9 +60,10 @@ CurvesDocument parseCurvesDocument(const JsonView& root) {
   for (std::size_t i = 0; i < doc.curves.size(); ++i) {
     const auto& joined = doc.curves[i].joinedTo;
     if (joined && (*joined < 0 || static_cast<std::size_t>(*joined) >= doc.curves.size()))
-      curves.at(i).at("joined_to").fail("refers to curve " + std::to_string(*joined) +
-                                        ", but the file has " +
-                                        std::to_string(doc.curves.size()) + " curves");
+      curves.at(i)
+          .at("joined_to")
+          .fail("refers to curve " + std::to_string(*joined) + ", but the file has " +
+                std::to_string(doc.curves.size()) + " curves");
   }
   return doc;
 }

@@ -29,11 +29,11 @@ namespace {
 
 using Complex = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
-constexpr double kSeriesLimit = 1.5;   // below: power series of E(z) = C(z) + i S(z)
-constexpr double kSmallSlope = 1e-2;   // |a| at or below: series in a
-constexpr double kEps = 1e-17;         // series/continued-fraction stopping test
-constexpr double kMidpointBeta = 2.5;  // |b + a/2| at or below, with |a| <= kMidpointSlope:
-constexpr double kMidpointSlope = 5.0; //   the midpoint series
+constexpr double kSeriesLimit = 1.5;    // below: power series of E(z) = C(z) + i S(z)
+constexpr double kSmallSlope = 1e-2;    // |a| at or below: series in a
+constexpr double kEps = 1e-17;          // series/continued-fraction stopping test
+constexpr double kMidpointBeta = 2.5;   // |b + a/2| at or below, with |a| <= kMidpointSlope:
+constexpr double kMidpointSlope = 5.0;  //   the midpoint series
 
 // E(z) = C(z) + i S(z) by its power series, |z| < kSeriesLimit:
 // E(z) = sum_k (i pi z^2 / 2)^k / k! * z / (2k + 1).

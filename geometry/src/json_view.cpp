@@ -1,7 +1,6 @@
 #include "superclothoid/geometry/json_view.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -122,7 +121,8 @@ void JsonView::requireKeys(const std::vector<std::string_view>& known) const {
       hint = "; did you mean \"" + best + "\"?";
     std::string all;
     for (std::string_view k : known) all += (all.empty() ? "" : ", ") + std::string(k);
-    throw InputError(source_, path_, "unknown key \"" + key + "\"" + hint + " (known: " + all + ")");
+    throw InputError(source_, path_,
+                     "unknown key \"" + key + "\"" + hint + " (known: " + all + ")");
   }
 }
 

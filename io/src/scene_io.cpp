@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "json_parts.h"
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/geometry/sketch_frame.h"
-#include "json_parts.h"
 
 namespace sc::io {
 using namespace sc::geometry;
@@ -94,8 +94,10 @@ RestShape parseRest(const JsonView& v) {
   if (s == "as-drawn") return RestShape::AsDrawn;
   if (s == "straight") return RestShape::Straight;
   if (s == "inverse-statics") return RestShape::InverseStatics;
-  v.fail("expected \"as-drawn\", \"straight\", \"inverse-statics\" or an array of rest "
-         "curvatures, got \"" + s + "\"");
+  v.fail(
+      "expected \"as-drawn\", \"straight\", \"inverse-statics\" or an array of rest "
+      "curvatures, got \"" +
+      s + "\"");
 }
 
 std::size_t findRod(const SceneDef& scene, const JsonView& v) {
@@ -122,10 +124,8 @@ void parseForce(const JsonView& v, SceneDef& scene) {
   const double from = v.number("from", 0.0);
   const double to = v.number("to", 1e300);
   if (!(to > from)) v.at("to").fail("expected \"to\" > \"from\"");
-  if (type == "point")
-    scene.pointForces.push_back({*rod, s, force, 0.0, from, to});
-  else
-    scene.distributedForces.push_back({*rod, force, from, to});
+  if (type == "point") scene.pointForces.push_back({*rod, s, force, 0.0, from, to});
+  else scene.distributedForces.push_back({*rod, force, from, to});
 }
 
 // An abscissa: a number (checked against the rod's length when the world is built) or
@@ -159,7 +159,9 @@ ConstraintDef parseConstraint(const JsonView& c, const SceneDef& scene) {
   using Type = ConstraintDef::Type;
   if (type == "position" || type == "angle" || type == "curvature") {
     c.requireKeys({"type", "rod", "s", "target"});
-    def.type = type == "position" ? Type::Position : type == "angle" ? Type::Angle : Type::Curvature;
+    def.type = type == "position" ? Type::Position
+               : type == "angle"  ? Type::Angle
+                                  : Type::Curvature;
     def.s = parseAbscissa(c.at("s"));
     if (const auto target = c.find("target")) {
       if (def.type == Type::Position) def.targetPosition = target->vec2();
@@ -185,7 +187,6 @@ ConstraintDef parseConstraint(const JsonView& c, const SceneDef& scene) {
   return def;
 }
 
-
 double frictionOf(const JsonView& o) {
   const auto f = o.find("friction");
   return f ? f->nonNegativeNumber() : 0.5;
@@ -199,7 +200,8 @@ std::optional<GroundDef> parseGround(const JsonView& g) {
     ground.y = g.number();
     return ground;
   }
-  if (!g.isObject()) g.fail("expected a number (y), an object {\"y\", \"friction\", \"normal\"} or false");
+  if (!g.isObject())
+    g.fail("expected a number (y), an object {\"y\", \"friction\", \"normal\"} or false");
   g.requireKeys({"y", "friction", "normal"});
   ground.y = g.number("y", 0.0);
   ground.friction = frictionOf(g);
@@ -256,8 +258,7 @@ json endToJson(const EndSpec& spec) {
   json keys = json::array();
   if (m.kind == Motion::Kind::Keyframes)
     for (const auto& [t, value] : m.keyframes) keys.push_back({t, value});
-  else
-    keys.push_back({0.0, m.offset});
+  else keys.push_back({0.0, m.offset});
   return {{"keyframes", keys}, {"smooth", m.smooth}, {"relative", spec.relativeToDrawn}};
 }
 
@@ -268,11 +269,12 @@ json vec(const Vec2& v) { return {v.x(), v.y()}; }
 }  // namespace
 
 void readSettings(const JsonView& root, SceneDef& scene,
-                  std::initializer_list<std::string_view> extraKeys, InverseStaticsOptions statics) {
+                  std::initializer_list<std::string_view> extraKeys,
+                  InverseStaticsOptions statics) {
   std::vector<std::string_view> known = {
-      "$schema", "gravity", "duration", "dt",     "adaptive",    "fps",
-      "pixels_per_meter", "width", "height", "ground", "render", "rods",
-      "forces",  "constraints", "obstacles", "contact", "inverse_statics"};
+      "$schema",          "gravity",     "duration",  "dt",      "adaptive",       "fps",
+      "pixels_per_meter", "width",       "height",    "ground",  "render",         "rods",
+      "forces",           "constraints", "obstacles", "contact", "inverse_statics"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   root.requireKeys(known);
   scene.source = root.source();
@@ -285,15 +287,16 @@ void readSettings(const JsonView& root, SceneDef& scene,
   scene.width = optionalNonNegative(root, "width", scene.width);
   scene.height = optionalNonNegative(root, "height", scene.height);
   scene.inverseStatics = statics;
-  if (const auto v = root.find("inverse_statics")) scene.inverseStatics = parseInverseStatics(*v, statics);
+  if (const auto v = root.find("inverse_statics"))
+    scene.inverseStatics = parseInverseStatics(*v, statics);
   if (const auto r = root.find("render")) scene.render = parseRenderHints(*r);
 }
 
 RodKeys readRodProperties(const JsonView& v, RodDef& rod,
                           std::initializer_list<std::string_view> extraKeys) {
-  std::vector<std::string_view> known = {"name",       "material", "rest",
-                                         "left_end",   "initial_velocity",
-                                         "initial_angular_velocity", "color", "width"};
+  std::vector<std::string_view> known = {
+      "name",  "material", "rest", "left_end", "initial_velocity", "initial_angular_velocity",
+      "color", "width"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   v.requireKeys(known);
   RodKeys given;
@@ -367,7 +370,8 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
     c->requireKeys({"model", "r0", "theta0", "lengths", "kappa"});
     AngleBasisCurve curve;
     try {
-      curve = parseCurve(*c, model ? std::optional<CurveModel>(toCurveModel(*model)) : std::nullopt);
+      curve =
+          parseCurve(*c, model ? std::optional<CurveModel>(toCurveModel(*model)) : std::nullopt);
     } catch (const std::invalid_argument& e) {
       c->fail(e.what());
     }
@@ -421,11 +425,12 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
   }
   if (!rod.curve) {
     double length = 0.0;
-    for (std::size_t i = 1; i < rod.points.size(); ++i) length += (rod.points[i] - rod.points[i - 1]).norm();
+    for (std::size_t i = 1; i < rod.points.size(); ++i)
+      length += (rod.points[i] - rod.points[i - 1]).norm();
     if (!(length > 0.0)) v.fail("the rod has zero length");
   }
-  readRodProperties(v, rod, {"model", "elements", "curve", "points", "curves_file", "index",
-                             "curves_units"});
+  readRodProperties(
+      v, rod, {"model", "elements", "curve", "points", "curves_file", "index", "curves_units"});
   return rod;
 }
 
@@ -454,9 +459,10 @@ SceneDef parseScene(const JsonView& root) {
   root.requireObject();
   for (const char* key : {"sketch", "defaults", "fit", "gust"})
     if (root.has(key))
-      root.at(key).fail("a scene with a sketch (\"sketch\", \"defaults\", \"fit\", \"gust\") is "
-                        "built by `superclothoid animate`; `simulate` runs the scene it writes "
-                        "(DIR/scene.json)");
+      root.at(key).fail(
+          "a scene with a sketch (\"sketch\", \"defaults\", \"fit\", \"gust\") is "
+          "built by `superclothoid animate`; `simulate` runs the scene it writes "
+          "(DIR/scene.json)");
   readSettings(root, scene);
   const std::filesystem::path source(root.source());
   const std::filesystem::path baseDir = source.has_parent_path() ? source.parent_path() : ".";
@@ -490,17 +496,21 @@ json sceneToJson(const SceneDef& scene) {
                {{"safety", scene.inverseStatics.safety}, {"strict", scene.inverseStatics.strict}}}};
   json rods = json::array();
   for (const RodDef& rod : scene.rods) {
-    json r = {{"name", rod.name}, {"model", std::string(rodModelName(rod.model))},
+    json r = {{"name", rod.name},
+              {"model", std::string(rodModelName(rod.model))},
               {"elements", rod.elements}};
     if (rod.curve) r["curve"] = toJson(*rod.curve);
-    else r["points"] = [&] {
-      json points = json::array();
-      for (const Vec2& p : rod.points) points.push_back(vec(p));
-      return points;
-    }();
+    else
+      r["points"] = [&] {
+        json points = json::array();
+        for (const Vec2& p : rod.points) points.push_back(vec(p));
+        return points;
+      }();
     const Material& m = rod.material;
-    r["material"] = {{"EI", m.bendingStiffness}, {"rhoS", m.massPerLength},
-                     {"damping", m.internalDamping}, {"air", m.airDrag},
+    r["material"] = {{"EI", m.bendingStiffness},
+                     {"rhoS", m.massPerLength},
+                     {"damping", m.internalDamping},
+                     {"air", m.airDrag},
                      {"angle_damping", m.angleDamping}};
     switch (rod.rest) {
       case RestShape::AsDrawn: r["rest"] = "as-drawn"; break;
@@ -508,10 +518,12 @@ json sceneToJson(const SceneDef& scene) {
       case RestShape::InverseStatics: r["rest"] = "inverse-statics"; break;
       case RestShape::Explicit: r["rest"] = rod.restCoordinates; break;
     }
-    r["left_end"] = {{"x", endToJson(rod.leftEnd.x)}, {"y", endToJson(rod.leftEnd.y)},
+    r["left_end"] = {{"x", endToJson(rod.leftEnd.x)},
+                     {"y", endToJson(rod.leftEnd.y)},
                      {"angle", endToJson(rod.leftEnd.angle)}};
     if (rod.initialVelocity != Vec2(0.0, 0.0)) r["initial_velocity"] = vec(rod.initialVelocity);
-    if (rod.initialAngularVelocity != 0.0) r["initial_angular_velocity"] = rod.initialAngularVelocity;
+    if (rod.initialAngularVelocity != 0.0)
+      r["initial_angular_velocity"] = rod.initialAngularVelocity;
     if (!rod.color.empty()) r["color"] = rod.color;
     if (rod.width > 0.0) r["width"] = rod.width;
     rods.push_back(std::move(r));
@@ -545,7 +557,9 @@ json sceneToJson(const SceneDef& scene) {
       case Type::Position:
       case Type::Angle:
       case Type::Curvature:
-        j["type"] = c.type == Type::Position ? "position" : c.type == Type::Angle ? "angle" : "curvature";
+        j["type"] = c.type == Type::Position ? "position"
+                    : c.type == Type::Angle  ? "angle"
+                                             : "curvature";
         j["s"] = abscissaToJson(c.s);
         if (c.targetPosition) j["target"] = vec(*c.targetPosition);
         if (c.target) j["target"] = *c.target;
@@ -577,10 +591,13 @@ json sceneToJson(const SceneDef& scene) {
   if (!obstacles.empty()) out["obstacles"] = std::move(obstacles);
   const ContactOptions& c = scene.contact;
   const ContactOptions defaults;
-  if (c.radius != defaults.radius || c.margin != defaults.margin || c.selfContact ||
-      c.rodContact || c.rodFriction != defaults.rodFriction)
-    out["contact"] = {{"radius", c.radius}, {"margin", c.margin}, {"self", c.selfContact},
-                      {"rods", c.rodContact}, {"friction", c.rodFriction}};
+  if (c.radius != defaults.radius || c.margin != defaults.margin || c.selfContact || c.rodContact ||
+      c.rodFriction != defaults.rodFriction)
+    out["contact"] = {{"radius", c.radius},
+                      {"margin", c.margin},
+                      {"self", c.selfContact},
+                      {"rods", c.rodContact},
+                      {"friction", c.rodFriction}};
   json render = json::object();
   if (scene.render.background) render["background"] = *scene.render.background;
   if (!scene.render.style.empty()) {
@@ -624,7 +641,9 @@ nlohmann::json obstacleToJson(const Obstacle& o) {
   nlohmann::json j;
   switch (o.kind) {
     case Obstacle::Kind::HalfPlane:
-      j = {{"type", "halfplane"}, {"point", {o.a.x(), o.a.y()}}, {"normal", {o.normal.x(), o.normal.y()}}};
+      j = {{"type", "halfplane"},
+           {"point", {o.a.x(), o.a.y()}},
+           {"normal", {o.normal.x(), o.normal.y()}}};
       break;
     case Obstacle::Kind::Segment:
       j = {{"type", "segment"}, {"a", {o.a.x(), o.a.y()}}, {"b", {o.b.x(), o.b.y()}}};

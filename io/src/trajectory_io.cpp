@@ -27,8 +27,9 @@ RodStyle parseRodStyle(const JsonView& view) {
     r.color = c->string();
     const std::string& s = *r.color;
     const bool hex = (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
-                     std::all_of(s.begin() + 1, s.end(), [](char ch) { return std::isxdigit(
-                                                             static_cast<unsigned char>(ch)); });
+                     std::all_of(s.begin() + 1, s.end(), [](char ch) {
+                       return std::isxdigit(static_cast<unsigned char>(ch));
+                     });
     if (!hex) c->fail("expected a colour \"#rrggbb\", got \"" + s + "\"");
   }
   if (auto w = view.find("width")) r.width = w->positiveNumber();
@@ -164,7 +165,8 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
     if (s.backgroundName) render["background"] = *s.backgroundName;
     if (!s.style.empty()) {
       json style = json::object();
-      for (const auto& [key, value] : s.style) std::visit([&](const auto& v) { style[key] = v; }, value);
+      for (const auto& [key, value] : s.style)
+        std::visit([&](const auto& v) { style[key] = v; }, value);
       render["style"] = std::move(style);
     }
     scene["render"] = std::move(render);
@@ -176,10 +178,11 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
     for (const RodState& r : f.rods) {
       json points = json::array();
       for (const Vec2& p : r.points) points.push_back(vec(p));
-      json j = {{"name", r.name},
-                {"points", std::move(points)},
-                {"q", r.q},
-                {"energy", {{"kinetic", r.kinetic}, {"elastic", r.elastic}, {"gravity", r.gravity}}}};
+      json j = {
+          {"name", r.name},
+          {"points", std::move(points)},
+          {"q", r.q},
+          {"energy", {{"kinetic", r.kinetic}, {"elastic", r.elastic}, {"gravity", r.gravity}}}};
       if (r.curve) j["curve"] = toJson(*r.curve);
       if (!r.contacts.empty()) {
         json contacts = json::array();
@@ -192,9 +195,9 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
   }
 
   const WorldStats& st = run.stats;
-  json stats = {{"steps", st.steps},       {"retries", st.retries},
-                {"cpu_s", st.cpuSeconds},  {"min_step", st.minStep},
-                {"max_step", st.maxStep},  {"frames", trajectory.frames.size()},
+  json stats = {{"steps", st.steps},      {"retries", st.retries},
+                {"cpu_s", st.cpuSeconds}, {"min_step", st.minStep},
+                {"max_step", st.maxStep}, {"frames", trajectory.frames.size()},
                 {"notes", run.notes}};
   if (run.contactStats) stats["contact"] = contactStatsToJson(*run.contactStats);
   return {{"scene", std::move(scene)}, {"frames", std::move(frames)}, {"stats", std::move(stats)}};

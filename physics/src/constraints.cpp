@@ -71,8 +71,8 @@ std::vector<BilateralConstraint> loopConstraints(std::size_t rod, const AngleBas
     // theta(L) - theta(0) = 2 pi k: keep the winding of the drawn loop.
     const double turn = curve.angle(L) - curve.angle(0.0);
     const double k = std::round(turn / (2.0 * std::numbers::pi));
-    out.push_back(
-        jointConstraint(ConstraintQuantity::Angle, {rod, L}, {rod, 0.0}, 2.0 * std::numbers::pi * k));
+    out.push_back(jointConstraint(ConstraintQuantity::Angle, {rod, L}, {rod, 0.0},
+                                  2.0 * std::numbers::pi * k));
   }
   if (continuity >= 2)
     out.push_back(jointConstraint(ConstraintQuantity::Curvature, {rod, L}, {rod, 0.0}));
@@ -96,8 +96,10 @@ void validateConstraint(const BilateralConstraint& c, const std::vector<Rod>& ro
       throw std::invalid_argument(os.str());
     }
     if (c.quantity == ConstraintQuantity::Curvature && r.model() == RodModel::RigidChain)
-      throw std::invalid_argument(who + ": a curvature constraint needs a super-clothoid or "
-                                        "super-circle rod, '" + r.name() + "' is a rigid chain");
+      throw std::invalid_argument(who +
+                                  ": a curvature constraint needs a super-clothoid or "
+                                  "super-circle rod, '" +
+                                  r.name() + "' is a rigid chain");
   };
   check(c.a, "");
   if (c.b) {

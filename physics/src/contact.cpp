@@ -56,8 +56,8 @@ namespace {
 AngleBasisCurve curveAt(const Rod& rod, const Eigen::VectorXd& q) {
   const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
   std::vector<double> c(q.data(), q.data() + m);
-  return AngleBasisCurve(toCurveModel(rod.model()), Vec2(q[m + 1], q[m + 2]), q[m],
-                         rod.lengths(), std::move(c));
+  return AngleBasisCurve(toCurveModel(rod.model()), Vec2(q[m + 1], q[m + 2]), q[m], rod.lengths(),
+                         std::move(c));
 }
 
 // Full q of rod i after a step of h with free velocities v (global vector at `offset`).
@@ -127,8 +127,9 @@ double nearestAbscissa(const AngleBasisCurve& curve, const Obstacle& o, double l
 }
 
 void detectObstacleContacts(std::size_t rodIndex, const AngleBasisCurve& now,
-                            const AngleBasisCurve& predicted, const std::vector<Obstacle>& obstacles,
-                            const ContactOptions& opt, std::vector<Contact>& out) {
+                            const AngleBasisCurve& predicted,
+                            const std::vector<Obstacle>& obstacles, const ContactOptions& opt,
+                            std::vector<Contact>& out) {
   if (obstacles.empty()) return;
   const std::vector<double> s = candidateAbscissae(now, opt);
   std::vector<Vec2> pNow(s.size()), pNext(s.size());

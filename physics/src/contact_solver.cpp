@@ -42,9 +42,9 @@ Eigen::VectorXd rhoOf(const Eigen::MatrixXd& W) {
 }
 
 // Phi / rho and its generalized Jacobian (Bertails et al. 2011, eq. 8-9).
-void evaluateAc(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
-                const Eigen::VectorXd& mu, const Eigen::VectorXd& rho, const Eigen::VectorXd& r,
-                bool withJacobian, AcEval& out) {
+void evaluateAc(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree, const Eigen::VectorXd& mu,
+                const Eigen::VectorXd& rho, const Eigen::VectorXd& r, bool withJacobian,
+                AcEval& out) {
   const Eigen::Index n = r.size();
   const Eigen::VectorXd u = W * r + uFree;
   out.phi.resize(n);
@@ -212,14 +212,14 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
     if (!std::isfinite(r[2 * i]) || !std::isfinite(r[2 * i + 1])) r[2 * i] = r[2 * i + 1] = 0.0;
   }
   sol.gaussSeidelSweeps += gaussSeidel(W, uFree, friction, options.maxGaussSeidelSweeps,
-                                      options.gaussSeidelTolerance, r);
+                                       options.gaussSeidelTolerance, r);
   residual = alartCurnierResidual(W, uFree, friction, r);
   // A Newton polish from the Gauss-Seidel point often finds the exact active set.
   Eigen::VectorXd polished = r;
   double polishedResidual = 0.0;
   bool polishStalled = false;
-  sol.newtonIterations += newton(W, uFree, friction, rho, options, polished, polishedResidual,
-                                 polishStalled);
+  sol.newtonIterations +=
+      newton(W, uFree, friction, rho, options, polished, polishedResidual, polishStalled);
   if (polishedResidual < residual) {
     r = polished;
     residual = polishedResidual;

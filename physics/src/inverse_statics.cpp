@@ -145,7 +145,8 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
       return result;
     }
     Material material = rod.material();
-    material.bendingStiffness = options.safety * result.stability.threshold * material.massPerLength;
+    material.bendingStiffness =
+        options.safety * result.stability.threshold * material.massPerLength;
     rod = rebuilt(rod, material, rod.leftEnd());
     result.stiffness = material.bendingStiffness;
     result.stiffnessRaised = true;
@@ -163,8 +164,9 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
   Eigen::VectorXd delta;  // K^-1 f_g over the curvatures
   if (m > 0) {
     const Eigen::MatrixXd Kc = K.topLeftCorner(m, m);
-    delta = rod.model() == RodModel::SuperClothoid ? solveTridiagonal(Kc, gravityForce.head(m))
-                                                   : Eigen::VectorXd(Kc.diagonal().cwiseInverse().cwiseProduct(gravityForce.head(m)));
+    delta = rod.model() == RodModel::SuperClothoid
+                ? solveTridiagonal(Kc, gravityForce.head(m))
+                : Eigen::VectorXd(Kc.diagonal().cwiseInverse().cwiseProduct(gravityForce.head(m)));
     rod.setRestCoordinates(drawn - delta);
   }
   if (rod.hasRootSpring()) {
@@ -192,9 +194,9 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
   result.relativeResidual = scale > 0.0 ? residual / scale : residual;
   result.ok = true;
   if (result.message.empty())
-    result.message = "rod '" + rod.name() + "': stands as drawn (EI/rhoS = " +
-                     std::to_string(result.stability.ratio) + ", threshold " +
-                     std::to_string(result.stability.threshold) + ")";
+    result.message = "rod '" + rod.name() +
+                     "': stands as drawn (EI/rhoS = " + std::to_string(result.stability.ratio) +
+                     ", threshold " + std::to_string(result.stability.threshold) + ")";
   return result;
 }
 

@@ -14,8 +14,7 @@ void legendre(int n, double y, std::vector<double>& p) {
   p.assign(static_cast<std::size_t>(n) + 1, 0.0);
   p[0] = 1.0;
   if (n >= 1) p[1] = y;
-  for (int k = 1; k < n; ++k)
-    p[k + 1] = ((2.0 * k + 1.0) * y * p[k] - k * p[k - 1]) / (k + 1.0);
+  for (int k = 1; k < n; ++k) p[k + 1] = ((2.0 * k + 1.0) * y * p[k] - k * p[k - 1]) / (k + 1.0);
 }
 
 GaussRule build(int n) {

@@ -47,7 +47,8 @@ std::optional<RodModel> parseRodModel(std::string_view name) {
 Eigen::MatrixXd stiffnessT(RodModel model, const std::vector<double>& l) {
   const std::size_t n = l.size();
   const std::size_t m = sc::geometry::coordinateCount(toCurveModel(model), n);
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  Eigen::MatrixXd T =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   switch (model) {
     case RodModel::SuperClothoid:
       // int F_i F_j of hat functions: tridiagonal (l_{j-1} + l_j)/3, l_j/6.
@@ -88,7 +89,8 @@ Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const M
       lengths_(shape.lengths()),
       nodes_(shape.nodeAbscissae()) {
   if (shape.model() != toCurveModel(model))
-    throw std::invalid_argument("rod '" + name_ + "': the curve model does not match the rod model");
+    throw std::invalid_argument("rod '" + name_ +
+                                "': the curve model does not match the rod model");
   if (const std::string why = material.validate(); !why.empty())
     throw std::invalid_argument("rod '" + name_ + "': " + why);
   setQuadratureRule(rule);
@@ -100,7 +102,8 @@ Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const M
   for (std::size_t i = m_; i < m_ + 3; ++i)
     if (endMode(i) == EndMode::Driven) q_[static_cast<Eigen::Index>(i)] = prescribedValue(i, 0.0);
   for (std::size_t i = m_; i < m_ + 3; ++i)
-    if (endMode(i) == EndMode::Driven) v_[static_cast<Eigen::Index>(i)] = prescribedVelocity(i, 0.0);
+    if (endMode(i) == EndMode::Driven)
+      v_[static_cast<Eigen::Index>(i)] = prescribedVelocity(i, 0.0);
   rebuildStiffness();
 }
 
@@ -154,13 +157,17 @@ bool Rod::isPrescribed(std::size_t i) const {
 }
 
 double Rod::prescribedValue(std::size_t i, double t) const {
-  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle : i == xIndex() ? &leftEnd_.x : &leftEnd_.y;
+  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle
+                             : i == xIndex()   ? &leftEnd_.x
+                                               : &leftEnd_.y;
   if (end->mode == EndMode::Driven) return end->motion.value(t);
   return initialBase_[static_cast<Eigen::Index>(i - m_)];
 }
 
 double Rod::prescribedVelocity(std::size_t i, double t) const {
-  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle : i == xIndex() ? &leftEnd_.x : &leftEnd_.y;
+  const EndCoordinate* end = i == angleIndex() ? &leftEnd_.angle
+                             : i == xIndex()   ? &leftEnd_.x
+                                               : &leftEnd_.y;
   if (end->mode == EndMode::Driven) return end->motion.velocity(t);
   return 0.0;
 }
@@ -211,9 +218,7 @@ Vec2 Rod::centerOfMass() const {
   return sum / length();
 }
 
-double Rod::kineticEnergy() const {
-  return evaluate(Vec2(0.0, 0.0), 0.0).kineticEnergy;
-}
+double Rod::kineticEnergy() const { return evaluate(Vec2(0.0, 0.0), 0.0).kineticEnergy; }
 
 double Rod::gravityEnergy(const Vec2& gravity) const {
   return evaluate(gravity, 0.0).gravityEnergy;
@@ -229,8 +234,8 @@ namespace {
 
 // Per-step scratch, reused between calls on one thread.
 struct Scratch {
-  Eigen::MatrixXd rows;  // 2 Q x n: sqrt(rhoS w) J at every quadrature point
-  Eigen::VectorXd rhs;   // 2 Q: sqrt(rhoS w) (g - a_v) + w_dist sqrt(w / rhoS)
+  Eigen::MatrixXd rows;   // 2 Q x n: sqrt(rhoS w) J at every quadrature point
+  Eigen::VectorXd rhs;    // 2 Q: sqrt(rhoS w) (g - a_v) + w_dist sqrt(w / rhoS)
   std::vector<double> G;  // G_j at the current element start (final values when finished)
   std::vector<Vec2> B;    // int_0^s rho F_j at the current cell start
   std::vector<double> theta, thetaDot;
@@ -266,9 +271,7 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
         k = x[static_cast<Eigen::Index>(e)];
         a = 0.0;
         break;
-      case RodModel::RigidChain:
-        k = a = 0.0;
-        break;
+      case RodModel::RigidChain: k = a = 0.0; break;
     }
   };
 
@@ -394,8 +397,8 @@ void Rod::evaluate(const Vec2& gravity, const Vec2& distributedLoad,
         if (ja >= 0) {
           Vec2 pb(0, 0);
           for (int kk = 0; kk < P; ++kk) pb += rule.partial(g, kk) * sc.rhoPhiA[kk];
-          const double Ga = model_ == RodModel::SuperClothoid ? gaStart + u - 0.5 * u * u / l
-                                                              : gaStart + u;
+          const double Ga =
+              model_ == RodModel::SuperClothoid ? gaStart + u - 0.5 * u * u / l : gaStart + u;
           put(ja, Ga * rho - (BaCell + hc * pb));
         }
         if (jb >= 0) {

@@ -57,13 +57,15 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
   auto angleAt = [&](double x) {
     if (x <= mid.front()) return ang.front();
     if (x >= mid.back()) return ang.back();
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(mid.begin(), mid.end(), x) - mid.begin());
+    const std::size_t k =
+        static_cast<std::size_t>(std::upper_bound(mid.begin(), mid.end(), x) - mid.begin());
     const double w = (x - mid[k - 1]) / (mid[k] - mid[k - 1]);
     return ang[k - 1] + w * (ang[k] - ang[k - 1]);
   };
   auto pointAt = [&](double x) {
     const std::size_t k = std::min<std::size_t>(
-        pts.size() - 1, static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin()));
+        pts.size() - 1,
+        static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin()));
     if (k == 0) return pts.front();
     const double w = (x - s[k - 1]) / std::max(1e-300, s[k] - s[k - 1]);
     return Vec2(pts[k - 1] + w * (pts[k] - pts[k - 1]));
@@ -80,7 +82,8 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
         const std::size_t a = j == 0 ? 0 : j - 1, b = j == N ? N : j + 1;
         k[j] = (theta[b] - theta[a]) / (l * static_cast<double>(b - a));
       }
-      return AngleBasisCurve(CurveModel::Clothoid, pts.front(), theta[0], std::vector<double>(N, l), k);
+      return AngleBasisCurve(CurveModel::Clothoid, pts.front(), theta[0], std::vector<double>(N, l),
+                             k);
     }
     case RodModel::SuperCircle: {
       std::vector<double> k(N);
@@ -111,7 +114,9 @@ AngleBasisCurve approximatePolyline(const std::vector<Vec2>& input, RodModel mod
 
 Rod buildRod(const RodDef& def) {
   const AngleBasisCurve shape =
-      def.curve ? *def.curve : approximatePolyline(def.points, def.model, std::max<std::size_t>(1, def.elements));
+      def.curve
+          ? *def.curve
+          : approximatePolyline(def.points, def.model, std::max<std::size_t>(1, def.elements));
   // Drawn base values (sine centres, relative keyframes): of the curve as given, or of the
   // polyline's first segment.
   const Vec2 r0 = def.curve ? def.curve->origin() : def.points.front();
@@ -129,10 +134,9 @@ Rod buildRod(const RodDef& def) {
     case RestShape::InverseStatics: break;  // needs gravity: applied by buildWorld
     case RestShape::Explicit:
       if (def.restCoordinates.size() != static_cast<std::size_t>(m))
-        throw std::invalid_argument("rod '" + rod.name() + "': \"rest\" has " +
-                                    std::to_string(def.restCoordinates.size()) +
-                                    " values, the rod has " + std::to_string(m) +
-                                    " curvature coordinates");
+        throw std::invalid_argument(
+            "rod '" + rod.name() + "': \"rest\" has " + std::to_string(def.restCoordinates.size()) +
+            " values, the rod has " + std::to_string(m) + " curvature coordinates");
       rod.setRestCoordinates(Eigen::Map<const Eigen::VectorXd>(def.restCoordinates.data(), m));
       break;
   }
@@ -152,7 +156,8 @@ World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
     if (def.rest == RestShape::InverseStatics) {
       // Velocities are zeroed by the solve; the initial rigid motion is applied again.
       const Eigen::VectorXd v = rod.velocities();
-      const InverseStaticsResult res = applyInverseStatics(rod, scene.gravity, scene.inverseStatics);
+      const InverseStaticsResult res =
+          applyInverseStatics(rod, scene.gravity, scene.inverseStatics);
       if (!res.ok)  // strict, and the material cannot hold the drawing: the user's input
         throw InputError(scene.source, def.where + ".material", "inverse statics: " + res.message);
       rod.setState(rod.coordinates(), v);

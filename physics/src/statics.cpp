@@ -96,7 +96,8 @@ StaticsResult solveStatics(Rod& rod, const Vec2& gravity, double t, const Static
   const auto nf = static_cast<Eigen::Index>(free.size());
   Eigen::VectorXd q = rod.coordinates();
   for (Eigen::Index i = m; i < n; ++i)
-    if (rod.isPrescribed(static_cast<std::size_t>(i))) q[i] = rod.prescribedValue(static_cast<std::size_t>(i), t);
+    if (rod.isPrescribed(static_cast<std::size_t>(i)))
+      q[i] = rod.prescribedValue(static_cast<std::size_t>(i), t);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   rod.setState(q, zero);
 
@@ -119,8 +120,8 @@ StaticsResult solveStatics(Rod& rod, const Vec2& gravity, double t, const Static
     return g;
   };
   const double L = rod.length();
-  const double scale = rod.material().bendingStiffness +
-                       rod.material().massPerLength * gravity.norm() * L * L * L;
+  const double scale =
+      rod.material().bendingStiffness + rod.material().massPerLength * gravity.norm() * L * L * L;
   const double tol = options.gradientTolerance * scale;
 
   double V = potential();

@@ -25,7 +25,8 @@ RodDynamics World::evaluate(std::size_t i) const {
   std::vector<PointLoad> loads;
   Vec2 dist(0, 0);
   for (const PointForce& pf : pointForces_)
-    if (pf.rod == i && time_ >= pf.from && time_ < pf.to) loads.push_back({pf.s, pf.force, pf.torque});
+    if (pf.rod == i && time_ >= pf.from && time_ < pf.to)
+      loads.push_back({pf.s, pf.force, pf.torque});
   for (const DistributedForce& df : distributed_)
     if (df.rod == i && time_ >= df.from && time_ < df.to) dist += df.forcePerLength;
   r.evaluate(gravity_, dist, loads, time_, dyn);
@@ -42,8 +43,8 @@ RodStep World::assemble(std::size_t i, double h) const {
   const auto n = static_cast<Eigen::Index>(r.size());
   const Eigen::MatrixXd& M = step.dynamics.mass;
   const Eigen::MatrixXd& K = r.stiffness();
-  Eigen::MatrixXd A = (1.0 + h * mat.airDrag / mat.massPerLength) * M +
-                      (h * mat.internalDamping + h * h) * K;
+  Eigen::MatrixXd A =
+      (1.0 + h * mat.airDrag / mat.massPerLength) * M + (h * mat.internalDamping + h * h) * K;
   const auto ia = static_cast<Eigen::Index>(r.angleIndex());
   if (r.endMode(r.angleIndex()) == EndMode::Free) A(ia, ia) += h * mat.angleDamping;
   // The elastic force with the root spring's rest at t+h (a driven clamp).
@@ -135,8 +136,8 @@ bool World::attempt(double h, bool checkChange, std::string* why) {
     const Eigen::VectorXd dv = vNew - r.velocities();
     const double change = std::sqrt(std::max(0.0, dv.dot(s.dynamics.mass * dv)));
     const double base = std::sqrt(2.0 * s.dynamics.kineticEnergy);
-    const double allowed = options_.maxRelativeChange * base +
-                           std::sqrt(r.mass()) * (options_.velocityFloor + gh);
+    const double allowed =
+        options_.maxRelativeChange * base + std::sqrt(r.mass()) * (options_.velocityFloor + gh);
     if (change > allowed) {
       std::ostringstream os;
       os << "velocity change " << change << " above " << allowed << " (kg^1/2 m/s)";

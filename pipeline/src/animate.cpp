@@ -4,13 +4,13 @@
 #include <chrono>
 #include <sstream>
 
+#include "stage_clock.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/sequence.h"
-#include "stage_clock.h"
 
 namespace sc::pipeline {
 using namespace sc::geometry;
@@ -101,9 +101,11 @@ AnimateResult runAnimate(const AnimateOptions& options,
   {
     // scene.json lives in the output folder: a relative picture is written as an absolute path.
     SceneDef written = scene;
-    if (written.render.background && std::filesystem::path(*written.render.background).is_relative())
+    if (written.render.background &&
+        std::filesystem::path(*written.render.background).is_relative())
       written.render.background =
-          std::filesystem::absolute(options.input.parent_path() / *written.render.background).string();
+          std::filesystem::absolute(options.input.parent_path() / *written.render.background)
+              .string();
     writeFileAtomically(options.outputDir / "scene.json", io::sceneToJson(written).dump(2) + "\n");
   }
 
@@ -119,8 +121,7 @@ AnimateResult runAnimate(const AnimateOptions& options,
   {
     std::ostringstream os;
     os << scene.rods.size() << " rods, " << scene.duration << " s: " << record.stats.steps
-       << " steps, " << record.stats.retries << " retries, " << record.stats.cpuSeconds
-       << " s CPU";
+       << " steps, " << record.stats.retries << " retries, " << record.stats.cpuSeconds << " s CPU";
     report({"simulate", since(simStart), os.str()});
   }
 
@@ -129,9 +130,9 @@ AnimateResult runAnimate(const AnimateOptions& options,
   if (trajectory.scene.background) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(*trajectory.scene.background, ec))
-      throw InputError(scene.source, "$.render.background",
-                       "background picture \"" + trajectory.scene.background->string() +
-                           "\" does not exist");
+      throw InputError(
+          scene.source, "$.render.background",
+          "background picture \"" + trajectory.scene.background->string() + "\" does not exist");
   }
   RenderOptions renderOptions;
   const auto backend = parseRenderBackend(options.backend);
@@ -141,10 +142,9 @@ AnimateResult runAnimate(const AnimateOptions& options,
   renderOptions.height = options.height;
   renderOptions.fps = scene.fps;
   const SequenceResult frames =
-      renderSequence(trajectory, renderOptions, options.outputDir,
-                     [&](int done, int total) {
-                       if (progress) progress(done, total);
-                     });
+      renderSequence(trajectory, renderOptions, options.outputDir, [&](int done, int total) {
+        if (progress) progress(done, total);
+      });
   result.frames = frames.frames;
   {
     std::ostringstream os;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "stage_clock.h"
 #include "superclothoid/fitting/fit.h"
 #include "superclothoid/fitting/sketch.h"
 #include "superclothoid/geometry/curves_file.h"
@@ -16,7 +17,6 @@
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/pipeline/animate.h"
-#include "stage_clock.h"
 #include "superclothoid/pipeline/model_choice.h"
 
 namespace sc::pipeline {
@@ -78,13 +78,15 @@ class StrokeRodBuilder {
     RodDef proto;
     proto.name = base;
     proto.where = spec.path();
-    const io::RodKeys given = io::readRodProperties(spec, proto, {"stroke", "clamp", "model", "elements"});
+    const io::RodKeys given =
+        io::readRodProperties(spec, proto, {"stroke", "clamp", "model", "elements"});
     // --accuracy picks the model and the least element count, unless the scene says.
     const bool chosen = choice_ && !given.model && !given.elements;
     const std::string modelName =
         chosen ? std::string(rodModelName(choice_->model)) : spec.string("model", "super-clothoid");
     const auto model = parseRodModel(modelName);
-    if (!model) spec.at("model").fail("expected \"super-clothoid\", \"super-circle\" or \"rigid-chain\"");
+    if (!model)
+      spec.at("model").fail("expected \"super-clothoid\", \"super-circle\" or \"rigid-chain\"");
     FitOptions fit;
     fit.model = toCurveModel(*model);
     fit.tolerance = tolerance_;
@@ -180,8 +182,10 @@ class StrokeRodBuilder {
       InverseStaticsOptions options = statics_;
       if (p + 1 < chain.size()) options.loads = {PointLoad{chain[p].length(), tipForce, tipTorque}};
       const InverseStaticsResult r = applyInverseStatics(probe, gravity_, options);
-      if (!r.ok) throw InputError(spec.source(), spec.path() + ".material", "inverse statics: " + r.message);
-      notes_.push_back(r.message + (p > 0 ? "; glued to the previous piece at the drawn corner" : ""));
+      if (!r.ok)
+        throw InputError(spec.source(), spec.path() + ".material", "inverse statics: " + r.message);
+      notes_.push_back(r.message +
+                       (p > 0 ? "; glued to the previous piece at the drawn corner" : ""));
       if (r.stiffnessRaised) rod.material.bendingStiffness = r.stiffness;
       const Eigen::VectorXd& rest = probe.restCoordinates();
       rod.rest = RestShape::Explicit;
@@ -207,8 +211,8 @@ class StrokeRodBuilder {
 
   std::string summary(std::size_t rods) const {
     std::ostringstream os;
-    os << strokes_ << " strokes -> " << rods << " rods, " << segments_
-       << " elements, worst RMS " << rmsWorst_ << " px";
+    os << strokes_ << " strokes -> " << rods << " rods, " << segments_ << " elements, worst RMS "
+       << rmsWorst_ << " px";
     return os.str();
   }
 
@@ -314,7 +318,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   std::optional<ModelChoice> choice;
   if (options.accuracy) {
     if (!(*options.accuracy > 0.0) || !std::isfinite(*options.accuracy))
-      throw InputError("--accuracy", "", "expected a number > 0 (error relative to the rod length)");
+      throw InputError("--accuracy", "",
+                       "expected a number > 0 (error relative to the rod length)");
     choice = chooseModel(*options.accuracy);
     notes.push_back("--accuracy " + std::to_string(*options.accuracy) + ": " + choice->reason);
   }
@@ -329,8 +334,7 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
       for (const JsonView& rod : rods->elements()) {
         if (const auto stroke = rod.find("stroke"))
           builder.add(strokeIndex(*stroke, *sketch), rod, scene.rods);
-        else
-          scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene, baseDir));
+        else scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene, baseDir));
       }
     } else {
       nlohmann::json none = nlohmann::json::object();
@@ -370,7 +374,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   // gust, `false` none.
   const auto g = root.find("gust");
   if (g && !g->isObject() && !g->raw().is_boolean()) g->fail("expected an object, true or false");
-  const bool defaultGust = g ? g->raw().is_boolean() && g->raw().get<bool>() : bareSketch && options.gust;
+  const bool defaultGust =
+      g ? g->raw().is_boolean() && g->raw().get<bool>() : bareSketch && options.gust;
   if (g && g->isObject()) {
     g->requireKeys({"strength", "direction", "from", "to"});
     const double strength = g->number("strength", options.gustStrength);
@@ -378,7 +383,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
     if (direction.norm() == 0) g->at("direction").fail("expected a non-zero direction");
     const double from = g->number("from", 0.3), to = g->number("to", 1.3);
     if (!(to > from)) g->fail("expected \"to\" > \"from\"");
-    for (std::size_t i = 0; i < scene.rods.size(); ++i) addGust(scene, i, strength, direction, from, to);
+    for (std::size_t i = 0; i < scene.rods.size(); ++i)
+      addGust(scene, i, strength, direction, from, to);
   } else if (defaultGust) {
     for (std::size_t i = 0; i < scene.rods.size(); ++i)
       addGust(scene, i, options.gustStrength, Vec2(1.0, 0.0), 0.3, 1.3);

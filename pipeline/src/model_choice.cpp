@@ -1,10 +1,10 @@
 #include "superclothoid/pipeline/model_choice.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
-#include <algorithm>
 
 namespace sc::pipeline {
 using namespace sc::geometry;

@@ -1,13 +1,13 @@
 // The Cairo back end: every rod is one anti-aliased stroke of its exact Bezier path (round
 // caps and joins); a tapered rod is a filled outline whose half-width varies linearly with
 // arc length from root to tip, closed by round caps.
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
 
 #include "cairo_util.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -27,7 +27,8 @@ void appendPath(cairo_t* cr, const std::vector<CubicBezier>& path) {
     } else {
       double x, y;
       cairo_get_current_point(cr, &x, &y);
-      if (std::abs(x - b.p0.x()) + std::abs(y - b.p0.y()) > 1e-9) cairo_line_to(cr, b.p0.x(), b.p0.y());
+      if (std::abs(x - b.p0.x()) + std::abs(y - b.p0.y()) > 1e-9)
+        cairo_line_to(cr, b.p0.x(), b.p0.y());
     }
     cairo_curve_to(cr, b.p1.x(), b.p1.y(), b.p2.x(), b.p2.y(), b.p3.x(), b.p3.y());
   }
@@ -94,7 +95,8 @@ Image surfaceToImage(cairo_surface_t* surface) {
   const unsigned char* data = cairo_image_surface_get_data(surface);
   Image image(w, h);
   for (int y = 0; y < h; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     std::uint8_t* out = image.pixel(0, y);
     for (int x = 0; x < w; ++x, out += 4) {
       const std::uint32_t v = row[x];
@@ -237,10 +239,11 @@ namespace detail {
 void writePicture(const std::filesystem::path& file, PictureFormat format, int width, int height,
                   const std::function<void(cairo_t*)>& draw, const std::string& what) {
   const std::filesystem::path temp = file.string() + ".tmp";
-  cairo_surface_t* surface =
-      format == PictureFormat::Svg ? cairo_svg_surface_create(temp.c_str(), width, height)
-      : format == PictureFormat::Pdf ? cairo_pdf_surface_create(temp.c_str(), width, height)
-                                     : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_surface_t* surface = format == PictureFormat::Svg
+                                 ? cairo_svg_surface_create(temp.c_str(), width, height)
+                             : format == PictureFormat::Pdf
+                                 ? cairo_pdf_surface_create(temp.c_str(), width, height)
+                                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(surface);
     throw std::runtime_error(file.string() + ": cannot create the " + what);
@@ -267,13 +270,15 @@ void writePicture(const std::filesystem::path& file, PictureFormat format, int w
 }  // namespace detail
 
 void CairoRenderer::renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file) {
-  detail::writePicture(file, detail::PictureFormat::Svg, drawing.width, drawing.height,
-                       [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
+  detail::writePicture(
+      file, detail::PictureFormat::Svg, drawing.width, drawing.height,
+      [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
 }
 
 void CairoRenderer::renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file) {
-  detail::writePicture(file, detail::PictureFormat::Pdf, drawing.width, drawing.height,
-                       [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
+  detail::writePicture(
+      file, detail::PictureFormat::Pdf, drawing.width, drawing.height,
+      [&](cairo_t* cr) { detail::drawFrame(cr, drawing); }, "file");
 }
 
 std::unique_ptr<FrameRenderer> makeRenderer(RenderBackend backend) {

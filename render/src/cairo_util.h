@@ -1,11 +1,11 @@
 #pragma once
 // Internal: conversions between sc::Image and Cairo surfaces, and frame drawing on any
 // Cairo context (image, SVG, PDF).
-#include <cairo.h>
-
 #include <filesystem>
 #include <functional>
 #include <string>
+
+#include <cairo.h>
 
 #include "superclothoid/render/frame_renderer.h"
 

@@ -1,16 +1,16 @@
 #include "superclothoid/render/chart.h"
 
-#include "cairo_util.h"
-
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include "cairo_util.h"
 
 namespace sc::render {
 using namespace sc::geometry;
@@ -59,7 +59,8 @@ double forward(double v, AxisScale scale) { return scale == AxisScale::Log ? std
 
 std::string format(double v) {
   char buf[32];
-  if (v != 0.0 && (std::abs(v) >= 1e5 || std::abs(v) < 1e-3)) std::snprintf(buf, sizeof buf, "%.0e", v);
+  if (v != 0.0 && (std::abs(v) >= 1e5 || std::abs(v) < 1e-3))
+    std::snprintf(buf, sizeof buf, "%.0e", v);
   else std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
   return buf;
 }
@@ -101,23 +102,26 @@ void marker(cairo_t* cr, MarkerShape shape, double x, double y, double size) {
 
 Rgba Chart::paletteColor(std::size_t i) {
   // Tableau 10: distinct, colour-blind friendly enough, readable on white.
-  static const Rgba kPalette[] = {
-      {0.122, 0.467, 0.706, 1}, {1.000, 0.498, 0.055, 1}, {0.173, 0.627, 0.173, 1},
-      {0.839, 0.153, 0.157, 1}, {0.580, 0.404, 0.741, 1}, {0.549, 0.337, 0.294, 1},
-      {0.890, 0.467, 0.761, 1}, {0.498, 0.498, 0.498, 1}, {0.737, 0.741, 0.133, 1},
-      {0.090, 0.745, 0.812, 1}};
+  static const Rgba kPalette[] = {{0.122, 0.467, 0.706, 1}, {1.000, 0.498, 0.055, 1},
+                                  {0.173, 0.627, 0.173, 1}, {0.839, 0.153, 0.157, 1},
+                                  {0.580, 0.404, 0.741, 1}, {0.549, 0.337, 0.294, 1},
+                                  {0.890, 0.467, 0.761, 1}, {0.498, 0.498, 0.498, 1},
+                                  {0.737, 0.741, 0.133, 1}, {0.090, 0.745, 0.812, 1}};
   return kPalette[i % 10];
 }
 
 Rgba Chart::heatColor(double t) {
   // Viridis at five stops, linearly interpolated.
-  static const double kStops[5][3] = {{0.267, 0.005, 0.329}, {0.229, 0.322, 0.546},
-                                      {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383},
+  static const double kStops[5][3] = {{0.267, 0.005, 0.329},
+                                      {0.229, 0.322, 0.546},
+                                      {0.128, 0.567, 0.551},
+                                      {0.369, 0.789, 0.383},
                                       {0.993, 0.906, 0.144}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
   const int i = std::min(3, static_cast<int>(t));
   const double w = t - i;
-  return {kStops[i][0] * (1 - w) + kStops[i + 1][0] * w, kStops[i][1] * (1 - w) + kStops[i + 1][1] * w,
+  return {kStops[i][0] * (1 - w) + kStops[i + 1][0] * w,
+          kStops[i][1] * (1 - w) + kStops[i + 1][1] * w,
           kStops[i][2] * (1 - w) + kStops[i + 1][2] * w, 1.0};
 }
 
@@ -280,7 +284,8 @@ void Chart::draw(cairo_t* cr, double left, double top, double width, double heig
     const double t = cellMax > cellMin ? (c.value - cellMin) / (cellMax - cellMin) : 0.0;
     setColor(cr, heatColor(t));
     const double x0 = tx(c.x0), x1 = tx(c.x1), y0 = ty(c.y0), y1 = ty(c.y1);
-    cairo_rectangle(cr, std::min(x0, x1), std::min(y0, y1), std::abs(x1 - x0) + 0.5, std::abs(y1 - y0) + 0.5);
+    cairo_rectangle(cr, std::min(x0, x1), std::min(y0, y1), std::abs(x1 - x0) + 0.5,
+                    std::abs(y1 - y0) + 0.5);
     cairo_fill(cr);
   }
   auto valid = [&](double vx, double vy) {
@@ -414,13 +419,15 @@ void Chart::draw(cairo_t* cr, double left, double top, double width, double heig
 }
 
 void Chart::writePng(const std::filesystem::path& file, int width, int height) const {
-  detail::writePicture(file, detail::PictureFormat::Png, width, height,
-                       [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
+  detail::writePicture(
+      file, detail::PictureFormat::Png, width, height,
+      [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
 }
 
 void Chart::writeSvg(const std::filesystem::path& file, int width, int height) const {
-  detail::writePicture(file, detail::PictureFormat::Svg, width, height,
-                       [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
+  detail::writePicture(
+      file, detail::PictureFormat::Svg, width, height,
+      [&](cairo_t* cr) { draw(cr, 0, 0, width, height); }, "chart");
 }
 
 }  // namespace sc::render

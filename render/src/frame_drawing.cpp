@@ -33,7 +33,8 @@ std::vector<Vec2> clipInside(const std::vector<Vec2>& poly, const Vec2& p, const
     const Vec2& b = poly[(i + 1) % poly.size()];
     const double da = (a - p).dot(n), db = (b - p).dot(n);
     if (da <= 0.0) out.push_back(a);
-    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) out.push_back(a + (b - a) * (da / (da - db)));
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
+      out.push_back(a + (b - a) * (da / (da - db)));
   }
   return out;
 }
@@ -106,8 +107,10 @@ std::vector<Vec2> flattenBeziers(const std::vector<CubicBezier>& path, double to
     if (out.empty() || (out.back() - b.p0).norm() > 1e-9) out.push_back(b.p0);
     // Subdivision count from the second differences: the chord error of a cubic split into
     // n pieces is <= (3/4) max|P''| / (8 n^2) ... with max|B''| <= 6 max|p_i - 2 p_i+1 + p_i+2|.
-    const double dd = std::max((b.p0 - 2.0 * b.p1 + b.p2).norm(), (b.p1 - 2.0 * b.p2 + b.p3).norm());
-    const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(6.0 * dd / (8.0 * tolerance)))), 1, 256);
+    const double dd =
+        std::max((b.p0 - 2.0 * b.p1 + b.p2).norm(), (b.p1 - 2.0 * b.p2 + b.p3).norm());
+    const int n =
+        std::clamp(static_cast<int>(std::ceil(std::sqrt(6.0 * dd / (8.0 * tolerance)))), 1, 256);
     for (int i = 1; i <= n; ++i) out.push_back(b.at(static_cast<double>(i) / n));
   }
   return out;
@@ -207,8 +210,7 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
   const double defaultWidth = styleNumber(style, "rod_width", options.defaultRodWidth);
   const double tolerance = options.curveTolerance;
   auto rodPath = [&](const RodState& rod) {
-    if (rod.curve)
-      return toCubicBeziers(rod.curve->mapped(scale, true, mapping.offset), tolerance);
+    if (rod.curve) return toCubicBeziers(rod.curve->mapped(scale, true, mapping.offset), tolerance);
     std::vector<Vec2> px;
     px.reserve(rod.points.size());
     for (const Vec2& p : rod.points) px.push_back(mapping.toPixels(p));
@@ -269,12 +271,14 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
         for (int h = 0; h <= kHairs; ++h)
           normals.push_back(perp(c.tangent(c.length() * h / kHairs)));
         for (std::size_t h = 0; h < pts.size(); ++h)
-          d.segments.push_back({pts[h], pts[h] - combScale * kappa[h] * normals[h], 1.0, combColor});
+          d.segments.push_back(
+              {pts[h], pts[h] - combScale * kappa[h] * normals[h], 1.0, combColor});
       } else {
         for (const Vec2& p : rod.points) pts.push_back(mapping.toPixels(p));
         kappa = discreteCurvature(pts);
         for (std::size_t h = 0; h < pts.size(); ++h) {
-          const Vec2 t = (pts[std::min(h + 1, pts.size() - 1)] - pts[h > 0 ? h - 1 : 0]).normalized();
+          const Vec2 t =
+              (pts[std::min(h + 1, pts.size() - 1)] - pts[h > 0 ? h - 1 : 0]).normalized();
           d.segments.push_back({pts[h], pts[h] - combScale * kappa[h] * perp(t), 1.0, combColor});
         }
       }

@@ -8,13 +8,13 @@
 // and read back; GL rows start at the bottom, so they are flipped to top-first.
 //
 // Only this file knows OSMesa: an EGL back end would replace the context creation in Impl.
-#include <GL/osmesa.h>
-#include <GL/glcorearb.h>
-
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include <GL/glcorearb.h>
+#include <GL/osmesa.h>
 
 #include "superclothoid/geometry/angles.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -29,60 +29,60 @@ using PfnGenTextures = void(APIENTRYP)(GLsizei, GLuint*);
 using PfnDeleteTextures = void(APIENTRYP)(GLsizei, const GLuint*);
 using PfnBindTexture = void(APIENTRYP)(GLenum, GLuint);
 
-#define SC_GL_FUNCTIONS(X)                                                   \
-  X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                             \
-  X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)                       \
-  X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                             \
-  X(PFNGLGENRENDERBUFFERSPROC, glGenRenderbuffers)                           \
-  X(PFNGLDELETERENDERBUFFERSPROC, glDeleteRenderbuffers)                     \
-  X(PFNGLBINDRENDERBUFFERPROC, glBindRenderbuffer)                           \
+#define SC_GL_FUNCTIONS(X)                                                     \
+  X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                               \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)                         \
+  X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                               \
+  X(PFNGLGENRENDERBUFFERSPROC, glGenRenderbuffers)                             \
+  X(PFNGLDELETERENDERBUFFERSPROC, glDeleteRenderbuffers)                       \
+  X(PFNGLBINDRENDERBUFFERPROC, glBindRenderbuffer)                             \
   X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, glRenderbufferStorageMultisample) \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, glRenderbufferStorage)                     \
-  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer)             \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)               \
-  X(PFNGLBLITFRAMEBUFFERPROC, glBlitFramebuffer)                             \
-  X(PFNGLVIEWPORTPROC, glViewport)                                           \
-  X(PFNGLCLEARCOLORPROC, glClearColor)                                       \
-  X(PFNGLCLEARPROC, glClear)                                                 \
-  X(PFNGLCREATESHADERPROC, glCreateShader)                                   \
-  X(PFNGLDELETESHADERPROC, glDeleteShader)                                   \
-  X(PFNGLSHADERSOURCEPROC, glShaderSource)                                   \
-  X(PFNGLCOMPILESHADERPROC, glCompileShader)                                 \
-  X(PFNGLGETSHADERIVPROC, glGetShaderiv)                                     \
-  X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)                           \
-  X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                                 \
-  X(PFNGLDELETEPROGRAMPROC, glDeleteProgram)                                 \
-  X(PFNGLATTACHSHADERPROC, glAttachShader)                                   \
-  X(PFNGLLINKPROGRAMPROC, glLinkProgram)                                     \
-  X(PFNGLGETPROGRAMIVPROC, glGetProgramiv)                                   \
-  X(PFNGLUSEPROGRAMPROC, glUseProgram)                                       \
-  X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)                       \
-  X(PFNGLUNIFORM2FPROC, glUniform2f)                                         \
-  X(PFNGLUNIFORM4FPROC, glUniform4f)                                         \
-  X(PFNGLUNIFORM1IPROC, glUniform1i)                                         \
-  X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                             \
-  X(PFNGLDELETEVERTEXARRAYSPROC, glDeleteVertexArrays)                       \
-  X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                             \
-  X(PFNGLGENBUFFERSPROC, glGenBuffers)                                       \
-  X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                                 \
-  X(PFNGLBINDBUFFERPROC, glBindBuffer)                                       \
-  X(PFNGLBUFFERDATAPROC, glBufferData)                                       \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray)             \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, glVertexAttribPointer)                     \
-  X(PfnDrawArrays, glDrawArrays)                                       \
-  X(PFNGLENABLEPROC, glEnable)                                               \
-  X(PFNGLDISABLEPROC, glDisable)                                             \
-  X(PFNGLBLENDFUNCSEPARATEPROC, glBlendFuncSeparate)                         \
-  X(PFNGLREADPIXELSPROC, glReadPixels)                                       \
-  X(PFNGLREADBUFFERPROC, glReadBuffer)                                       \
-  X(PFNGLPIXELSTOREIPROC, glPixelStorei)                                     \
-  X(PfnGenTextures, glGenTextures)                                     \
-  X(PfnDeleteTextures, glDeleteTextures)                               \
-  X(PfnBindTexture, glBindTexture)                                     \
-  X(PFNGLTEXIMAGE2DPROC, glTexImage2D)                                       \
-  X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                                 \
-  X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                                 \
-  X(PFNGLFINISHPROC, glFinish)                                               \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, glRenderbufferStorage)                       \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, glFramebufferRenderbuffer)               \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)                 \
+  X(PFNGLBLITFRAMEBUFFERPROC, glBlitFramebuffer)                               \
+  X(PFNGLVIEWPORTPROC, glViewport)                                             \
+  X(PFNGLCLEARCOLORPROC, glClearColor)                                         \
+  X(PFNGLCLEARPROC, glClear)                                                   \
+  X(PFNGLCREATESHADERPROC, glCreateShader)                                     \
+  X(PFNGLDELETESHADERPROC, glDeleteShader)                                     \
+  X(PFNGLSHADERSOURCEPROC, glShaderSource)                                     \
+  X(PFNGLCOMPILESHADERPROC, glCompileShader)                                   \
+  X(PFNGLGETSHADERIVPROC, glGetShaderiv)                                       \
+  X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)                             \
+  X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                                   \
+  X(PFNGLDELETEPROGRAMPROC, glDeleteProgram)                                   \
+  X(PFNGLATTACHSHADERPROC, glAttachShader)                                     \
+  X(PFNGLLINKPROGRAMPROC, glLinkProgram)                                       \
+  X(PFNGLGETPROGRAMIVPROC, glGetProgramiv)                                     \
+  X(PFNGLUSEPROGRAMPROC, glUseProgram)                                         \
+  X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)                         \
+  X(PFNGLUNIFORM2FPROC, glUniform2f)                                           \
+  X(PFNGLUNIFORM4FPROC, glUniform4f)                                           \
+  X(PFNGLUNIFORM1IPROC, glUniform1i)                                           \
+  X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                               \
+  X(PFNGLDELETEVERTEXARRAYSPROC, glDeleteVertexArrays)                         \
+  X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                               \
+  X(PFNGLGENBUFFERSPROC, glGenBuffers)                                         \
+  X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                                   \
+  X(PFNGLBINDBUFFERPROC, glBindBuffer)                                         \
+  X(PFNGLBUFFERDATAPROC, glBufferData)                                         \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray)               \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, glVertexAttribPointer)                       \
+  X(PfnDrawArrays, glDrawArrays)                                               \
+  X(PFNGLENABLEPROC, glEnable)                                                 \
+  X(PFNGLDISABLEPROC, glDisable)                                               \
+  X(PFNGLBLENDFUNCSEPARATEPROC, glBlendFuncSeparate)                           \
+  X(PFNGLREADPIXELSPROC, glReadPixels)                                         \
+  X(PFNGLREADBUFFERPROC, glReadBuffer)                                         \
+  X(PFNGLPIXELSTOREIPROC, glPixelStorei)                                       \
+  X(PfnGenTextures, glGenTextures)                                             \
+  X(PfnDeleteTextures, glDeleteTextures)                                       \
+  X(PfnBindTexture, glBindTexture)                                             \
+  X(PFNGLTEXIMAGE2DPROC, glTexImage2D)                                         \
+  X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                                   \
+  X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                                   \
+  X(PFNGLFINISHPROC, glFinish)                                                 \
   X(PFNGLGETERRORPROC, glGetError)
 
 struct GlFunctions {
@@ -90,8 +90,8 @@ struct GlFunctions {
   SC_GL_FUNCTIONS(SC_DECLARE)
 #undef SC_DECLARE
   void load() {
-#define SC_LOAD(type, name)                                                       \
-  name = reinterpret_cast<type>(OSMesaGetProcAddress(#name));                     \
+#define SC_LOAD(type, name)                                   \
+  name = reinterpret_cast<type>(OSMesaGetProcAddress(#name)); \
   if (!name) throw std::runtime_error("OpenGL: OSMesa has no entry point " #name);
     SC_GL_FUNCTIONS(SC_LOAD)
 #undef SC_LOAD
@@ -145,7 +145,8 @@ class Batch {
   void disc(const Vec2& c, double r, const Rgba& col) {
     if (r <= 0.0) return;
     // Chord error r (1 - cos(pi / n)) <= 0.05 px.
-    const int n = std::clamp(static_cast<int>(std::ceil(M_PI / std::acos(std::max(-1.0, 1.0 - 0.05 / r)))), 8, 256);
+    const int n = std::clamp(
+        static_cast<int>(std::ceil(M_PI / std::acos(std::max(-1.0, 1.0 - 0.05 / r)))), 8, 256);
     Vec2 prev = c + Vec2(r, 0.0);
     for (int i = 1; i <= n; ++i) {
       const double a = 2.0 * M_PI * i / n;
@@ -189,11 +190,11 @@ class Batch {
       const Vec2 t = d / len;
       const Vec2 n = perp(t);
       const double h0 = halfWidth(i), h1 = halfWidth(i + 1);
-      const Vec2 l0 = p[i] + h0 * n, r0 = p[i] - h0 * n, l1 = p[i + 1] + h1 * n, r1 = p[i + 1] - h1 * n;
+      const Vec2 l0 = p[i] + h0 * n, r0 = p[i] - h0 * n, l1 = p[i + 1] + h1 * n,
+                 r1 = p[i + 1] - h1 * n;
       triangle(l0, r0, l1, rod.color);
       triangle(l1, r0, r1, rod.color);
-      if (prevDir.squaredNorm() > 0.0 &&
-          std::abs(turnAngle(prevDir, t)) > kJoinTurn)
+      if (prevDir.squaredNorm() > 0.0 && std::abs(turnAngle(prevDir, t)) > kJoinTurn)
         disc(p[i], h0, rod.color);
       else if (prevDir.squaredNorm() > 0.0) {
         // Close the thin wedge between the two quads on the outer side.
@@ -279,17 +280,31 @@ struct GlRenderer::Impl {
   void draw(GLuint prog, const std::vector<Vertex>& v, int w, int h) {
     if (v.empty()) return;
     gl.glUseProgram(prog);
-    gl.glUniform2f(gl.glGetUniformLocation(prog, "canvas"), static_cast<float>(w), static_cast<float>(h));
+    gl.glUniform2f(gl.glGetUniformLocation(prog, "canvas"), static_cast<float>(w),
+                   static_cast<float>(h));
     gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(), GL_STREAM_DRAW);
+    gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(),
+                    GL_STREAM_DRAW);
     gl.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size()));
   }
 };
 
 GlRenderer::GlRenderer() : impl_(std::make_unique<Impl>()) {
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->context)
     throw std::runtime_error("OpenGL: OSMesa could not create an OpenGL 3.3 core context");
@@ -380,7 +395,8 @@ Image GlRenderer::render(const FrameDrawing& d) {
   }
 
   Batch batch;
-  for (std::size_t i = 0; i < d.polygons.size(); ++i) batch.polygon(d.polygons[i], d.polygonColors[i]);
+  for (std::size_t i = 0; i < d.polygons.size(); ++i)
+    batch.polygon(d.polygons[i], d.polygonColors[i]);
   for (const RodDrawing& rod : d.rods) batch.rod(rod);
   for (const Segment& s : d.segments) batch.segment(s.a, s.b, s.width, s.color);
   for (const Disc& disc : d.discs) batch.disc(disc.center, disc.radius, disc.color);
@@ -388,7 +404,8 @@ Image GlRenderer::render(const FrameDrawing& d) {
 
   gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msFbo);
   gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
-  gl.glBlitFramebuffer(0, 0, d.width, d.height, 0, 0, d.width, d.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl.glBlitFramebuffer(0, 0, d.width, d.height, 0, 0, d.width, d.height, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
   gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
   gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -1,11 +1,11 @@
 #include "superclothoid/render/image.h"
 
-#include <png.h>
-
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
+
+#include <png.h>
 
 #include "cairo_util.h"
 #include "superclothoid/geometry/input_error.h"

@@ -1,16 +1,16 @@
 #include "superclothoid/render/plot_fits.h"
 
-#include <cairo-svg.h>
-#include <cairo.h>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
 
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include "cairo_util.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/render/chart.h"
-#include "cairo_util.h"
 
 namespace sc::render {
 using namespace sc::geometry;

@@ -38,8 +38,10 @@ Overlays parseOverlays(const std::string& list) {
 std::string RenderOptions::validate() const {
   auto fail = [](const std::string& field, const std::string& what) { return field + ": " + what; };
   constexpr int kMaxSide = 16384;  // px: Cairo's image surface limit is 32767; keep memory sane
-  if (width < 0 || width > kMaxSide) return fail("width", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
-  if (height < 0 || height > kMaxSide) return fail("height", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
+  if (width < 0 || width > kMaxSide)
+    return fail("width", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
+  if (height < 0 || height > kMaxSide)
+    return fail("height", "expected 0 (scene) or 1.." + std::to_string(kMaxSide));
   if ((width > 0) != (height > 0)) return fail("width", "give both width and height, or neither");
   if (fps && !(*fps > 0.0 && *fps <= 1000.0)) return fail("fps", "expected a number in (0, 1000]");
   if (threads < 0) return fail("threads", "expected >= 0 (0 = all cores)");

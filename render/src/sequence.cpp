@@ -40,7 +40,8 @@ std::vector<double> outputTimes(const Trajectory& trajectory, const RenderOption
   const double fps = *options.fps;
   const double start = trajectory.frames.front().t;
   constexpr double kRoundoff = 1e-9;  // duration * fps = 120.0000000001 still gives 121 frames
-  const long count = static_cast<long>(std::floor((trajectory.duration() - start) * fps + kRoundoff)) + 1;
+  const long count =
+      static_cast<long>(std::floor((trajectory.duration() - start) * fps + kRoundoff)) + 1;
   for (long i = 0; i < std::max(1L, count); ++i) times.push_back(start + i / fps);
   return times;
 }
@@ -60,8 +61,9 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
   std::error_code ec;
   std::filesystem::create_directories(outputDir, ec);
   if (ec || !std::filesystem::is_directory(outputDir))
-    throw InputError(outputDir.string(), "", "cannot create the output folder: " +
-                                                 (ec ? ec.message() : std::string("not a folder")));
+    throw InputError(
+        outputDir.string(), "",
+        "cannot create the output folder: " + (ec ? ec.message() : std::string("not a folder")));
   if (::access(outputDir.c_str(), W_OK | X_OK) != 0)
     throw InputError(outputDir.string(), "", "the output folder is not writable");
 
@@ -91,7 +93,8 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
         renderer = makeRenderer(options.backend);
       for (int i = next++; i < total && !failed; i = next++) {
         const TrajectoryFrame frame = trajectory.at(times[i]);
-        const FrameDrawing drawing = buildFrameDrawing(trajectory, frame, mapping, options, picture);
+        const FrameDrawing drawing =
+            buildFrameDrawing(trajectory, frame, mapping, options, picture);
         if (options.png && options.backend == RenderBackend::Cairo)
           cairo.renderPng(drawing, outputDir / frameFileName(i, "png"), options.pngCompression);
         else if (options.png)
@@ -125,14 +128,15 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
   result.width = mapping.width;
   result.height = mapping.height;
   result.fps = options.fps ? *options.fps : trajectory.scene.fps;
-  result.firstFrame = outputDir / frameFileName(0, options.png ? "png" : options.svg ? "svg" : "pdf");
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.firstFrame = outputDir / frameFileName(0, options.png   ? "png"
+                                                   : options.svg ? "svg"
+                                                                 : "pdf");
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 
-bool ffmpegAvailable() {
-  return std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
-}
+bool ffmpegAvailable() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 VideoStatus encodeVideo(const std::filesystem::path& framesDir, double fps,
                         const std::filesystem::path& output) {

@@ -4,14 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace sc::render {
 using namespace sc::geometry;
 namespace {
 
 // Linear blend of two curves with the same model and lengths; std::nullopt otherwise.
-std::optional<AngleBasisCurve> blend(const AngleBasisCurve& a, const AngleBasisCurve& b,
-                                     double w) {
+std::optional<AngleBasisCurve> blend(const AngleBasisCurve& a, const AngleBasisCurve& b, double w) {
   if (a.model() != b.model() || a.lengths() != b.lengths()) return std::nullopt;
   std::vector<double> c(a.coordinateCount());
   for (std::size_t i = 0; i < c.size(); ++i)

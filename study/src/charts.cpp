@@ -97,8 +97,7 @@ std::pair<std::vector<double>, std::vector<double>> cellEdges(std::vector<double
 void stabilityCharts(const StabilityStudy& study, const std::filesystem::path& dir) {
   std::vector<double> stiffnesses;
   for (const StabilityResult& r : study.results)
-    if (std::find(stiffnesses.begin(), stiffnesses.end(), r.bendingStiffness) ==
-        stiffnesses.end())
+    if (std::find(stiffnesses.begin(), stiffnesses.end(), r.bendingStiffness) == stiffnesses.end())
       stiffnesses.push_back(r.bendingStiffness);
   const auto [dts, dtEdges] = cellEdges(study.options.steps);
   const auto [eis, eiEdges] = cellEdges(stiffnesses);
@@ -120,8 +119,7 @@ void stabilityCharts(const StabilityStudy& study, const std::filesystem::path& d
           if (r.setup.motion != motion || r.setup.model != m || r.setup.adaptive != adaptive)
             continue;
           const std::size_t i = std::find(dts.begin(), dts.end(), r.setup.dt) - dts.begin();
-          const std::size_t j =
-              std::find(eis.begin(), eis.end(), r.bendingStiffness) - eis.begin();
+          const std::size_t j = std::find(eis.begin(), eis.end(), r.bendingStiffness) - eis.begin();
           chart.addCell(dtEdges[i], dtEdges[i + 1], eiEdges[j], eiEdges[j + 1],
                         static_cast<double>(static_cast<int>(r.outcome)));
         }
@@ -200,8 +198,7 @@ void fig1Charts(const Fig1Study& study, const std::filesystem::path& dir) {
       Series& s = frames.addLine(
           k == 0 ? name(t.rodModel) + " N=" + std::to_string(t.segments) : "", xs, ys);
       s.color = Chart::paletteColor(side);
-      s.color.a =
-          0.35 + 0.65 * double(k) / double(std::max<std::size_t>(1, t.frames.size() - 1));
+      s.color.a = 0.35 + 0.65 * double(k) / double(std::max<std::size_t>(1, t.frames.size() - 1));
       auto [nx, ny] = shifted(t.nodes[k], side * shift);
       Series& n = frames.addMarkers("", nx, ny, MarkerShape::Circle);
       n.color = s.color;

@@ -26,7 +26,8 @@ CsvWriter& CsvWriter::operator<<(const std::string& cell) {
 
 CsvWriter& CsvWriter::operator<<(double value) {
   separator();
-  if (std::isfinite(value)) out_ << value; else out_ << "nan";
+  if (std::isfinite(value)) out_ << value;
+  else out_ << "nan";
   return *this;
 }
 

@@ -34,8 +34,7 @@ Fig1Track runFig1Track(const CorpusStroke& stroke, CurveModel fitModel, const Fi
   track.length = world.length();
   Material material;
   material.massPerLength = o.massPerLength;
-  material.bendingStiffness =
-      o.massPerLength * 9.81 * std::pow(track.length, 3) / o.gravityNumber;
+  material.bendingStiffness = o.massPerLength * 9.81 * std::pow(track.length, 3) / o.gravityNumber;
   material.internalDamping = o.internalDamping;
   World w(Vec2(0.0, -9.81));
   w.addRod(Rod("fig1", track.rodModel, world, material));
@@ -98,9 +97,8 @@ Fig1Study runFig1Study(const Fig1StudyOptions& options, const Progress& progress
   study.options = options;
   study.stroke = fig1Stroke(options.sketchDir);
   std::vector<std::function<void()>> jobs;
-  jobs.push_back([&] {
-    study.arcs = runFig1Track(study.stroke, CurveModel::Arcs, options.simulation);
-  });
+  jobs.push_back(
+      [&] { study.arcs = runFig1Track(study.stroke, CurveModel::Arcs, options.simulation); });
   jobs.push_back([&] {
     study.clothoids = runFig1Track(study.stroke, CurveModel::Clothoid, options.simulation);
   });

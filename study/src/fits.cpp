@@ -97,9 +97,9 @@ std::vector<CorpusStroke> syntheticCorpus() {
                   0.0, 500.0, sp));
   std::mt19937 rng(12345);
   std::normal_distribution<double> noise(0.0, 0.5);
-  auto noisy = sampleCurve(
-      [](double t) { return Vec2(100 + t, 300 + 60 * std::sin(2 * M_PI * t / 250)); }, 0.0,
-      500.0, sp);
+  auto noisy =
+      sampleCurve([](double t) { return Vec2(100 + t, 300 + 60 * std::sin(2 * M_PI * t / 250)); },
+                  0.0, 500.0, sp);
   for (Vec2& p : noisy) p += Vec2(noise(rng), noise(rng));
   add("noisy-sine", std::move(noisy));
   return c;
@@ -124,8 +124,7 @@ std::vector<CorpusStroke> bundledCorpus(const std::filesystem::path& dir,
         const SketchStroke& s = sketch.strokes[i];
         if (s.points.size() < 3) continue;
         out.push_back({file.filename().string(),
-                       s.name.empty() ? "stroke" + std::to_string(i) : s.name, s.points,
-                       s.closed});
+                       s.name.empty() ? "stroke" + std::to_string(i) : s.name, s.points, s.closed});
       }
     } catch (const std::exception& e) {
       if (skipped) skipped->push_back(file.filename().string() + ": " + e.what());
@@ -164,8 +163,7 @@ FitCount countSegments(const CorpusStroke& stroke, CurveModel model, double tole
   return r;
 }
 
-const FitCount* FitStudy::find(std::size_t strokeIndex, double tolerance,
-                               CurveModel model) const {
+const FitCount* FitStudy::find(std::size_t strokeIndex, double tolerance, CurveModel model) const {
   for (const FitCount& f : fits)
     if (f.strokeIndex == strokeIndex && f.tolerance == tolerance && f.model == model) return &f;
   return nullptr;

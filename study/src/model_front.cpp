@@ -62,7 +62,8 @@ std::string modelFrontJson(const FrontFile& file) {
       << "  \"description\": \"The speed-accuracy front of the undamped swinging cantilever, "
          "measured by the comparison study: error = RMS centreline distance to the "
          "super-clothoid reference over L, cost = median thread CPU s per simulated s. "
-         "chooseModel (pipeline/include/superclothoid/pipeline/model_choice.h) picks from it; the build compiles it into "
+         "chooseModel (pipeline/include/superclothoid/pipeline/model_choice.h) picks from it; the "
+         "build compiles it into "
          "the tool.\",\n"
       << "  \"generated_by\": " << jsonString(file.generatedBy) << ",\n"
       << "  \"scenario\": {\"length_m\": " << number(file.length)

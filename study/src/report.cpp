@@ -107,9 +107,9 @@ void addSwing(TemplateValues& v, const SwingStudy& study) {
           .set("target", percent(target))
           .set("model", name(m))
           .set("elements", to_string(other->elements))
-          .set("ratio", fixed(study.cpuPerSimulatedSecond(*other) /
-                                  study.cpuPerSimulatedSecond(*clothoid),
-                              2))
+          .set("ratio",
+               fixed(study.cpuPerSimulatedSecond(*other) / study.cpuPerSimulatedSecond(*clothoid),
+                     2))
           .set("clothoidElements", to_string(clothoid->elements));
     }
   }
@@ -118,9 +118,9 @@ void addSwing(TemplateValues& v, const SwingStudy& study) {
   // alike; 20 is bracketed by 16 and 24 on the grid.
   v.setList("fig7");
   for (auto [m, n] : std::vector<std::pair<RodModel, int>>{{RodModel::SuperClothoid, 4},
-                                                          {RodModel::SuperCircle, 8},
-                                                          {RodModel::RigidChain, 16},
-                                                          {RodModel::RigidChain, 24}})
+                                                           {RodModel::SuperCircle, 8},
+                                                           {RodModel::RigidChain, 16},
+                                                           {RodModel::RigidChain, 24}})
     if (const SwingPoint* p = study.find(SwingVariant::Undamped, m, n))
       v.addItem("fig7")
           .set("model", name(m))

@@ -136,8 +136,7 @@ StabilityResult runStability(const StabilityCase& setup) {
   return result;
 }
 
-StabilityStudy runStabilityStudy(const StabilityStudyOptions& options,
-                                 const Progress& progress) {
+StabilityStudy runStabilityStudy(const StabilityStudyOptions& options, const Progress& progress) {
   validate(options);
   std::vector<StabilityCase> cases;
   for (StabilityMotion motion : options.motions)

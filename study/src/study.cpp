@@ -9,8 +9,8 @@ StudyOptions fullStudyOptions(const std::filesystem::path& sketchDir, int thread
   StudyOptions o;  // the defaults are the published grids
   o.fits.sketchDir = sketchDir;
   o.fig1.sketchDir = sketchDir;
-  o.swing.threads = o.statics.threads = o.stability.threads = o.fits.threads =
-      o.fig1.threads = threads;
+  o.swing.threads = o.statics.threads = o.stability.threads = o.fits.threads = o.fig1.threads =
+      threads;
   return o;
 }
 

@@ -29,9 +29,9 @@ void validate(const SwingStudyOptions& o) {
           "scenario.duration and scenario.frameInterval must be > 0");
   require(o.scenario.frameCount() >= 1, "scenario.duration is shorter than one frame");
   require(o.scenario.samples >= 2, "scenario.samples must be >= 2");
-  require(o.scenario.gravityNumber > 0.0 && o.scenario.length > 0.0 &&
-              o.scenario.massPerLength > 0.0,
-          "scenario.gravityNumber, length and massPerLength must be > 0");
+  require(
+      o.scenario.gravityNumber > 0.0 && o.scenario.length > 0.0 && o.scenario.massPerLength > 0.0,
+      "scenario.gravityNumber, length and massPerLength must be > 0");
   require(o.repeatsBelow >= 1, "repeatsBelow must be >= 1");
 }
 
@@ -61,8 +61,8 @@ Material SwingScenario::material() const {
 
 double SwingScenario::firstModePeriod() const {
   constexpr double kBeta1 = 1.875104;  // first root of cos b cosh b = -1
-  const double omega = kBeta1 * kBeta1 *
-                       std::sqrt(bendingStiffness() / (massPerLength * std::pow(length, 4)));
+  const double omega =
+      kBeta1 * kBeta1 * std::sqrt(bendingStiffness() / (massPerLength * std::pow(length, 4)));
   return 2.0 * M_PI / omega;
 }
 
@@ -109,8 +109,7 @@ SwingRun runSwing(const SwingScenario& scenario, RodModel model, int elements, d
 }
 
 double swingError(const SwingRun& run, const SwingRun& reference, double length) {
-  if (!run.ok || !reference.ok || run.frames.size() != reference.frames.size())
-    return kNaN;
+  if (!run.ok || !reference.ok || run.frames.size() != reference.frames.size()) return kNaN;
   double sum = 0.0;
   std::size_t count = 0;
   for (std::size_t k = 0; k < run.frames.size(); ++k) {
@@ -182,10 +181,10 @@ SwingStudy runSwingStudy(const SwingStudyOptions& options, const Progress& progr
     refs.push_back({v, "reference", options.referenceElements, options.dt, {}});
     refs.push_back({v, "check-N", options.referenceCheckElements, options.dt, {}});
   }
-  refs.push_back({SwingVariant::Undamped, "check-dt", options.referenceElements,
-                  0.5 * options.dt, {}});
-  refs.push_back({SwingVariant::Undamped, "check-2dt", options.referenceElements,
-                  2.0 * options.dt, {}});
+  refs.push_back(
+      {SwingVariant::Undamped, "check-dt", options.referenceElements, 0.5 * options.dt, {}});
+  refs.push_back(
+      {SwingVariant::Undamped, "check-2dt", options.referenceElements, 2.0 * options.dt, {}});
   if (progress)
     progress("swinging cantilever: " + std::to_string(points.size()) + " runs + " +
              std::to_string(refs.size()) + " reference runs");
@@ -243,8 +242,8 @@ const SwingPoint* fewestElementsWithin(const SwingStudy& study, SwingVariant var
                                        RodModel model, double target) {
   const SwingPoint* best = nullptr;
   for (const SwingPoint& p : study.points)
-    if (p.variant == variant && p.model == model && std::isfinite(p.error) &&
-        p.error <= target && (!best || p.elements < best->elements))
+    if (p.variant == variant && p.model == model && std::isfinite(p.error) && p.error <= target &&
+        (!best || p.elements < best->elements))
       best = &p;
   return best;
 }

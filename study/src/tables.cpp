@@ -17,22 +17,22 @@ std::string name(RodModel m) { return std::string(rodModelName(m)); }
 std::string flag(bool b) { return b ? "1" : "0"; }
 
 void writeSwing(const SwingStudy& study, const std::filesystem::path& dir) {
-  const std::string reference = "super-clothoid N=" +
-                                std::to_string(study.options.referenceElements) +
-                                " dt=" + sci(study.options.dt, 1);
+  const std::string reference =
+      "super-clothoid N=" + std::to_string(study.options.referenceElements) +
+      " dt=" + sci(study.options.dt, 1);
   CsvWriter checks(dir / "reference_convergence.csv",
                    {"scenario", "run", "model", "N", "dt_s", "rms_error_over_L", "compared_to"});
   for (const ReferenceCheck& c : study.checks) {
-    checks << std::string(swingVariantName(c.variant)) << c.run << name(RodModel::SuperClothoid) << c.elements
-           << c.dt << c.error << reference;
+    checks << std::string(swingVariantName(c.variant)) << c.run << name(RodModel::SuperClothoid)
+           << c.elements << c.dt << c.error << reference;
     checks.endRow();
   }
   CsvWriter points(dir / "swing_convergence.csv",
                    {"scenario", "model", "N", "dt_s", "rms_error_over_L", "cpu_s_median",
                     "cpu_per_simulated_s", "repeats", "steps", "ok", "message"});
   for (const SwingPoint& p : study.points) {
-    points << std::string(swingVariantName(p.variant)) << name(p.model) << p.elements << p.dt << p.error
-           << p.medianCpu << study.cpuPerSimulatedSecond(p) << p.repeats << p.steps
+    points << std::string(swingVariantName(p.variant)) << name(p.model) << p.elements << p.dt
+           << p.error << p.medianCpu << study.cpuPerSimulatedSecond(p) << p.repeats << p.steps
            << flag(p.ok);
     points.quoted(p.message);
     points.endRow();
@@ -40,9 +40,8 @@ void writeSwing(const SwingStudy& study, const std::filesystem::path& dir) {
 }
 
 void writeStatics(const StaticsStudy& study, const std::filesystem::path& dir) {
-  CsvWriter csv(dir / "statics_convergence.csv",
-                {"model", "N", "rms_error_over_L", "tip_x_m", "tip_y_m", "converged",
-                 "iterations", "cpu_s"});
+  CsvWriter csv(dir / "statics_convergence.csv", {"model", "N", "rms_error_over_L", "tip_x_m",
+                                                  "tip_y_m", "converged", "iterations", "cpu_s"});
   std::vector<const StaticsPoint*> rows{&study.check, &study.reference};
   for (const StaticsPoint& p : study.points) rows.push_back(&p);
   for (const StaticsPoint* p : rows) {
@@ -54,24 +53,21 @@ void writeStatics(const StaticsStudy& study, const std::filesystem::path& dir) {
 
 void writeStability(const StabilityStudy& study, const std::filesystem::path& dir) {
   CsvWriter csv(dir / "stability.csv",
-                {"motion", "model", "stepping", "N", "dt_s", "gravity_number", "EI_Nm2",
-                 "outcome", "max_energy_ratio", "final_energy_ratio", "steps", "retries",
-                 "cpu_s", "message"});
+                {"motion", "model", "stepping", "N", "dt_s", "gravity_number", "EI_Nm2", "outcome",
+                 "max_energy_ratio", "final_energy_ratio", "steps", "retries", "cpu_s", "message"});
   for (const StabilityResult& r : study.results) {
     csv << std::string(stabilityMotionName(r.setup.motion)) << name(r.setup.model)
-        << std::string(r.setup.adaptive ? "adaptive" : "fixed") << r.setup.elements
-        << r.setup.dt << r.setup.gravityNumber << r.bendingStiffness
-        << std::string(stabilityClassName(r.outcome)) << r.maxEnergyRatio
-        << r.finalEnergyRatio << r.steps << r.retries << r.cpuSeconds;
+        << std::string(r.setup.adaptive ? "adaptive" : "fixed") << r.setup.elements << r.setup.dt
+        << r.setup.gravityNumber << r.bendingStiffness << std::string(stabilityClassName(r.outcome))
+        << r.maxEnergyRatio << r.finalEnergyRatio << r.steps << r.retries << r.cpuSeconds;
     csv.quoted(r.message.substr(0, 120));
     csv.endRow();
   }
 }
 
 void writeFits(const FitStudy& study, const std::filesystem::path& dir) {
-  CsvWriter csv(dir / "fit_segments.csv",
-                {"corpus", "stroke", "model", "tolerance_px", "status", "segments", "rms_px",
-                 "max_px", "length_px", "cpu_s"});
+  CsvWriter csv(dir / "fit_segments.csv", {"corpus", "stroke", "model", "tolerance_px", "status",
+                                           "segments", "rms_px", "max_px", "length_px", "cpu_s"});
   for (const FitCount& f : study.fits) {
     csv << f.corpus << f.stroke << std::string(curveModelName(f.model)) << f.tolerance
         << std::string(fitStatusName(f.status)) << f.segments << f.rmsError << f.maxError

@@ -170,8 +170,7 @@ void render(const std::vector<Node>& nodes, std::vector<const TemplateValues*>& 
       continue;
     }
     const Lookup found = lookup(scope, node.text);
-    if (!found.value && !found.list)
-      parser.fail(node.line, "unknown name {{" + node.text + "}}");
+    if (!found.value && !found.list) parser.fail(node.line, "unknown name {{" + node.text + "}}");
     switch (node.kind) {
       case Node::Kind::Value:
         if (!found.value) parser.fail(node.line, "{{" + node.text + "}} is a list, not a value");
@@ -192,8 +191,7 @@ void render(const std::vector<Node>& nodes, std::vector<const TemplateValues*>& 
         if (found.value ? found.value->empty() : found.list->empty())
           render(node.children, scope, parser, out);
         break;
-      case Node::Kind::Text:
-        break;
+      case Node::Kind::Text: break;
     }
   }
 }

@@ -3,12 +3,12 @@
 // taken at their midpoints, lie exactly on a line of slope phi / ell: the tangent-angle profile
 // of an arc of curvature phi / ell. Arc splines drawn that way are recovered exactly (breaks,
 // curvatures, start angle), up to the ridge of the linear least squares.
-#include <gtest/gtest.h>
+#include "angle_segmentation.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "angle_segmentation.h"
+#include <gtest/gtest.h>
 
 namespace sc {
 using namespace sc::geometry;
@@ -30,7 +30,8 @@ constexpr double kExactTol = 1e-12;
 
 // Points at chord spacing `chord` along arcs of curvatures kappa[k], chords[k] chords each,
 // from the origin heading along x.
-std::vector<Vec2> arcPolygon(const std::vector<double>& kappa, const std::vector<int>& chords, double chord) {
+std::vector<Vec2> arcPolygon(const std::vector<double>& kappa, const std::vector<int>& chords,
+                             double chord) {
   std::vector<Vec2> points{Vec2(0, 0)};
   double heading = 0.0;
   for (std::size_t k = 0; k < kappa.size(); ++k) {
@@ -45,7 +46,9 @@ std::vector<Vec2> arcPolygon(const std::vector<double>& kappa, const std::vector
   return points;
 }
 
-double profileSlope(double kappa, double chord) { return 2.0 * std::asin(0.5 * kappa * chord) / chord; }
+double profileSlope(double kappa, double chord) {
+  return 2.0 * std::asin(0.5 * kappa * chord) / chord;
+}
 
 TEST(AngleSegmentation, ArcIsRecoveredWithItsChordCurvature) {
   // 1.5 turns: the profile is unwrapped across +-pi.
@@ -57,7 +60,8 @@ TEST(AngleSegmentation, ArcIsRecoveredWithItsChordCurvature) {
     AngleSegmentation segmentation(points, model);
     const AngleBasisCurve curve = segmentation.initialCurve(1);
     ASSERT_EQ(curve.elementCount(), 1u);
-    for (double c : curve.coordinates()) EXPECT_NEAR(c, slope, kRidgeRelTol * slope) << curveModelName(model);
+    for (double c : curve.coordinates())
+      EXPECT_NEAR(c, slope, kRidgeRelTol * slope) << curveModelName(model);
     EXPECT_NEAR(curve.length(), chords * chord, kLengthTol);
     EXPECT_NEAR(curve.startAngle(), 0.0, kRidgeRelTol * slope * curve.length());
     EXPECT_EQ(curve.origin(), points.front());

@@ -1,11 +1,12 @@
 // The curve Jacobian: the fitter's analytic point Jacobians against the geometry library's
 // positionJacobian (for c, theta0, r0) and against central finite differences (for the log
 // lengths); the end angle's row against finite differences; the parameter packing round trip.
-#include <gtest/gtest.h>
+#include "curve_jacobian.h"
 
 #include <random>
 
-#include "curve_jacobian.h"
+#include <gtest/gtest.h>
+
 #include "synthetic.h"
 
 namespace sc {
@@ -41,8 +42,8 @@ TEST_P(JacobianTest, MatchesGeometryAndFiniteDifferences) {
   const int elements = 4;
   // A closed clothoid shares its end curvatures: round-trip through the parameters.
   const AngleBasisCurve raw = testCurve(model, elements, 7);
-  const AngleBasisCurve curve =
-      unpackParameters(packParameters(raw, closed), model, closed, static_cast<std::size_t>(elements));
+  const AngleBasisCurve curve = unpackParameters(packParameters(raw, closed), model, closed,
+                                                 static_cast<std::size_t>(elements));
   const Eigen::VectorXd p = packParameters(curve, closed);
   const std::size_t m = curve.coordinateCount();
   const std::size_t coordParams = (closed && model == CurveModel::Clothoid) ? m - 1 : m;
@@ -55,24 +56,29 @@ TEST_P(JacobianTest, MatchesGeometryAndFiniteDifferences) {
 
     // Coordinates, theta0 and r0 against the geometry library (x0, y0, theta0 order differs).
     const auto ref = curve.positionJacobian(s);
-    EXPECT_NEAR((ours.col(0) - ref.col(static_cast<Eigen::Index>(m + 1))).norm(), 0.0, kJacobianTol);
-    EXPECT_NEAR((ours.col(1) - ref.col(static_cast<Eigen::Index>(m + 2))).norm(), 0.0, kJacobianTol);
+    EXPECT_NEAR((ours.col(0) - ref.col(static_cast<Eigen::Index>(m + 1))).norm(), 0.0,
+                kJacobianTol);
+    EXPECT_NEAR((ours.col(1) - ref.col(static_cast<Eigen::Index>(m + 2))).norm(), 0.0,
+                kJacobianTol);
     EXPECT_NEAR((ours.col(2) - ref.col(static_cast<Eigen::Index>(m))).norm(), 0.0, kJacobianTol);
     for (std::size_t j = 0; j < coordParams; ++j) {
       Vec2 expected = ref.col(static_cast<Eigen::Index>(j));
-      if (closed && model == CurveModel::Clothoid && j == 0) expected += ref.col(static_cast<Eigen::Index>(m - 1));
+      if (closed && model == CurveModel::Clothoid && j == 0)
+        expected += ref.col(static_cast<Eigen::Index>(m - 1));
       EXPECT_NEAR((ours.col(static_cast<Eigen::Index>(3 + j)) - expected).norm(), 0.0, kJacobianTol)
           << "coordinate " << j << " at s/L = " << fraction;
     }
     // Log lengths against finite differences at the same (element, local u) -- or at the
     // curve's end for the end point.
     for (int q = 0; q < elements; ++q) {
-      const Eigen::Index col = static_cast<Eigen::Index>(3 + coordParams + static_cast<std::size_t>(q));
+      const Eigen::Index col =
+          static_cast<Eigen::Index>(3 + coordParams + static_cast<std::size_t>(q));
       const double h = 1e-6;
       auto at = [&](double delta) {
         Eigen::VectorXd pp = p;
         pp[col] += delta;
-        const AngleBasisCurve c = unpackParameters(pp, model, closed, static_cast<std::size_t>(elements));
+        const AngleBasisCurve c =
+            unpackParameters(pp, model, closed, static_cast<std::size_t>(elements));
         return atEnd ? Vec2(c.nodePositions().back()) : Vec2(c.element(e).position(u));
       };
       const Vec2 fd = (at(h) - at(-h)) / (2.0 * h);
@@ -131,7 +137,8 @@ TEST_P(JacobianTest, ParametersRoundTrip) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, JacobianTest,
-                         ::testing::Combine(::testing::Values(CurveModel::Clothoid, CurveModel::Arcs,
+                         ::testing::Combine(::testing::Values(CurveModel::Clothoid,
+                                                              CurveModel::Arcs,
                                                               CurveModel::Polyline),
                                             ::testing::Bool()));
 

@@ -1,15 +1,16 @@
 // Fits with a known truth: synthetic clothoid splines (noise-free and noisy), circles, lines,
 // Euler spirals, closed curves, corners and degenerate inputs.
-#include <gtest/gtest.h>
+#include "superclothoid/fitting/fit.h"
 
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "angle_segmentation.h"
 #include "foot_projection.h"
 #include "spline_fit.h"
-#include "superclothoid/fitting/fit.h"
 #include "synthetic.h"
 
 namespace sc {
@@ -87,7 +88,8 @@ TEST_P(Noisy, RemovesNoiseWithoutExtraSegments) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SegmentsAndNoise, Noisy,
-                         ::testing::Combine(::testing::Range(1, 7), ::testing::Values(0.002, 0.005)));
+                         ::testing::Combine(::testing::Range(1, 7),
+                                            ::testing::Values(0.002, 0.005)));
 
 // ---- analytic shapes ----------------------------------------------------------------------
 
@@ -138,7 +140,8 @@ TEST(Shapes, StraightLineHasZeroCurvature) {
 
 TEST(Shapes, EulerSpiralIsOneClothoid) {
   // kappa(s) = s / 20000 over 250 px: turns by 1.56 rad.
-  const AngleBasisCurve spiral(CurveModel::Clothoid, Vec2(50, 50), 0.3, {250.0}, {0.0, 250.0 / 20000.0});
+  const AngleBasisCurve spiral(CurveModel::Clothoid, Vec2(50, 50), 0.3, {250.0},
+                               {0.0, 250.0 / 20000.0});
   const StrokeFit fit = fitStroke(spiral.sample(300), clothoidOptions(0.01));
   ASSERT_EQ(fit.pieces.size(), 1u);
   EXPECT_EQ(fit.segments, 1);
@@ -274,7 +277,8 @@ TEST(Degenerate, CollinearWithRepeatsAndScribble) {
 
   std::vector<Vec2> scribble;  // back and forth on a line, slightly offset each pass
   for (int pass = 0; pass < 6; ++pass)
-    for (int i = 0; i <= 30; ++i) scribble.emplace_back(pass % 2 == 0 ? 4.0 * i : 120.0 - 4.0 * i, 0.5 * pass);
+    for (int i = 0; i <= 30; ++i)
+      scribble.emplace_back(pass % 2 == 0 ? 4.0 * i : 120.0 - 4.0 * i, 0.5 * pass);
   const StrokeFit back = fitStroke(scribble, FitOptions{});
   EXPECT_TRUE(allFinite(back));
   EXPECT_GE(back.pieces.size(), 6u);  // split at the reversals
@@ -316,7 +320,8 @@ TEST(Convergence, AnIterationCapOfOneShowsAsNotConverged) {
   const StrokeFit fit = fitStroke(points, options);
   EXPECT_EQ(fit.status, FitStatus::NotConverged);
   EXPECT_STREQ(fitStatusName(fit.status), "not-converged");
-  EXPECT_NE(fit.message.find("the least-squares solve stopped after 1 iteration without converging (rms "),
+  EXPECT_NE(fit.message.find(
+                "the least-squares solve stopped after 1 iteration without converging (rms "),
             std::string::npos)
       << fit.message;
   EXPECT_GT(fit.rmsError, options.tolerance);
@@ -332,11 +337,13 @@ TEST(Convergence, FitSplineSaysHowItsSolveEnded) {
   fitting::detail::AngleSegmentation segmentation(points, CurveModel::Clothoid);
   const AngleBasisCurve initial = segmentation.initialCurve(2);
   fitting::detail::SplineFitSettings settings;
-  const fitting::detail::SplineFitResult converged = fitting::detail::fitSpline(points, initial, settings);
+  const fitting::detail::SplineFitResult converged =
+      fitting::detail::fitSpline(points, initial, settings);
   EXPECT_EQ(converged.end, fitting::detail::SplineFitEnd::Converged);
   EXPECT_TRUE(converged.converged());
   settings.maxIterations = 1;
-  const fitting::detail::SplineFitResult cut = fitting::detail::fitSpline(points, initial, settings);
+  const fitting::detail::SplineFitResult cut =
+      fitting::detail::fitSpline(points, initial, settings);
   EXPECT_EQ(cut.end, fitting::detail::SplineFitEnd::IterationLimit);
   EXPECT_FALSE(cut.converged());
   EXPECT_GT(cut.rms, converged.rms);

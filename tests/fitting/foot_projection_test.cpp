@@ -2,12 +2,12 @@
 // line (closed forms), feet of points set off along the exact normals of a clothoid spline
 // (AngleBasisCurve's own evaluation), and the Gauss moves of a foot (stepWithin, crossNode)
 // against the exact position, tangent and moments where they land.
-#include <gtest/gtest.h>
+#include "foot_projection.h"
 
 #include <cmath>
 #include <random>
 
-#include "foot_projection.h"
+#include <gtest/gtest.h>
 
 namespace sc {
 using namespace sc::geometry;
@@ -42,7 +42,8 @@ TEST(FootProjection, ArcFeetAreRadial) {
       const Vec2 p = centre + rho * Vec2(std::sin(phi), -std::cos(phi));
       for (double start : {phi - 0.3, phi + 0.2}) {
         const CurvePoint q = fitting::detail::projectFoot(arc, p, radius * start, 12);
-        EXPECT_NEAR(q.s(arc), radius * phi, footTol(arc.length())) << "phi " << phi << " rho " << rho;
+        EXPECT_NEAR(q.s(arc), radius * phi, footTol(arc.length()))
+            << "phi " << phi << " rho " << rho;
         EXPECT_NEAR((q.r - p).norm(), std::abs(rho - radius), kDistanceTol);
         EXPECT_FALSE(q.clamped);
       }
@@ -63,7 +64,8 @@ TEST(FootProjection, LineFeetAreOrthogonalAndClampedAtTheEnds) {
       EXPECT_NEAR((q.r - p).norm(), 0.7, kDistanceTol);
     }
     // Beyond the end: the foot is the end, marked clamped.
-    const CurvePoint end = fitting::detail::projectFoot(*curve, origin + 5.0 * dir + 0.2 * perp(dir), 3.0, 12);
+    const CurvePoint end =
+        fitting::detail::projectFoot(*curve, origin + 5.0 * dir + 0.2 * perp(dir), 3.0, 12);
     EXPECT_TRUE(end.clamped);
     EXPECT_NEAR(end.s(*curve), curve->length(), kAbscissaTol);
   }
@@ -138,18 +140,21 @@ TEST(FootProjection, GaussMovesLandOnTheExactCurve) {
   EXPECT_EQ(q.element, 2u);
   EXPECT_NEAR(q.s(c), s0 + 0.08, kAbscissaTol);
   EXPECT_NEAR((q.r - c.position(s0 + 0.08)).norm(), 0.0, kOnCurveTol);
-  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(2), q.u).t2).norm(), 0.0, kOnCurveTol);
+  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(2), q.u).t2).norm(), 0.0,
+              kOnCurveTol);
   ASSERT_TRUE(fitting::detail::crossNode(c, -0.1, q, &part, &full));
   EXPECT_EQ(q.element, 1u);
   EXPECT_NEAR((q.r - c.position(s0 - 0.02)).norm(), 0.0, kOnCurveTol);
-  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(1), q.u).t2).norm(), 0.0, kOnCurveTol);
+  EXPECT_NEAR((part.t2 - fitting::detail::tangentMoments(c.element(1), q.u).t2).norm(), 0.0,
+              kOnCurveTol);
   // Moving back needs the whole moments of the element before.
   EXPECT_FALSE(fitting::detail::crossNode(c, -0.4, q, &part, nullptr));
 }
 
 TEST(FootProjection, PointDistancesAreTheOffsets) {
   const double radius = 50.0;
-  const AngleBasisCurve arc(CurveModel::Clothoid, Vec2(10, 20), 0.4, {radius * 2.0}, {1.0 / radius, 1.0 / radius});
+  const AngleBasisCurve arc(CurveModel::Clothoid, Vec2(10, 20), 0.4, {radius * 2.0},
+                            {1.0 / radius, 1.0 / radius});
   std::vector<Vec2> points;
   std::vector<double> offsets;
   for (int i = 0; i < 40; ++i) {

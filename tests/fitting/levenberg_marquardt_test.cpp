@@ -1,12 +1,12 @@
 // The Levenberg-Marquardt adapter on small problems with known minima: Rosenbrock's valley
 // (zero residual at (1, 1)), a line fit with a closed-form least-squares solution (nonzero
 // residual), a problem that cannot be evaluated beyond a wall, and each way a solve ends.
-#include <gtest/gtest.h>
+#include "levenberg_marquardt.h"
 
 #include <cmath>
 #include <functional>
 
-#include "levenberg_marquardt.h"
+#include <gtest/gtest.h>
 
 namespace sc {
 using namespace sc::fitting;
@@ -113,7 +113,8 @@ TEST(LevenbergMarquardt, StopsAHopelessSolve) {
   EXPECT_FALSE(out.converged());
   // Not when the target is above the minimum cost.
   p.setZero();
-  EXPECT_EQ(fitting::detail::solveLeastSquares(problem, p, {50, 1e-10, 2.0}).end, SolveEnd::Converged);
+  EXPECT_EQ(fitting::detail::solveLeastSquares(problem, p, {50, 1e-10, 2.0}).end,
+            SolveEnd::Converged);
 }
 
 TEST(LevenbergMarquardt, StepsIntoAFailingRegionAreRejected) {

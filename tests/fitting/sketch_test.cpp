@@ -1,10 +1,10 @@
 // Sketch readers: JSON and SVG (every path command, every transform, shapes, styles, errors).
-#include <gtest/gtest.h>
+#include "superclothoid/fitting/sketch.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "superclothoid/fitting/sketch.h"
+#include <gtest/gtest.h>
 
 namespace sc {
 using namespace sc::geometry;
@@ -20,7 +20,8 @@ constexpr double kOnCurve = 1e-9;
 TEST(SketchJson, ReadsStrokesAndOptionalFields) {
   const auto doc = JsonView::parseString(R"svg({"width": 640, "height": 480, "strokes": [
       {"points": [[0, 0], [10, 5], [20, 0]], "name": "a", "closed": true, "color": "#112233", "width": 3},
-      {"points": [[1, 1], [2, 2]]}]})svg", "sketch.json");
+      {"points": [[1, 1], [2, 2]]}]})svg",
+                                         "sketch.json");
   const Sketch s = parseSketchJson(doc.root());
   EXPECT_EQ(s.width, 640);
   EXPECT_EQ(s.height, 480);
@@ -34,7 +35,8 @@ TEST(SketchJson, ReadsStrokesAndOptionalFields) {
 }
 
 TEST(SketchJson, ErrorsNameTheJsonPath) {
-  const auto doc = JsonView::parseString(R"svg({"strokes": [{"points": [[0, 0], [1, "x"]]}]})svg", "bad.json");
+  const auto doc =
+      JsonView::parseString(R"svg({"strokes": [{"points": [[0, 0], [1, "x"]]}]})svg", "bad.json");
   try {
     parseSketchJson(doc.root());
     FAIL() << "no error";
@@ -60,14 +62,17 @@ TEST(SketchJson, RoundTrip) {
 }
 
 Sketch svg(const std::string& body, const std::string& root = R"svg(width="200" height="100")svg") {
-  return parseSvg("<svg xmlns=\"http://www.w3.org/2000/svg\" " + root + ">" + body + "</svg>", "test.svg");
+  return parseSvg("<svg xmlns=\"http://www.w3.org/2000/svg\" " + root + ">" + body + "</svg>",
+                  "test.svg");
 }
 
 TEST(Svg, StraightCommandsAbsoluteAndRelative) {
-  const Sketch s = svg(R"svg(<path d="M10,20 L30 20 H40 V50 l-10 0 h-5 v-10 m 100 0 l 1 1 z"/>)svg");
+  const Sketch s =
+      svg(R"svg(<path d="M10,20 L30 20 H40 V50 l-10 0 h-5 v-10 m 100 0 l 1 1 z"/>)svg");
   EXPECT_EQ(s.width, 200);
   ASSERT_EQ(s.strokes.size(), 2u);
-  const std::vector<Vec2> expected = {{10, 20}, {30, 20}, {40, 20}, {40, 50}, {30, 50}, {25, 50}, {25, 40}};
+  const std::vector<Vec2> expected = {{10, 20}, {30, 20}, {40, 20}, {40, 50},
+                                      {30, 50}, {25, 50}, {25, 40}};
   ASSERT_EQ(s.strokes[0].points.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
     EXPECT_LT((s.strokes[0].points[i] - expected[i]).norm(), kExact) << i;
@@ -115,7 +120,8 @@ double distanceToCubic(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& 
 }
 
 TEST(Svg, CubicAndSmoothCubicAreFlattenedOnTheCurve) {
-  const Sketch s = svg(R"svg(<path d="M0 0 C 50 -100 100 100 150 0 S 250 -100 300 0 c 10 10 20 10 30 0 s 20 -10 30 0"/>)svg");
+  const Sketch s = svg(
+      R"svg(<path d="M0 0 C 50 -100 100 100 150 0 S 250 -100 300 0 c 10 10 20 10 30 0 s 20 -10 30 0"/>)svg");
   ASSERT_EQ(s.strokes.size(), 1u);
   const auto& pts = s.strokes[0].points;
   // S reflects the previous second control point: the second curve's first control is (200, -100).
@@ -132,7 +138,8 @@ TEST(Svg, CubicAndSmoothCubicAreFlattenedOnTheCurve) {
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
     const Vec2 mid = 0.5 * (pts[i] + pts[i + 1]);
     if (mid.x() > 150.0 && mid.x() < 300.0) {
-      EXPECT_LE(distanceToCubic(mid, {150, 0}, {200, -100}, {250, -100}, {300, 0}), kSvgFlatteningTolerance);
+      EXPECT_LE(distanceToCubic(mid, {150, 0}, {200, -100}, {250, -100}, {300, 0}),
+                kSvgFlatteningTolerance);
     }
   }
 }
@@ -187,7 +194,8 @@ TEST(Svg, ViewBoxShapesAndStyle) {
         <circle cx="50" cy="50" r="10" stroke="#0f0"/>
         <ellipse cx="0" cy="0" rx="20" ry="10" style="stroke:rgb(0, 0, 255);stroke-width:2px"/>
         <text>ignored</text>
-      </g>)svg", R"svg(viewBox="-10 -20 400 300" width="800" height="600")svg");
+      </g>)svg",
+                       R"svg(viewBox="-10 -20 400 300" width="800" height="600")svg");
   EXPECT_EQ(s.width, 400);
   EXPECT_EQ(s.height, 300);
   ASSERT_EQ(s.strokes.size(), 3u);

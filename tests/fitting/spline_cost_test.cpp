@@ -2,14 +2,15 @@
 // a curve by known distances; the closure gap of a circle) and its analytic Jacobian against
 // central finite differences of its own residuals, for every model, open and closed, with
 // fixed and projected feet.
-#include <gtest/gtest.h>
+#include "spline_cost.h"
 
 #include <cmath>
 #include <numbers>
 
+#include <gtest/gtest.h>
+
 #include "curve_jacobian.h"
 #include "fit_internal.h"
-#include "spline_cost.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -31,8 +32,10 @@ AngleBasisCurve testCurve(CurveModel model) {
   switch (model) {
     case CurveModel::Clothoid:
       return AngleBasisCurve(model, Vec2(0.1, 0.2), 0.5, {0.3, 0.4, 0.35}, {1.2, -0.6, 0.8, 1.5});
-    case CurveModel::Arcs: return AngleBasisCurve(model, Vec2(0.1, 0.2), 0.5, {0.3, 0.4, 0.35}, {1.2, -0.6, 0.8});
-    case CurveModel::Polyline: return AngleBasisCurve(model, Vec2(0.1, 0.2), 0.5, {0.3, 0.4, 0.35}, {0.4, -0.3});
+    case CurveModel::Arcs:
+      return AngleBasisCurve(model, Vec2(0.1, 0.2), 0.5, {0.3, 0.4, 0.35}, {1.2, -0.6, 0.8});
+    case CurveModel::Polyline:
+      return AngleBasisCurve(model, Vec2(0.1, 0.2), 0.5, {0.3, 0.4, 0.35}, {0.4, -0.3});
   }
   return {};
 }
@@ -62,7 +65,8 @@ TEST(SplineCost, ProjectedResidualsAreTheSignedDistances) {
   for (CurveModel model : {CurveModel::Clothoid, CurveModel::Arcs}) {
     const AngleBasisCurve curve = testCurve(model);
     const OffsetPoints data = offsetPoints(curve, 25);
-    const SplineCost cost(data.points, model, false, curve.elementCount(), parameterCount(curve, false), 0.0,
+    const SplineCost cost(data.points, model, false, curve.elementCount(),
+                          parameterCount(curve, false), 0.0,
                           fitting::detail::cumulativeLength(data.points));
     const Eigen::VectorXd p = fitting::detail::packParameters(curve, false);
     std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
@@ -76,7 +80,8 @@ TEST(SplineCost, ProjectedResidualsAreTheSignedDistances) {
     // Rows: the start's 2D difference, one signed distance per interior point, the end's.
     EXPECT_NEAR(std::hypot(r[0], r[1]), 0.0, kResidualTol);
     for (std::size_t i = 1; i + 1 < data.points.size(); ++i)
-      EXPECT_NEAR(r[i + 1], -data.offsets[i], kResidualTol) << curveModelName(model) << " point " << i;
+      EXPECT_NEAR(r[i + 1], -data.offsets[i], kResidualTol)
+          << curveModelName(model) << " point " << i;
     EXPECT_NEAR(std::hypot(r[data.points.size()], r[data.points.size() + 1]), 0.0, kResidualTol);
   }
 }
@@ -84,11 +89,12 @@ TEST(SplineCost, ProjectedResidualsAreTheSignedDistances) {
 TEST(SplineCost, ClosureResidualsOfACircleVanish) {
   const double radius = 0.5;
   const double quarter = 0.5 * std::numbers::pi * radius;
-  const AngleBasisCurve circle(CurveModel::Clothoid, Vec2(0, 0), 0.0, {quarter, quarter, quarter, quarter},
+  const AngleBasisCurve circle(CurveModel::Clothoid, Vec2(0, 0), 0.0,
+                               {quarter, quarter, quarter, quarter},
                                std::vector<double>(5, 1.0 / radius));
   const OffsetPoints data = offsetPoints(circle, 20);
-  const SplineCost cost(data.points, CurveModel::Clothoid, true, 4, parameterCount(circle, true), 1.0,
-                        fitting::detail::cumulativeLength(data.points));
+  const SplineCost cost(data.points, CurveModel::Clothoid, true, 4, parameterCount(circle, true),
+                        1.0, fitting::detail::cumulativeLength(data.points));
   const Eigen::VectorXd p = fitting::detail::packParameters(circle, true);
   std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
   ASSERT_EQ(r.size(), data.points.size() + 2 + 3);
@@ -96,7 +102,8 @@ TEST(SplineCost, ClosureResidualsOfACircleVanish) {
   // r(L) - r0 and theta(L) - theta0 - 2 pi, weighted by 10: zero to the rounding of the exact
   // evaluation of a unit-sized circle.
   constexpr double kClosureTol = 1e-12;
-  for (std::size_t k = r.size() - 3; k < r.size(); ++k) EXPECT_NEAR(r[k], 0.0, kClosureTol) << "closure row " << k;
+  for (std::size_t k = r.size() - 3; k < r.size(); ++k)
+    EXPECT_NEAR(r[k], 0.0, kClosureTol) << "closure row " << k;
 }
 
 class SplineCostJacobian : public ::testing::TestWithParam<std::tuple<CurveModel, bool, bool>> {};
@@ -105,14 +112,14 @@ TEST_P(SplineCostJacobian, MatchesFiniteDifferences) {
   const auto [model, closed, fixedFeet] = GetParam();
   // A closed clothoid shares its end curvatures: round-trip through the parameters.
   const AngleBasisCurve raw = testCurve(model);
-  const AngleBasisCurve curve = fitting::detail::unpackParameters(fitting::detail::packParameters(raw, closed), model,
-                                                             closed, raw.elementCount());
+  const AngleBasisCurve curve = fitting::detail::unpackParameters(
+      fitting::detail::packParameters(raw, closed), model, closed, raw.elementCount());
   const OffsetPoints data = offsetPoints(curve, 21);
   std::vector<double> feet = fitting::detail::cumulativeLength(data.points);
   if (fixedFeet)
     for (double& f : feet) f /= feet.back();
-  const SplineCost cost(data.points, model, closed, curve.elementCount(), parameterCount(curve, closed), 0.0,
-                        feet, fixedFeet);
+  const SplineCost cost(data.points, model, closed, curve.elementCount(),
+                        parameterCount(curve, closed), 0.0, feet, fixedFeet);
   const Eigen::VectorXd p = fitting::detail::packParameters(curve, closed);
   const Eigen::Index rows = cost.NumResiduals(), cols = cost.NumParameters();
   Eigen::VectorXd r(rows), rp(rows), rm(rows);
@@ -127,21 +134,22 @@ TEST_P(SplineCostJacobian, MatchesFiniteDifferences) {
     ASSERT_TRUE(cost.evaluate(q.data(), rm.data(), nullptr));
     const Eigen::VectorXd fd = (rp - rm) / (2.0 * kFdStep);
     EXPECT_LT((jac.col(j) - fd).lpNorm<Eigen::Infinity>(), kFiniteDifferenceTol)
-        << curveModelName(model) << (closed ? " closed" : " open") << (fixedFeet ? " fixed" : " projected")
-        << " feet, parameter " << j;
+        << curveModelName(model) << (closed ? " closed" : " open")
+        << (fixedFeet ? " fixed" : " projected") << " feet, parameter " << j;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, SplineCostJacobian,
-                         ::testing::Combine(::testing::Values(CurveModel::Clothoid, CurveModel::Arcs,
+                         ::testing::Combine(::testing::Values(CurveModel::Clothoid,
+                                                              CurveModel::Arcs,
                                                               CurveModel::Polyline),
                                             ::testing::Bool(), ::testing::Bool()));
 
 TEST(SplineCost, RefusesCurvesThatCannotBeEvaluated) {
   const AngleBasisCurve curve = testCurve(CurveModel::Clothoid);
   const OffsetPoints data = offsetPoints(curve, 10);
-  const SplineCost cost(data.points, CurveModel::Clothoid, false, 3, parameterCount(curve, false), 0.0,
-                        fitting::detail::cumulativeLength(data.points));
+  const SplineCost cost(data.points, CurveModel::Clothoid, false, 3, parameterCount(curve, false),
+                        0.0, fitting::detail::cumulativeLength(data.points));
   std::vector<double> r(static_cast<std::size_t>(cost.NumResiduals()));
   Eigen::VectorXd p = fitting::detail::packParameters(curve, false);
   p[3] = std::numeric_limits<double>::quiet_NaN();

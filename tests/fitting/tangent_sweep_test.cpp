@@ -2,14 +2,15 @@
 // positions against the element's own exact (Fresnel) evaluation, moments against a
 // long-double reference quadrature, and each Gauss rule's accuracy promise across a sweep of
 // interval sizes up to the largest it is used for.
-#include <gtest/gtest.h>
+#include "tangent_sweep.h"
 
 #include <cmath>
 #include <complex>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "reference_quadrature.h"
-#include "tangent_sweep.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -36,15 +37,17 @@ constexpr double kMomentTol = 1e-10;
 // of ClothoidElement::position (~1e-15 relative, tests/geometry) are far more accurate than
 // kRuleTol: the comparisons measure the sweep alone.
 
-Vec2 toVec(const Complex& z) { return Vec2(static_cast<double>(z.real()), static_cast<double>(z.imag())); }
+Vec2 toVec(const Complex& z) {
+  return Vec2(static_cast<double>(z.real()), static_cast<double>(z.imag()));
+}
 
 // int_0^u t(s) s^k ds of an element by the long-double reference quadrature (64 panels of a
 // 20-point rule: ~1e-19 for the integrands here).
 Vec2 referenceMoment(const ClothoidElement& el, double u, int k) {
   const long double th = el.startAngle, c = el.curvature, dc = el.curvatureSlope;
   return toVec(test::integrate(
-      [&](long double s) { return std::polar(1.0L, th + c * s + dc * s * s / 2) * std::pow(s, k); }, 0, u,
-      64));
+      [&](long double s) { return std::polar(1.0L, th + c * s + dc * s * s / 2) * std::pow(s, k); },
+      0, u, 64));
 }
 
 TEST(TangentSweep, LineMomentsAreTheClosedForms) {
@@ -81,8 +84,8 @@ TEST(TangentSweep, ClothoidMomentsMatchTheReferenceQuadrature) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (int i = 0; i < 50; ++i) {
-    const ClothoidElement el{Vec2(uni(rng), uni(rng)), 3.0 * uni(rng), 4.0 * uni(rng), 6.0 * uni(rng),
-                             1.0 + 0.5 * uni(rng)};
+    const ClothoidElement el{Vec2(uni(rng), uni(rng)), 3.0 * uni(rng), 4.0 * uni(rng),
+                             6.0 * uni(rng), 1.0 + 0.5 * uni(rng)};
     const double u = el.length * (0.5 + 0.5 * std::abs(uni(rng)));
     const Moments m = fitting::detail::tangentMoments(el, u);
     EXPECT_NEAR((m.t0 - referenceMoment(el, u, 0)).norm(), 0.0, kRuleTol) << "element " << i;
@@ -124,12 +127,14 @@ void expectRuleMeetsItsBound() {
     // b = slope h^2: the centred shape has kappa h = b / 2, the rising one kappa h = b.
     const double rootCentred = -sn + std::sqrt(sn * sn + 2.0 * maxTau);
     const double rootRising = 0.5 * (-sn + std::sqrt(sn * sn + 4.0 * maxTau));
-    const double centred = rootCentred * rootCentred / (h * h), rising = rootRising * rootRising / (h * h);
+    const double centred = rootCentred * rootCentred / (h * h),
+                 rising = rootRising * rootRising / (h * h);
     const ClothoidElement shapes[] = {{Vec2(0, 0), 0.2, maxTau / h, 0.0, h},
                                       {Vec2(0, 0), 0.2, -0.5 * centred * h, centred, h},
                                       {Vec2(0, 0), 0.2, 0.0, rising, h}};
     for (const ClothoidElement& el : shapes) {
-      ASSERT_TRUE(fitting::detail::gaussFits<N>(fitting::detail::intervalSize(el, 0.0, h))) << "h = " << h;
+      ASSERT_TRUE(fitting::detail::gaussFits<N>(fitting::detail::intervalSize(el, 0.0, h)))
+          << "h = " << h;
       Vec2 t = el.tangent(0.0);
       Moments m;
       fitting::detail::gaussInterval<N, false>(el, 0.0, h, t, m);
@@ -147,7 +152,8 @@ TEST(TangentSweep, EachRuleMeetsItsBoundUpToItsMaxTau) {
 }
 
 TEST(TangentSweep, ElementMomentsAreTheWholeElements) {
-  const AngleBasisCurve clothoid(CurveModel::Clothoid, Vec2(0, 0), 0.3, {0.4, 0.7, 0.5}, {1.0, -2.0, 0.5, 3.0});
+  const AngleBasisCurve clothoid(CurveModel::Clothoid, Vec2(0, 0), 0.3, {0.4, 0.7, 0.5},
+                                 {1.0, -2.0, 0.5, 3.0});
   const std::vector<Moments> full = fitting::detail::elementMoments(clothoid);
   ASSERT_EQ(full.size(), 3u);
   for (std::size_t e = 0; e < full.size(); ++e) {
@@ -157,7 +163,8 @@ TEST(TangentSweep, ElementMomentsAreTheWholeElements) {
   }
   // A polyline's Jacobian uses no moments: they are left zero.
   const AngleBasisCurve polyline(CurveModel::Polyline, Vec2(0, 0), 0.3, {0.4, 0.7}, {0.5});
-  for (const Moments& m : fitting::detail::elementMoments(polyline)) EXPECT_EQ(m.t0.norm() + m.t1.norm() + m.t2.norm(), 0.0);
+  for (const Moments& m : fitting::detail::elementMoments(polyline))
+    EXPECT_EQ(m.t0.norm() + m.t1.norm() + m.t2.norm(), 0.0);
 }
 
 }  // namespace

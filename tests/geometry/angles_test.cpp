@@ -30,7 +30,8 @@ TEST(Angles, TurnAngleIsSignedAndScaleFree) {
   for (double a : {-3.0, -1.0, 0.2, 2.5})
     for (double b : {-2.9, 0.0, 1.7}) {
       const double expected = std::remainder(b - a, 2.0 * kPi);
-      EXPECT_NEAR(turnAngle(3.0 * unitVector(a), 0.5 * unitVector(b)), expected, kAngleTol) << a << " -> " << b;
+      EXPECT_NEAR(turnAngle(3.0 * unitVector(a), 0.5 * unitVector(b)), expected, kAngleTol)
+          << a << " -> " << b;
     }
 }
 

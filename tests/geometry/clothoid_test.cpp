@@ -18,8 +18,7 @@ constexpr double kPositionTol = 1e-12;
 Vec2 referencePosition(const ClothoidElement& el, double u) {
   const long double th = el.startAngle, k = el.curvature, dk = el.curvatureSlope;
   const auto value = test::integrate(
-      [&](long double s) { return std::polar(1.0L, th + k * s + dk * s * s / 2); }, 0, u,
-      64);
+      [&](long double s) { return std::polar(1.0L, th + k * s + dk * s * s / 2); }, 0, u, 64);
   return el.start + Vec2(double(value.real()), double(value.imag()));
 }
 

@@ -131,13 +131,15 @@ TEST_P(CurveModels, AssignEqualsConstructionAndRejectsLikeIt) {
   }
   const AngleBasisCurve before = reused;
   const std::vector<double> badLength(reused.elementCount(), -1.0);
-  EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, badLength, reused.coordinates()), std::invalid_argument);
+  EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, badLength, reused.coordinates()),
+               std::invalid_argument);
   const std::vector<double> wrongCount(reused.coordinateCount() + 1, 0.0);
   EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, reused.lengths(), wrongCount), std::invalid_argument);
   std::vector<double> notFinite = reused.coordinates();
   if (!notFinite.empty()) {
     notFinite[0] = std::nan("");
-    EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, reused.lengths(), notFinite), std::invalid_argument);
+    EXPECT_THROW(reused.assign(Vec2(0, 0), 0.0, reused.lengths(), notFinite),
+                 std::invalid_argument);
   }
   EXPECT_EQ(reused.lengths(), before.lengths());
   EXPECT_EQ(reused.coordinates(), before.coordinates());
@@ -147,8 +149,8 @@ TEST_P(CurveModels, AssignEqualsConstructionAndRejectsLikeIt) {
 TEST(AngleBasisCurve, ConstantCurvatureIsACircleForEveryBasis) {
   // Radius 0.5, three quarters of a turn, as clothoid (equal nodal curvatures) and arcs.
   const double radius = 0.5, turn = 1.5 * M_PI, len = radius * turn;
-  const AngleBasisCurve clothoid(CurveModel::Clothoid, Vec2(0, 0), 0.0,
-                                 {len / 3, len / 3, len / 3}, {2, 2, 2, 2});
+  const AngleBasisCurve clothoid(CurveModel::Clothoid, Vec2(0, 0), 0.0, {len / 3, len / 3, len / 3},
+                                 {2, 2, 2, 2});
   const AngleBasisCurve arcs(CurveModel::Arcs, Vec2(0, 0), 0.0, {len / 2, len / 2}, {2, 2});
   for (double s : {0.1, 0.9, 1.7, len}) {
     const Vec2 expect(radius * std::sin(s / radius), radius - radius * std::cos(s / radius));
@@ -175,8 +177,7 @@ TEST(AngleBasisCurve, MappingScalesAndFlips) {
     const Vec2 p = curve.position(f * curve.length());
     const Vec2 expect(scale * p.x() + offset.x(), -scale * p.y() + offset.y());
     EXPECT_LE((m.position(f * m.length()) - expect).norm(), 1e-15);
-    EXPECT_NEAR(m.curvature(f * m.length()), -curve.curvature(f * curve.length()) / scale,
-                1e-9);
+    EXPECT_NEAR(m.curvature(f * m.length()), -curve.curvature(f * curve.length()) / scale, 1e-9);
   }
 }
 

@@ -25,8 +25,7 @@ constexpr double kGeneralizedTol = 1e-13;
 // by at most ~1 rad (20-point rule: error far below 1e-18).
 LComplex referenceFresnelQuadrature(long double x) {
   const long panels = 8 + static_cast<long>(kPiL * x * x / 2);
-  return integrate([](long double t) { return std::polar(1.0L, kPiL * t * t / 2); }, 0, x,
-                   panels);
+  return integrate([](long double t) { return std::polar(1.0L, kPiL * t * t / 2); }, 0, x, panels);
 }
 
 // Reference for large x: the asymptotic expansion (Abramowitz & Stegun 7.3.9-7.3.10, 7.3.27)
@@ -66,7 +65,8 @@ TEST(Fresnel, MatchesQuadratureOnFineGrid) {
   for (double x = 0.0; x <= 12.0; x += 0.0137) {
     const FresnelPair f = fresnel(x);
     const LComplex ref = referenceFresnelQuadrature(x);
-    worst = std::max({worst, std::abs(f.c - double(ref.real())), std::abs(f.s - double(ref.imag()))});
+    worst =
+        std::max({worst, std::abs(f.c - double(ref.real())), std::abs(f.s - double(ref.imag()))});
   }
   EXPECT_LE(worst, kFresnelAbsTol);
 }
@@ -104,8 +104,8 @@ LComplex referenceGeneralized(double a, double b, double c) {
   // Panels over which the phase a t^2/2 + b t turns by at most ~2 rad.
   const long panels = 2 + static_cast<long>((std::abs(a) + std::abs(b)) / 2);
   const long double al = a, bl = b, cl = c;
-  return integrate([&](long double t) { return std::polar(1.0L, al * t * t / 2 + bl * t + cl); },
-                   0, 1, panels);
+  return integrate([&](long double t) { return std::polar(1.0L, al * t * t / 2 + bl * t + cl); }, 0,
+                   1, panels);
 }
 
 TEST(GeneralizedFresnel, SweepOverSlopesAndCurvatures) {

@@ -25,8 +25,10 @@ TEST(GaussLegendre, MatchesTheLongDoubleReference) {
     for (int g = 0; g < n; ++g) {
       const long double x = reference.nodes[static_cast<std::size_t>(g)];
       const long double w = reference.weights[static_cast<std::size_t>(g)];
-      EXPECT_LE(std::abs(static_cast<long double>(rule.nodes[g]) - x), ulp(rule.nodes[g])) << n << " points, node " << g;
-      EXPECT_LE(std::abs(static_cast<long double>(rule.weights[g]) - w), ulp(rule.weights[g])) << n << " points, weight " << g;
+      EXPECT_LE(std::abs(static_cast<long double>(rule.nodes[g]) - x), ulp(rule.nodes[g]))
+          << n << " points, node " << g;
+      EXPECT_LE(std::abs(static_cast<long double>(rule.weights[g]) - w), ulp(rule.weights[g]))
+          << n << " points, weight " << g;
     }
   }
 }

@@ -1,10 +1,10 @@
 // Scene files: what is written reads back as the same scene (the same motion, bit for bit),
 // for every bundled physics scene.
+#include "superclothoid/io/scene_io.h"
+
 #include <filesystem>
 
 #include <gtest/gtest.h>
-
-#include "superclothoid/io/scene_io.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 const fs::path kSamples = fs::path(SUPERCLOTHOID_SOURCE_DIR) / "samples";
 
 // Every frame's points and coordinates equal (not close: the same doubles).
-void expectSameMotion(const SimulationRecord& a, const SimulationRecord& b, const std::string& what) {
+void expectSameMotion(const SimulationRecord& a, const SimulationRecord& b,
+                      const std::string& what) {
   ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
   for (std::size_t f = 0; f < a.frames.size(); ++f)
     for (std::size_t r = 0; r < a.frames[f].rods.size(); ++r) {
@@ -28,9 +29,9 @@ void expectSameMotion(const SimulationRecord& a, const SimulationRecord& b, cons
 
 TEST(SceneFile, WrittenScenesRunTheSameMotion) {
   int scenes = 0;
-  for (const char* name : {"ball/scene.json", "ball/slippery.json", "cantilever/scene.json",
-                           "pendulum/scene.json", "rope/scene.json", "slope/scene.json",
-                           "hair_on_table/scene.json"}) {
+  for (const char* name :
+       {"ball/scene.json", "ball/slippery.json", "cantilever/scene.json", "pendulum/scene.json",
+        "rope/scene.json", "slope/scene.json", "hair_on_table/scene.json"}) {
     SceneDef scene = io::loadScene(kSamples / name);
     scene.duration = 0.2;  // short: the suite stays fast; every feature is active from t = 0
     const nlohmann::json written = io::sceneToJson(scene);

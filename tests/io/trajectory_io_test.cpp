@@ -1,9 +1,10 @@
 // Trajectory files: both forms of a rod (exact curve, samples only), errors with file and
 // JSON path, interpolation between frames, and writing what was read back unchanged.
+#include "superclothoid/io/trajectory_io.h"
+
 #include <gtest/gtest.h>
 
 #include "superclothoid/geometry/input_error.h"
-#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/trajectory.h"
 
 namespace sc {
@@ -109,21 +110,26 @@ std::string errorOf(const std::string& text) {
 TEST(Trajectory, ErrorsNameTheFileAndPath) {
   EXPECT_EQ(errorOf(R"({"scene": {}, "frames": [{"t": 0, "rods": [{"name": "a"}]}]})"),
             "bad.json: $.frames[0].rods[0]: missing required field \"points\"");
-  EXPECT_NE(errorOf(R"({"scene": {}, "frames": [{"t": 0, "rods": [{"points": [[0, 0], [1, "x"]]}]}]})")
-                .find("$.frames[0].rods[0].points[1][1]"),
-            std::string::npos);
-  EXPECT_NE(errorOf(R"({"scene": {"obstacles": [{"type": "blob"}]}, "frames": [{"t": 0, "rods": []}]})")
-                .find("$.scene.obstacles[0].type: unknown obstacle type"),
-            std::string::npos);
-  EXPECT_NE(errorOf(R"({"scene": {"render": {"background": "no-such.png"}}, "frames": [{"t": 0, "rods": []}]})")
-                .find("does not exist"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf(R"({"scene": {}, "frames": [{"t": 0, "rods": [{"points": [[0, 0], [1, "x"]]}]}]})")
+          .find("$.frames[0].rods[0].points[1][1]"),
+      std::string::npos);
+  EXPECT_NE(
+      errorOf(R"({"scene": {"obstacles": [{"type": "blob"}]}, "frames": [{"t": 0, "rods": []}]})")
+          .find("$.scene.obstacles[0].type: unknown obstacle type"),
+      std::string::npos);
+  EXPECT_NE(
+      errorOf(
+          R"({"scene": {"render": {"background": "no-such.png"}}, "frames": [{"t": 0, "rods": []}]})")
+          .find("does not exist"),
+      std::string::npos);
   EXPECT_NE(errorOf(R"({"scene": {}, "frames": []})").find("$.frames: expected at least one frame"),
             std::string::npos);
   EXPECT_NE(errorOf(R"({"scene": {}, "frames": [{"t": 1, "rods": []}, {"t": 0.5, "rods": []}]})")
                 .find("$.frames[1].t"),
             std::string::npos);
-  EXPECT_NE(errorOf("{\"scene\": {}, \n \"frames\": [}").find("bad.json: line 2"), std::string::npos);
+  EXPECT_NE(errorOf("{\"scene\": {}, \n \"frames\": [}").find("bad.json: line 2"),
+            std::string::npos);
 }
 
 }  // namespace

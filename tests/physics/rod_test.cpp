@@ -1,11 +1,12 @@
 // Rod properties: quadrature accuracy of M and f against a high-precision reference, M
 // symmetric positive definite, forces and Jacobians against finite differences.
+#include "superclothoid/physics/rod.h"
+
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/statics.h"
 #include "test_rods.h"
 
@@ -52,7 +53,8 @@ Reference reference(const Rod& rod, const Vec2& g, int subdivisions = 24) {
         const double W = w[k] * h;
         ref.mass += rhoS * W * J.transpose() * J;
         ref.gravity += rhoS * W * J.transpose() * g;
-        const Eigen::MatrixXd dJ = (plus.positionJacobian(s) - minus.positionJacobian(s)) / (2 * eps);
+        const Eigen::MatrixXd dJ =
+            (plus.positionJacobian(s) - minus.positionJacobian(s)) / (2 * eps);
         ref.velocity -= rhoS * W * J.transpose() * (dJ * v);
       }
   }
@@ -111,7 +113,8 @@ TEST(RodQuadrature, ErrorTableForRuleChoice) {
     for (int points : {4, 5, 6, 8}) {
       double worstM = 0.0, worstF = 0.0;
       for (RodModel model : kModels) {
-        Rod rod("r", model, test::curvedShape(model, 2, 1.0, model == RodModel::RigidChain ? 3.0 : 4.0),
+        Rod rod("r", model,
+                test::curvedShape(model, 2, 1.0, model == RodModel::RigidChain ? 3.0 : 4.0),
                 Material{0.02, 0.3, 0, 0, 0}, test::freeEnd(), QuadratureRule{points, turn});
         Eigen::VectorXd v(rod.size());
         for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = 0.7 * std::cos(1.3 * i + 0.2);

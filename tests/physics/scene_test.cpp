@@ -1,5 +1,7 @@
 // Scenes: parsing with errors that name file and JSON path, building worlds, the trajectory,
 // (the command itself: simulate_cli_test.cpp).
+#include "superclothoid/physics/scene.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -7,7 +9,6 @@
 #include <nlohmann/json.hpp>
 
 #include "superclothoid/io/scene_io.h"
-#include "superclothoid/physics/scene.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -130,13 +131,20 @@ TEST(Scene, BadInputNamesFileAndJsonPath) {
 
 TEST(Scene, UnknownKeysAreErrorsWithTheNearestKnownKey) {
   // A misspelt key is named with its path and the key it most likely meant.
-  expectError("\"duration\": 0.2", "\"duraton\": 0.2", "unknown key \"duraton\"; did you mean \"duration\"?");
-  expectError("\"damping\": 0.01", "\"dampnig\": 0.01", "$.rods[0].material: unknown key \"dampnig\"; did you mean \"damping\"?");
+  expectError("\"duration\": 0.2", "\"duraton\": 0.2",
+              "unknown key \"duraton\"; did you mean \"duration\"?");
+  expectError("\"damping\": 0.01", "\"dampnig\": 0.01",
+              "$.rods[0].material: unknown key \"dampnig\"; did you mean \"damping\"?");
   // A key nothing resembles is still named, with the list of known keys.
-  expectError("\"fps\": 20", "\"fps\": 20, \"integrator\": \"x\"", "$: unknown key \"integrator\" (known: ");
-  expectError("\"friction\": 0.3}", "\"friction\": 0.3, \"bounce\": 1}", "$.ground: unknown key \"bounce\"");
+  expectError("\"fps\": 20", "\"fps\": 20, \"integrator\": \"x\"",
+              "$: unknown key \"integrator\" (known: ");
+  expectError("\"friction\": 0.3}", "\"friction\": 0.3, \"bounce\": 1}",
+              "$.ground: unknown key \"bounce\"");
   // A loop has no abscissa: an "s" there is refused, not ignored.
-  expectError("\"forces\": [", "\"constraints\": [{\"type\": \"loop\", \"rod\": \"stem\", \"s\": 0.1}], \"forces\": [", "$.constraints[0]: unknown key \"s\"");
+  expectError(
+      "\"forces\": [",
+      "\"constraints\": [{\"type\": \"loop\", \"rod\": \"stem\", \"s\": 0.1}], \"forces\": [",
+      "$.constraints[0]: unknown key \"s\"");
 }
 
 TEST(Scene, GroundAsANumberOrAnObjectIsTheSameGround) {

@@ -13,7 +13,8 @@ namespace sc {
 namespace {
 
 TEST(SimulateCommand, WritesTrajectoryAndSummary) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sc_sim_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sc_sim_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto out = dir / "t.json";
   const auto r = test::runTool(std::string("simulate ") + SUPERCLOTHOID_SOURCE_DIR +
@@ -28,7 +29,8 @@ TEST(SimulateCommand, WritesTrajectoryAndSummary) {
 }
 
 TEST(SimulateCommand, BadSceneExitsTwoWithoutPartialOutput) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sc_simbad_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sc_simbad_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto scene = dir / "bad.json";
   std::ofstream(scene) << R"({"rods": [{"points": [[0, 0], [1, 0]], "material": {"EI": -1}}]})";
@@ -40,7 +42,9 @@ TEST(SimulateCommand, BadSceneExitsTwoWithoutPartialOutput) {
   std::ofstream(scene) << R"({"rods": [{"points": [[0, 0], [1, 0]], "model": "rubber"}]})";
   EXPECT_EQ(test::runTool("simulate " + scene.string() + " -o " + out.string()).exitCode, 2);
   EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_EQ(test::runTool("simulate " + (dir / "missing.json").string() + " -o " + out.string()).exitCode, 2);
+  EXPECT_EQ(
+      test::runTool("simulate " + (dir / "missing.json").string() + " -o " + out.string()).exitCode,
+      2);
   std::filesystem::remove_all(dir);
 }
 

@@ -78,7 +78,8 @@ TEST(Stepper, DrivenPivotFeedsInertiaIntoTheRod) {
   end.x.mode = EndMode::Driven;
   end.x.motion = Motion::sine(0.0, A, 1.0);
   end.angle.mode = EndMode::Free;
-  Rod rod("driven", RodModel::RigidChain, test::straightShape(RodModel::RigidChain, 1, L, 0.5 * std::numbers::pi),
+  Rod rod("driven", RodModel::RigidChain,
+          test::straightShape(RodModel::RigidChain, 1, L, 0.5 * std::numbers::pi),
           Material{1.0, 0.1, 0, 0, 0}, end);
   Eigen::VectorXd v = rod.velocities();
   EXPECT_NEAR(v[rod.xIndex()], A * w, 1e-15);  // driven velocity at t = 0
@@ -127,7 +128,8 @@ TEST(Stepper, MotionProfiles) {
   EXPECT_DOUBLE_EQ(smooth.velocity(0.0), 0.0);
   EXPECT_DOUBLE_EQ(smooth.velocity(0.5), 3.0);
   const double h = 1e-6;
-  EXPECT_NEAR(smooth.acceleration(0.3), (smooth.velocity(0.3 + h) - smooth.velocity(0.3 - h)) / (2 * h), 1e-6);
+  EXPECT_NEAR(smooth.acceleration(0.3),
+              (smooth.velocity(0.3 + h) - smooth.velocity(0.3 - h)) / (2 * h), 1e-6);
   const Motion s = Motion::sine(1.0, 0.5, 2.0, 0.3);
   EXPECT_NEAR(s.velocity(0.1), (s.value(0.1 + h) - s.value(0.1 - h)) / (2 * h), 1e-6);
   EXPECT_NEAR(s.acceleration(0.1), (s.velocity(0.1 + h) - s.velocity(0.1 - h)) / (2 * h), 1e-5);

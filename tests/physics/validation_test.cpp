@@ -47,7 +47,8 @@ TEST(Validation, EndMomentRollsClampedRodIntoExactCircle) {
   StaticsOptions options;
   options.loads.push_back({L, Vec2(0, 0), moment});
   ASSERT_TRUE(solveStatics(chain, Vec2(0, 0), 0.0, options).converged);
-  for (Eigen::Index j = 0; j < 3; ++j) EXPECT_NEAR(chain.coordinates()[j], moment * 0.25 / EI, 1e-10);
+  for (Eigen::Index j = 0; j < 3; ++j)
+    EXPECT_NEAR(chain.coordinates()[j], moment * 0.25 / EI, 1e-10);
   EXPECT_NEAR(chain.coordinates()[3], moment * 0.125 / EI, 1e-10);
 }
 
@@ -149,8 +150,8 @@ TEST(Validation, DampedCantileverSettlesOnTheStaticState) {
   const double alpha = 1.0, EI = 1.0, L = 1.0, rhoS = alpha * EI / (kG * L * L * L);
   const Vec2 ref = staticTip(RodModel::SuperClothoid, 5, alpha);
   World world(Vec2(0, -kG));
-  Rod rod("cantilever", RodModel::SuperClothoid,
-          test::straightShape(RodModel::SuperClothoid, 5, L), Material{EI, rhoS, 0.15, 0, 0});
+  Rod rod("cantilever", RodModel::SuperClothoid, test::straightShape(RodModel::SuperClothoid, 5, L),
+          Material{EI, rhoS, 0.15, 0, 0});
   world.addRod(rod);
   world.options().maxStep = 1e-3;
   world.advanceTo(4.0);
@@ -162,7 +163,8 @@ TEST(Validation, DampedCantileverSettlesOnTheStaticState) {
 std::vector<double> zeroCrossings(const std::vector<double>& t, const std::vector<double>& y) {
   std::vector<double> out;
   for (std::size_t i = 1; i < y.size(); ++i)
-    if ((y[i - 1] < 0) != (y[i] < 0)) out.push_back(t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]));
+    if ((y[i - 1] < 0) != (y[i] < 0))
+      out.push_back(t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]));
   return out;
 }
 
@@ -257,8 +259,9 @@ TEST(Validation, FreeFallCentreOfMassAcceleratesAtG) {
   {
     constexpr double kExactTol = 1e-9;
     World world(g);
-    world.addRod(Rod("falling", RodModel::SuperClothoid, test::curvedShape(RodModel::SuperClothoid, 4),
-                     Material{0.01, 0.1, 0, 0, 0}, test::freeEnd()));
+    world.addRod(Rod("falling", RodModel::SuperClothoid,
+                     test::curvedShape(RodModel::SuperClothoid, 4), Material{0.01, 0.1, 0, 0, 0},
+                     test::freeEnd()));
     world.options().adaptive = false;
     world.options().maxStep = 1e-3;
     const Vec2 c0 = world.rod(0).centerOfMass();
@@ -298,7 +301,8 @@ TEST(Validation, TotalEnergyNeverIncreasesWithoutDamping) {
   for (RodModel model : {RodModel::SuperClothoid, RodModel::SuperCircle, RodModel::RigidChain}) {
     const double alpha = 10.0, EI = 1.0, L = 1.0, rhoS = alpha * EI / (kG * L * L * L);
     World world(Vec2(0, -kG));
-    world.addRod(Rod("cantilever", model, test::straightShape(model, 4, L), Material{EI, rhoS, 0, 0, 0}));
+    world.addRod(
+        Rod("cantilever", model, test::straightShape(model, 4, L), Material{EI, rhoS, 0, 0, 0}));
     world.options().adaptive = false;
     const double h = 1e-3;
     auto total = [&] {

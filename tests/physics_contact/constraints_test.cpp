@@ -1,12 +1,13 @@
 // Bilateral constraints: gradients against finite differences, and loop closure of a ball
 // (closed super-clothoid N = 4, G2 loop) through 10 s of large motion.
+#include "superclothoid/physics/constraints.h"
+
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "fixtures.h"
-#include "superclothoid/physics/constraints.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -50,8 +51,8 @@ TEST(Constraints, GradientsMatchFiniteDifferences) {
           for (std::size_t r = 0; r < rows.size(); ++r) {
             const double fd = (rp[r].value - rm[r].value) / (2 * eps);
             const double an = rod == 0 ? rows[r].gradA[k] : rows[r].gradB[k];
-            EXPECT_NEAR(an, fd, kGradientTol) << "quantity " << int(qty) << " rod " << rod
-                                              << " coordinate " << k;
+            EXPECT_NEAR(an, fd, kGradientTol)
+                << "quantity " << int(qty) << " rod " << rod << " coordinate " << k;
           }
         }
       }
@@ -61,14 +62,17 @@ TEST(Constraints, GradientsMatchFiniteDifferences) {
 
 TEST(Constraints, BadDefinitionsAreRejected) {
   std::vector<Rod> rods;
-  rods.emplace_back("a", RodModel::RigidChain, AngleBasisCurve(CurveModel::Polyline, Vec2(0, 0), 0,
-                                                              {0.5, 0.5}, {0.1}),
+  rods.emplace_back("a", RodModel::RigidChain,
+                    AngleBasisCurve(CurveModel::Polyline, Vec2(0, 0), 0, {0.5, 0.5}, {0.1}),
                     Material{});
-  EXPECT_THROW(validateConstraint(positionConstraint(1, 0.5, Vec2(0, 0)), rods), std::invalid_argument);
-  EXPECT_THROW(validateConstraint(positionConstraint(0, 1.5, Vec2(0, 0)), rods), std::invalid_argument);
-  EXPECT_THROW(validateConstraint(curvatureConstraint(0, 0.5, 0.0), rods), std::invalid_argument);
-  EXPECT_THROW(validateConstraint(jointConstraint(ConstraintQuantity::Angle, {0, 0.5}, {0, 0.5}), rods),
+  EXPECT_THROW(validateConstraint(positionConstraint(1, 0.5, Vec2(0, 0)), rods),
                std::invalid_argument);
+  EXPECT_THROW(validateConstraint(positionConstraint(0, 1.5, Vec2(0, 0)), rods),
+               std::invalid_argument);
+  EXPECT_THROW(validateConstraint(curvatureConstraint(0, 0.5, 0.0), rods), std::invalid_argument);
+  EXPECT_THROW(
+      validateConstraint(jointConstraint(ConstraintQuantity::Angle, {0, 0.5}, {0, 0.5}), rods),
+      std::invalid_argument);
   EXPECT_NO_THROW(validateConstraint(positionConstraint(0, 1.0, Vec2(0, 0)), rods));
 }
 
@@ -86,7 +90,8 @@ TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
   const double L = ball.length();
   world.addRod(std::move(ball));
   auto hook = std::make_shared<ConstraintContactHook>();
-  for (const BilateralConstraint& c : loopConstraints(0, world.rod(0).curve(), 2)) hook->addConstraint(c);
+  for (const BilateralConstraint& c : loopConstraints(0, world.rod(0).curve(), 2))
+    hook->addConstraint(c);
   // A pin at one point of the ring (an external position constraint) keeps it in view.
   hook->addConstraint(positionConstraint(0, 0.25 * L, world.rod(0).position(0.25 * L)));
   hook->validate(world);

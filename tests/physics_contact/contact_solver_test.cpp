@@ -3,7 +3,6 @@
 #include <random>
 
 #include <Eigen/LU>
-
 #include <gtest/gtest.h>
 
 #include "superclothoid/physics/contact.h"
@@ -64,16 +63,15 @@ void expectCoulomb(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
     EXPECT_LE(std::abs(rt), mu[i] * rn + kConditionTol * rscale);
     if (rn > kConditionTol * rscale && std::abs(rt) < mu[i] * rn - 1e-7 * rscale)
       EXPECT_NEAR(ut, 0.0, 1e-8 * scale) << "sticking contact " << i << " slips";
-    else
-      EXPECT_LE(rt * ut, kConditionTol * scale * rscale) << "friction does not oppose sliding";
+    else EXPECT_LE(rt * ut, kConditionTol * scale * rscale) << "friction does not oppose sliding";
   }
 }
 
 // Random problems u = W r + uFree with W = H M^-1 H^T. `gapped`: uFree_n = H_n v + g with gaps
 // g >= 0, so a feasible motion always exists (stopping) even when W is singular; otherwise
 // every contact approaches at 1 m/s more than H v.
-void randomProblems(int contacts, int dofs, int trials, ContactSolverOptions options,
-                    bool gapped, bool expectFallback) {
+void randomProblems(int contacts, int dofs, int trials, ContactSolverOptions options, bool gapped,
+                    bool expectFallback) {
   std::mt19937 rng(1234 + contacts * 31 + dofs);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -82,7 +80,8 @@ void randomProblems(int contacts, int dofs, int trials, ContactSolverOptions opt
     Eigen::MatrixXd H(2 * contacts, dofs), B(dofs, dofs);
     for (int i = 0; i < H.size(); ++i) H.data()[i] = normal(rng);
     for (int i = 0; i < B.size(); ++i) B.data()[i] = normal(rng);
-    const Eigen::MatrixXd Minv = (B * B.transpose() + 0.5 * Eigen::MatrixXd::Identity(dofs, dofs)).inverse();
+    const Eigen::MatrixXd Minv =
+        (B * B.transpose() + 0.5 * Eigen::MatrixXd::Identity(dofs, dofs)).inverse();
     const Eigen::MatrixXd W = H * Minv * H.transpose();
     Eigen::VectorXd v(dofs), mu(contacts);
     for (int i = 0; i < dofs; ++i) v[i] = normal(rng);
@@ -95,7 +94,8 @@ void randomProblems(int contacts, int dofs, int trials, ContactSolverOptions opt
     if (!approaching) ++trivial;
     const ContactSolution s = solveFrictionalContact(W, uFree, mu, options);
     fallbacks += s.fellBack ? 1 : 0;
-    ASSERT_TRUE(s.converged) << "trial " << trial << " residual " << s.residual << " newton " << s.newtonIterations << " sweeps " << s.gaussSeidelSweeps;
+    ASSERT_TRUE(s.converged) << "trial " << trial << " residual " << s.residual << " newton "
+                             << s.newtonIterations << " sweeps " << s.gaussSeidelSweeps;
     EXPECT_LE(s.residual, options.gaussSeidelTolerance);
     if (!s.fellBack) {
       EXPECT_LE(s.residual, kResidualTol);
@@ -108,7 +108,9 @@ void randomProblems(int contacts, int dofs, int trials, ContactSolverOptions opt
   }
 }
 
-TEST(ContactSolver, RandomRegularProblemsSatisfyCoulomb) { randomProblems(4, 12, 50, {}, false, false); }
+TEST(ContactSolver, RandomRegularProblemsSatisfyCoulomb) {
+  randomProblems(4, 12, 50, {}, false, false);
+}
 
 TEST(ContactSolver, RandomRedundantProblemsSatisfyCoulomb) {
   // More contact rows than degrees of freedom: W is singular, as for a rod lying flat.

@@ -194,7 +194,8 @@ BallRun ballOnIncline(double mu, double duration) {
   }
   run.slip = std::abs(test::pointVelocity(ball, sBest).dot(down));
   Vec2 vc(0, 0);
-  for (int k = 0; k < 64; ++k) vc += test::pointVelocity(ball, ball.length() * (k + 0.5) / 64) / 64.0;
+  for (int k = 0; k < 64; ++k)
+    vc += test::pointVelocity(ball, ball.length() * (k + 0.5) / 64) / 64.0;
   run.speed = vc.norm();
   return run;
 }
@@ -209,8 +210,10 @@ TEST(Friction, BallRollsWithLargeFriction) {
   // Contact point velocity ~ 0: the lowest sample (spacing L/2000) moves at most at
   // omega * spacing relative to the true contact point, ~1% of the centre speed.
   EXPECT_LE(run.slip, 0.02 * run.speed);
-  std::printf("ball mu=1: a = %.4f (closed form %.4f), travel %.4f m, R*turn %.4f m, slip %.2e of %.3f m/s\n",
-              run.acceleration, expected, run.travel, run.rolled, run.slip, run.speed);
+  std::printf(
+      "ball mu=1: a = %.4f (closed form %.4f), travel %.4f m, R*turn %.4f m, slip %.2e of %.3f "
+      "m/s\n",
+      run.acceleration, expected, run.travel, run.rolled, run.slip, run.speed);
 }
 
 TEST(Friction, BallSlidesWithoutTurningWithoutFriction) {
@@ -232,12 +235,12 @@ TEST(Friction, RodRestsOnAnotherRod) {
   Material stiff = rodMaterial();
   stiff.bendingStiffness = 50.0;
   s.world.addRod(Rod("beam", RodModel::SuperClothoid,
-                     test::straightShape(RodModel::SuperClothoid, 3, 1.0, 0.0, Vec2(0.0, 0.5)), stiff,
-                     LeftEnd{}));
-  s.world.addRod(Rod("stick", RodModel::SuperClothoid,
-                     test::straightShape(RodModel::SuperClothoid, 2, L, 0.0,
-                                         Vec2(0.4, 0.5 + 2 * radius + 0.05)),
-                     rodMaterial(), test::freeEnd()));
+                     test::straightShape(RodModel::SuperClothoid, 3, 1.0, 0.0, Vec2(0.0, 0.5)),
+                     stiff, LeftEnd{}));
+  s.world.addRod(Rod(
+      "stick", RodModel::SuperClothoid,
+      test::straightShape(RodModel::SuperClothoid, 2, L, 0.0, Vec2(0.4, 0.5 + 2 * radius + 0.05)),
+      rodMaterial(), test::freeEnd()));
   s.hook->options().rodContact = true;
   s.hook->options().radius = radius;
   s.hook->options().rodFriction = 0.8;

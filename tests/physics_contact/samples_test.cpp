@@ -45,8 +45,8 @@ TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
   EXPECT_LE(constraintViolation(world, hook->constraints()), 1e-6 * maxLength);
   EXPECT_EQ(sink.unconverged, 0);
   std::printf("%s: %lld solves, max contacts %d, fallbacks %lld, deepest %.1e L, CPU %.2f s\n",
-              GetParam().file, sink.solves, sink.maxContacts, sink.fallbacks,
-              -deepest / maxLength, world.stats().cpuSeconds);
+              GetParam().file, sink.solves, sink.maxContacts, sink.fallbacks, -deepest / maxLength,
+              world.stats().cpuSeconds);
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, ContactSample,

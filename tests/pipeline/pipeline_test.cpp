@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "cli_support.h"
-#include "superclothoid/physics/scene.h"
 #include "superclothoid/io/scene_io.h"
+#include "superclothoid/physics/scene.h"
 #include "superclothoid/pipeline/animate.h"
 
 namespace sc {
@@ -61,7 +61,7 @@ TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
   constexpr double kFitTol = 2e-3;  // 1 px fit tolerance = 1e-3 m, ends a little looser
   EXPECT_NEAR(curve.origin().x(), 0.2, kFitTol);
   EXPECT_NEAR(curve.origin().y(), 0.05, kFitTol);
-  EXPECT_NEAR(curve.length(), M_PI / 2 * 0.1, 2 * kFitTol);  // a quarter of 2 pi 0.1 m
+  EXPECT_NEAR(curve.length(), M_PI / 2 * 0.1, 2 * kFitTol);        // a quarter of 2 pi 0.1 m
   for (double k : curve.coordinates()) EXPECT_NEAR(k, 10.0, 0.5);  // 1 / 0.1 m, counter-clockwise
   EXPECT_EQ(scene.rods[0].rest, RestShape::InverseStatics);
   // no gust when asked for none
@@ -70,7 +70,8 @@ TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
 
 TEST(Pipeline, ClampAtTheLowestEndReversesATopDownStroke) {
   const fs::path dir = tempDir("clamp");
-  json sketch = {{"width", 200}, {"height", 400},
+  json sketch = {{"width", 200},
+                 {"height", 400},
                  {"strokes", {{{"points", {{100, 50}, {105, 150}, {100, 250}, {95, 350}}}}}}};
   std::ofstream(dir / "sketch.json") << sketch.dump();
   json scene = {{"sketch", "sketch.json"}, {"defaults", {{"clamp", "lowest"}}}};
@@ -103,7 +104,8 @@ TEST(Pipeline, BadStrokeReferencesNameTheJsonPath) {
 TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
   // A 0.3 m upright stem with EI / rhoS far below its threshold (~0.03 m^3/s^2).
   const fs::path dir = tempDir("strict");
-  json sketch = {{"width", 300}, {"height", 400},
+  json sketch = {{"width", 300},
+                 {"height", 400},
                  {"strokes", {{{"points", {{150, 390}, {160, 290}, {150, 190}, {140, 90}}}}}}};
   std::ofstream(dir / "sketch.json") << sketch.dump();
   json scene = {{"sketch", "sketch.json"},
@@ -128,10 +130,19 @@ TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
 TEST(Pipeline, CornerPiecesAreGluedAndStandAsDrawn) {
   const fs::path dir = tempDir("corner");
   // An "L" drawn upside down: up 240 px, then right 180 px (a 90 degree corner).
-  json sketch = {{"width", 400}, {"height", 400},
-                 {"strokes", {{{"name", "L"},
-                               {"points", {{100, 390}, {102, 330}, {104, 270}, {106, 210},
-                                           {108, 150}, {170, 148}, {230, 146}, {290, 144}}}}}}};
+  json sketch = {{"width", 400},
+                 {"height", 400},
+                 {"strokes",
+                  {{{"name", "L"},
+                    {"points",
+                     {{100, 390},
+                      {102, 330},
+                      {104, 270},
+                      {106, 210},
+                      {108, 150},
+                      {170, 148},
+                      {230, 146},
+                      {290, 144}}}}}}};
   std::ofstream(dir / "l.json") << sketch.dump();
   SceneDef scene = assemble(dir / "l.json", /*gust=*/false);
   ASSERT_EQ(scene.rods.size(), 2u);
@@ -210,8 +221,8 @@ TEST(Pipeline, AnimateWritesEveryFrameOfEverySample) {
   // 4 s at 30 fps: frames at t = 0, 1/30, ..., 4 -> 121 frames.
   for (const char* name : kSketchSamples) {
     const fs::path out = tempDir(std::string("animate_") + name);
-    const auto r = test::runTool("animate " + (kSamples / name / "scene.json").string() +
-                                 " -o " + out.string() + " --no-video -q");
+    const auto r = test::runTool("animate " + (kSamples / name / "scene.json").string() + " -o " +
+                                 out.string() + " --no-video -q");
     ASSERT_EQ(r.exitCode, 0) << name << ": " << r.err;
     int frames = 0;
     for (const auto& entry : fs::directory_iterator(out))

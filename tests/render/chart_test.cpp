@@ -1,13 +1,15 @@
 // The chart module: tick choice, and files that decode to the requested size with the data
 // drawn where the axes say.
-#include <gtest/gtest.h>
+#include "superclothoid/render/chart.h"
+
 #include <unistd.h>
 
 #include <fstream>
 #include <iterator>
 
+#include <gtest/gtest.h>
+
 #include "render_test_support.h"
-#include "superclothoid/render/chart.h"
 #include "superclothoid/render/image.h"
 
 namespace sc {
@@ -67,9 +69,11 @@ namespace {
 TEST(PlotFits, WritesThePictureAndRejectsUnknownFormats) {
   FitPlotInput clothoid, arcs;
   CurveRecord c;
-  c.curve = AngleBasisCurve(CurveModel::Clothoid, {100, 500}, 0.0, {300, 300}, {0.0, -0.004, -0.012});
+  c.curve =
+      AngleBasisCurve(CurveModel::Clothoid, {100, 500}, 0.0, {300, 300}, {0.0, -0.004, -0.012});
   clothoid.curves.curves.push_back(c);
-  c.curve = AngleBasisCurve(CurveModel::Arcs, {100, 500}, 0.0, {200, 200, 200}, {-0.001, -0.005, -0.01});
+  c.curve =
+      AngleBasisCurve(CurveModel::Arcs, {100, 500}, 0.0, {200, 200, 200}, {-0.001, -0.005, -0.01});
   arcs.curves.curves.push_back(c);
   const std::vector<std::vector<Vec2>> strokes{{{100, 500}, {300, 490}, {450, 420}}};
   const auto dir = test::freshDir("plot");

@@ -1,8 +1,9 @@
 // `superclothoid render` and `superclothoid plot` from the command line.
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "cli_support.h"
 #include "superclothoid/render/image.h"
@@ -12,10 +13,12 @@ using namespace sc::render;
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSwing = std::string(SUPERCLOTHOID_SOURCE_DIR) + "/samples/trajectories/swing.json";
+const std::string kSwing =
+    std::string(SUPERCLOTHOID_SOURCE_DIR) + "/samples/trajectories/swing.json";
 
 fs::path fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("sc_rcli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("sc_rcli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -40,9 +43,11 @@ TEST(RenderCli, BadInputExitsWithTwo) {
   const fs::path dir = fresh("bad");
   fs::create_directories(dir);
   {
-    std::ofstream(dir / "broken.json") << R"({"scene": {}, "frames": [{"t": 0, "rods": [{"points": 3}]}]})";
+    std::ofstream(dir / "broken.json")
+        << R"({"scene": {}, "frames": [{"t": 0, "rods": [{"points": 3}]}]})";
   }
-  auto r = test::runTool("render " + (dir / "broken.json").string() + " -o " + (dir / "out").string());
+  auto r =
+      test::runTool("render " + (dir / "broken.json").string() + " -o " + (dir / "out").string());
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("broken.json: $.frames[0].rods[0].points"), std::string::npos) << r.err;
 
@@ -67,9 +72,9 @@ TEST(RenderCli, BadInputExitsWithTwo) {
 TEST(RenderCli, VideoWhenFfmpegIsPresent) {
   if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
   const fs::path dir = fresh("video");
-  const auto r = test::runTool("render " + kSwing + " -o " + dir.string() +
-                               " --fps 5 --width 200 --height 113 -q --video " +
-                               (dir / "swing.mp4").string());
+  const auto r =
+      test::runTool("render " + kSwing + " -o " + dir.string() +
+                    " --fps 5 --width 200 --height 113 -q --video " + (dir / "swing.mp4").string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_GT(fs::file_size(dir / "swing.mp4"), 1000u);
   fs::remove_all(dir);

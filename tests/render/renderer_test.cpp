@@ -1,9 +1,10 @@
 // Pixels of known curves: every sampled point is inked, nothing is inked beyond
 // width/2 + 1.5 px, and the Cairo and OpenGL back ends agree.
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "render_test_support.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -125,7 +126,7 @@ TEST(Backends, GlRowsAreTopFirst) {
   const FrameDrawing drawing =
       buildFrameDrawing(tr, tr.frames[0], canvasMapping(tr, options), options, nullptr);
   const Image img = GlRenderer().render(drawing);
-  EXPECT_TRUE(test::inked(img, 50, 10));   // y_px = 100 - 90 = 10
+  EXPECT_TRUE(test::inked(img, 50, 10));  // y_px = 100 - 90 = 10
   EXPECT_TRUE(test::background(img, 50, 89));
 }
 
@@ -135,7 +136,8 @@ TEST(Backends, TaperNarrowsTheTip) {
   tr.scene.rods[0].tipWidth = 2.0;
   RenderOptions options;
   for (RenderBackend backend : {RenderBackend::Cairo, RenderBackend::Gl}) {
-    const FrameDrawing d = buildFrameDrawing(tr, tr.frames[0], canvasMapping(tr, options), options, nullptr);
+    const FrameDrawing d =
+        buildFrameDrawing(tr, tr.frames[0], canvasMapping(tr, options), options, nullptr);
     const Image img = makeRenderer(backend)->render(d);
     auto columnInk = [&](int x) {
       int n = 0;

@@ -1,17 +1,18 @@
 // Frame sequences: count and names for a duration and fps, PNG size, parallel rendering,
 // SVG/PDF frames, video through ffmpeg when present.
-#include <gtest/gtest.h>
+#include "superclothoid/render/sequence.h"
 
-#include "superclothoid/geometry/json_view.h"
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
 
+#include <gtest/gtest.h>
+
 #include "render_test_support.h"
 #include "superclothoid/geometry/input_error.h"
+#include "superclothoid/geometry/json_view.h"
 #include "superclothoid/render/image.h"
-#include "superclothoid/render/sequence.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -142,9 +143,10 @@ TEST(Video, EncodesMp4AndGifWhenFfmpegIsPresent) {
   ASSERT_TRUE(mp4.ok) << mp4.message;
   EXPECT_GT(std::filesystem::file_size(dir / "out.mp4"), 1000u);
   // The odd canvas (161 x 121) was padded to an even size for yuv420p.
-  const std::string probe = "ffprobe -v error -select_streams v:0 -show_entries "
-                            "stream=width,height,pix_fmt,nb_frames -of csv=p=0 " +
-                            (dir / "out.mp4").string() + " > " + (dir / "probe.txt").string();
+  const std::string probe =
+      "ffprobe -v error -select_streams v:0 -show_entries "
+      "stream=width,height,pix_fmt,nb_frames -of csv=p=0 " +
+      (dir / "out.mp4").string() + " > " + (dir / "probe.txt").string();
   if (std::system(probe.c_str()) == 0) {
     std::ifstream in(dir / "probe.txt");
     std::string line;

@@ -1,15 +1,15 @@
 // The report writer: the template engine's rules, RESULTS.md rendered from results with
 // known numbers (the lines a reader sees), the model-front file, and loud failures.
-#include <gtest/gtest.h>
+#include "superclothoid/study/report.h"
 
 #include <cmath>
 #include <limits>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "superclothoid/study/model_front.h"
-#include "superclothoid/study/report.h"
 #include "superclothoid/study/template.h"
 
 namespace sc::study {
@@ -143,10 +143,10 @@ StudyResults knownResults() {
         res.setup.dt = dt;
         res.setup.gravityNumber = gn;
         res.bendingStiffness = 0.02 * 9.81 * 0.064 / gn;
-        res.outcome = dt < 1e-2            ? StabilityClass::Stable
-                      : gn > 1.0           ? StabilityClass::Dissipated
-                      : adaptive           ? StabilityClass::TooSlow
-                                           : StabilityClass::Diverged;
+        res.outcome = dt < 1e-2  ? StabilityClass::Stable
+                      : gn > 1.0 ? StabilityClass::Dissipated
+                      : adaptive ? StabilityClass::TooSlow
+                                 : StabilityClass::Diverged;
         sb.results.push_back(res);
       }
 
@@ -236,7 +236,8 @@ TEST(ResultsReport, ShowsTheKnownNumbersInTheirLines) {
     EXPECT_TRUE(hasLine(md, line)) << line;
   // The 0.1% cost ratio needs a super-circle within 0.1%: there is none.
   EXPECT_EQ(md.find("- 0.1%:"), std::string::npos);
-  EXPECT_NE(md.find("(" + std::to_string(2) + " strokes: the synthetic corpus and the bundled "
+  EXPECT_NE(md.find("(" + std::to_string(2) +
+                    " strokes: the synthetic corpus and the bundled "
                     "sketches under samples/sketches (1 strokes found))"),
             std::string::npos);
   EXPECT_NE(md.find("Sketches that could not be read: `bad.svg: no path`;"), std::string::npos);

@@ -2,10 +2,10 @@
 // come from the study: the closed-form cantilever frequency, the heavy elastica solved by
 // shooting, energy conservation, the chord count of a polygon on a circle, the arc length of
 // a logarithmic spiral, and G2 continuity. Every case runs in about a second or less.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "superclothoid/study/fig1.h"
 #include "superclothoid/study/fits.h"
@@ -271,9 +271,8 @@ TEST(Fig1Study, SyntheticCurlKeepsItsLengthAndItsSmoothness) {
   EXPECT_EQ(study.stroke.name, "log-spiral-curl");
   // r = 260 e^(-t/4) px for t in [0, 2.5 pi]: arc length sqrt(1 + 1/16) 4 (r(0) - r(end)).
   const double k = 0.25;
-  const double closedForm =
-      std::sqrt(1.0 + k * k) / k * 260.0 * (1.0 - std::exp(-k * 2.5 * M_PI)) /
-      o.simulation.pixelsPerMeter;
+  const double closedForm = std::sqrt(1.0 + k * k) / k * 260.0 * (1.0 - std::exp(-k * 2.5 * M_PI)) /
+                            o.simulation.pixelsPerMeter;
   for (const Fig1Track* t : {&study.arcs, &study.clothoids}) {
     ASSERT_TRUE(t->ok) << t->message;
     // The 1 px RMS fit of the 922 px curve: measured 0.02% short.

@@ -1,8 +1,6 @@
 // Tests of the comparison study: the model choice against a hand-made front and against the
 // table the build generates from model_choice.json, the error metric against a known offset,
 // and `superclothoid compare --quick` end to end.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
@@ -144,8 +143,10 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::p
     bool quoted = false;
     for (char c : l) {
       if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) { cells.push_back(cell); cell.clear(); }
-      else cell += c;
+      else if (c == ',' && !quoted) {
+        cells.push_back(cell);
+        cell.clear();
+      } else cell += c;
     }
     cells.push_back(cell);
     return cells;
@@ -183,11 +184,10 @@ TEST_F(CompareQuick, ExitsCleanlyAndWritesEveryOutput) {
   ASSERT_EQ(result_->exitCode, 0) << result_->err;
   for (const char* f : {"RESULTS.md", "swing_convergence.csv", "reference_convergence.csv",
                         "statics_convergence.csv", "stability.csv", "fit_segments.csv",
-                        "fig1_curvature_jumps.csv", "model_choice.json",
-                        "swing_undamped_front.png", "swing_undamped_front.svg",
-                        "swing_undamped_error_vs_n.png", "statics_error_vs_n.svg",
-                        "stability_swing_super-clothoid_fixed.png", "fit_segments.png",
-                        "fig1_frames.png", "fig1_frames.svg"}) {
+                        "fig1_curvature_jumps.csv", "model_choice.json", "swing_undamped_front.png",
+                        "swing_undamped_front.svg", "swing_undamped_error_vs_n.png",
+                        "statics_error_vs_n.svg", "stability_swing_super-clothoid_fixed.png",
+                        "fit_segments.png", "fig1_frames.png", "fig1_frames.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(*dir_ / f)) << f;
     if (std::filesystem::exists(*dir_ / f)) {
       EXPECT_GT(std::filesystem::file_size(*dir_ / f), 100u) << f;
@@ -244,7 +244,8 @@ TEST_F(CompareQuick, ReferenceIsConvergedBeyondTheComparedPoints) {
       checkN = std::stod(row.at("rms_error_over_L"));
   double best = 1e300;
   for (const auto& row : readCsv(*dir_ / "swing_convergence.csv"))
-    if (row.at("scenario") == "undamped") best = std::min(best, std::stod(row.at("rms_error_over_L")));
+    if (row.at("scenario") == "undamped")
+      best = std::min(best, std::stod(row.at("rms_error_over_L")));
   ASSERT_GE(checkN, 0.0);
   // The reference's own error (N=16 against N=24) must sit below every compared point's
   // error, or the front would measure the reference instead of the models.

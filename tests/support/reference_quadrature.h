@@ -51,8 +51,8 @@ inline GaussRule gaussLegendre(int n) {
 
 // int_lo^hi f(t) dt over `panels` equal panels with a 20-point rule.
 inline std::complex<long double> integrate(
-    const std::function<std::complex<long double>(long double)>& f, long double lo,
-    long double hi, long panels) {
+    const std::function<std::complex<long double>(long double)>& f, long double lo, long double hi,
+    long panels) {
   static const GaussRule rule = gaussLegendre(20);
   std::complex<long double> sum = 0;
   const long double h = (hi - lo) / panels;

@@ -61,19 +61,19 @@ enum class FitStatus {
   // fit stopped at maxIterations before converging (or found no curve it could evaluate):
   // more iterations may meet the target. The message names the piece and its RMS.
   NotConverged,
-  Skipped,          // nothing fitted (fewer than 2 distinct points, NaN/Inf): see message
+  Skipped,  // nothing fitted (fewer than 2 distinct points, NaN/Inf): see message
 };
 const char* fitStatusName(FitStatus status);
 
 struct StrokeFit {
   FitStatus status = FitStatus::Ok;
-  std::string message;             // why it was skipped, missed the tolerance or did not converge
+  std::string message;              // why it was skipped, missed the tolerance or did not converge
   std::vector<CurveRecord> pieces;  // joinedTo is relative to this vector (piece index)
-  double noiseLevel = 0.0;         // estimated standard deviation of the input's noise
-  double rmsError = 0.0;           // over all pieces and input points (input units)
+  double noiseLevel = 0.0;          // estimated standard deviation of the input's noise
+  double rmsError = 0.0;            // over all pieces and input points (input units)
   double maxError = 0.0;
-  int segments = 0;                // total elements over all pieces
-  int solverIterations = 0;        // Levenberg-Marquardt steps summed over all solves
+  int segments = 0;          // total elements over all pieces
+  int solverIterations = 0;  // Levenberg-Marquardt steps summed over all solves
 };
 
 // Fit one stroke. `closed` forces a periodic fit. Throws std::invalid_argument for invalid
@@ -95,7 +95,7 @@ struct StrokeReport {
 };
 
 struct SketchFit {
-  CurvesDocument curves;  // joinedTo indexes this document's curves
+  CurvesDocument curves;              // joinedTo indexes this document's curves
   std::vector<StrokeReport> reports;  // one per input stroke
 };
 

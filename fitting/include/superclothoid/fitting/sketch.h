@@ -24,8 +24,8 @@ using namespace sc::geometry;
 
 struct SketchStroke {
   std::string name;
-  std::vector<Vec2> points;  // input units, y down
-  bool closed = false;       // drawn closed (SVG Z, polygon, JSON "closed": true)
+  std::vector<Vec2> points;          // input units, y down
+  bool closed = false;               // drawn closed (SVG Z, polygon, JSON "closed": true)
   std::optional<std::string> color;  // "#rrggbb"
   std::optional<double> width;       // stroke width, input units
 };

@@ -44,7 +44,7 @@ class AngleBasisCurve {
                   std::vector<double> coordinates);
 
   CurveModel model() const { return model_; }
-  const Vec2& origin() const { return origin_; }   // r0
+  const Vec2& origin() const { return origin_; }     // r0
   double startAngle() const { return startAngle_; }  // theta0
   const std::vector<double>& lengths() const { return lengths_; }
   // c: nodal curvatures, element curvatures or joint angles.
@@ -116,7 +116,8 @@ class AngleBasisCurve {
   AngleBasisCurve reversed() const;
 
  private:
-  static void validate(CurveModel model, std::span<const double> lengths, std::size_t coordinateCount);
+  static void validate(CurveModel model, std::span<const double> lengths,
+                       std::size_t coordinateCount);
   void rebuild();
 
   CurveModel model_ = CurveModel::Clothoid;

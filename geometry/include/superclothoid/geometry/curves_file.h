@@ -32,12 +32,12 @@ struct CurveRecord {
   // cornerAngle = theta0(this) - theta_end(previous), wrapped to (-pi, pi].
   std::optional<int> joinedTo;
   std::optional<double> cornerAngle;
-  std::optional<std::string> color;  // "#rrggbb"
+  std::optional<std::string> color;   // "#rrggbb"
   std::optional<double> strokeWidth;  // input units
 };
 
 struct CurvesDocument {
-  double width = 0.0;   // canvas size in input units; 0 when unknown
+  double width = 0.0;  // canvas size in input units; 0 when unknown
   double height = 0.0;
   std::vector<CurveRecord> curves;
 };

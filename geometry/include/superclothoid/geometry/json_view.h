@@ -49,7 +49,7 @@ class JsonView {
   JsonView at(const std::string& key) const;
   std::optional<JsonView> find(const std::string& key) const;
   JsonView at(std::size_t index) const;
-  std::size_t size() const;  // of an array (throws if not an array)
+  std::size_t size() const;                // of an array (throws if not an array)
   std::vector<JsonView> elements() const;  // of an array (throws if not an array)
   void requireObject() const;
   void requireArray() const;
@@ -61,13 +61,13 @@ class JsonView {
   void requireKeys(const std::vector<std::string_view>& known) const;
 
   // Typed values; each throws InputError naming the path and what was expected.
-  double number() const;           // finite
-  double positiveNumber() const;   // finite, > 0
+  double number() const;          // finite
+  double positiveNumber() const;  // finite, > 0
   double nonNegativeNumber() const;
   long long integer() const;
   std::string string() const;
   bool boolean() const;
-  Vec2 vec2() const;               // [x, y]
+  Vec2 vec2() const;  // [x, y]
   std::vector<double> numbers() const;
   std::vector<Vec2> points() const;  // [[x, y], ...]
 

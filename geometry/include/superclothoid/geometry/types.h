@@ -27,4 +27,6 @@ struct BoundingBox {
 }  // namespace sc::geometry
 
 #include <cmath>
-inline sc::geometry::Vec2 sc::geometry::unitVector(double theta) { return {std::cos(theta), std::sin(theta)}; }
+inline sc::geometry::Vec2 sc::geometry::unitVector(double theta) {
+  return {std::cos(theta), std::sin(theta)};
+}

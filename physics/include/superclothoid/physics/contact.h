@@ -39,7 +39,7 @@ using namespace sc::geometry;
 
 struct ContactSolverOptions {
   int maxNewtonIterations = 30;
-  double tolerance = 1e-12;      // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
+  double tolerance = 1e-12;  // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
   int maxGaussSeidelSweeps = 5000;
   double gaussSeidelTolerance = 1e-10;  // m/s, the fallback's acceptance
 };
@@ -51,10 +51,10 @@ struct ContactSolution {
   Eigen::VectorXd impulses;  // r = (r_n0, r_t0, r_n1, ...), N s
   ContactSolver solver = ContactSolver::None;
   bool converged = false;
-  bool fellBack = false;     // Newton stalled and Gauss-Seidel ran
+  bool fellBack = false;  // Newton stalled and Gauss-Seidel ran
   int newtonIterations = 0;
   int gaussSeidelSweeps = 0;
-  double residual = 0.0;     // m/s: max_i |Phi_i(r)| / rho_i (Alart-Curnier)
+  double residual = 0.0;  // m/s: max_i |Phi_i(r)| / rho_i (Alart-Curnier)
 };
 
 // Solve with Alart-Curnier Newton, then projected Gauss-Seidel if Newton stalls. `friction`
@@ -92,8 +92,8 @@ struct ContactStepStats {
   int contacts = 0;
   int constraintRows = 0;
   ContactSolver solver = ContactSolver::None;
-  int iterations = 0;          // Newton iterations + Gauss-Seidel sweeps
-  double residual = 0.0;       // m/s, Alart-Curnier
+  int iterations = 0;     // Newton iterations + Gauss-Seidel sweeps
+  double residual = 0.0;  // m/s, Alart-Curnier
   bool fellBack = false;
   bool converged = true;
   double constraintError = 0.0;  // max |C| after the position projection (m, rad, 1/m)
@@ -104,8 +104,8 @@ struct ContactStatsSink {
   bool keepHistory = false;
   std::vector<ContactStepStats> history;
   ContactStepStats last;
-  long long solves = 0;        // hook invocations
-  long long contactSolves = 0; // invocations with at least one contact
+  long long solves = 0;         // hook invocations
+  long long contactSolves = 0;  // invocations with at least one contact
   long long fallbacks = 0;
   long long unconverged = 0;
   long long newtonIterations = 0;

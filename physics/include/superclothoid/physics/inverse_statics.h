@@ -25,10 +25,11 @@ namespace sc::physics {
 using namespace sc::geometry;
 
 struct StabilityReport {
-  double muMin = 0.0;                // smallest eigenvalue of S x = mu T x (m^3 s^-2 ... : EI/rhoS units)
-  double threshold = 0.0;            // exact: stable iff EI / rhoS > threshold = max(0, -muMin)
-  double sufficientThreshold = 0.0;  // the paper's bound max(0, -lambda_min(S) / gamma_min(T)) >= threshold
-  double ratio = 0.0;                // EI / rhoS of the rod (m^3 s^-2)
+  double muMin = 0.0;      // smallest eigenvalue of S x = mu T x (m^3 s^-2 ... : EI/rhoS units)
+  double threshold = 0.0;  // exact: stable iff EI / rhoS > threshold = max(0, -muMin)
+  double sufficientThreshold =
+      0.0;             // the paper's bound max(0, -lambda_min(S) / gamma_min(T)) >= threshold
+  double ratio = 0.0;  // EI / rhoS of the rod (m^3 s^-2)
   // ratio / threshold (infinity when the threshold is 0: any stiffness is stable).
   double margin = 0.0;
   bool stable = false;
@@ -52,13 +53,13 @@ struct InverseStaticsOptions {
 };
 
 struct InverseStaticsResult {
-  bool ok = false;                // false: unstable with strict, or a degenerate rod
-  std::string message;            // what was done ("EI raised from ... to ...") or why not
-  StabilityReport stability;      // of the material given
-  double originalStiffness = 0.0; // EI given, N m^2
-  double stiffness = 0.0;         // EI used, N m^2 (> original when raised)
+  bool ok = false;                 // false: unstable with strict, or a degenerate rod
+  std::string message;             // what was done ("EI raised from ... to ...") or why not
+  StabilityReport stability;       // of the material given
+  double originalStiffness = 0.0;  // EI given, N m^2
+  double stiffness = 0.0;          // EI used, N m^2 (> original when raised)
   bool stiffnessRaised = false;
-  double rootAngleShift = 0.0;    // rad: clamp-angle shift of a rigid chain's root spring
+  double rootAngleShift = 0.0;  // rad: clamp-angle shift of a rigid chain's root spring
   // |f_elastic + f_gravity| over the free coordinates at the drawn shape after the solve,
   // relative to |f_gravity| (a check of the solve: ~1e-15).
   double relativeResidual = 0.0;

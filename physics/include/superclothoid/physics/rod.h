@@ -75,8 +75,8 @@ struct LeftEnd {
 // M and f 1.8e-12 (tests/physics/rod_test.cpp, ErrorTableForRuleChoice: 5 points / 0.5 rad
 // gives 3e-13 but twice the cells on bent elements, 8 points / 2 rad 1e-12 but 8 per element).
 struct QuadratureRule {
-  int points = 6;                // Gauss-Legendre nodes per cell (1..16)
-  double maxTurnPerCell = 1.0;   // rad; cells split an element where the tangent turns more
+  int points = 6;               // Gauss-Legendre nodes per cell (1..16)
+  double maxTurnPerCell = 1.0;  // rad; cells split an element where the tangent turns more
 };
 
 // A force applied at one abscissa (N, world axes).
@@ -88,11 +88,11 @@ struct PointLoad {
 
 // Everything the equations of motion need at one state (q, v).
 struct RodDynamics {
-  Eigen::MatrixXd mass;       // M, n x n, symmetric positive definite
-  Eigen::VectorXd force;      // f: gravity, velocity-product, distributed and point loads
-  double kineticEnergy = 0.0; // J, 1/2 v^T M v
-  double elasticEnergy = 0.0; // J, 1/2 (c - c_rest)^T K (c - c_rest) (+ root spring)
-  double gravityEnergy = 0.0; // J, -rhoS int g . r ds
+  Eigen::MatrixXd mass;        // M, n x n, symmetric positive definite
+  Eigen::VectorXd force;       // f: gravity, velocity-product, distributed and point loads
+  double kineticEnergy = 0.0;  // J, 1/2 v^T M v
+  double elasticEnergy = 0.0;  // J, 1/2 (c - c_rest)^T K (c - c_rest) (+ root spring)
+  double gravityEnergy = 0.0;  // J, -rhoS int g . r ds
 };
 
 class Rod {
@@ -169,7 +169,7 @@ class Rod {
   RodDynamics evaluate(const Vec2& gravity, double t = 0.0) const;
 
   double gravityEnergy(const Vec2& gravity) const;  // J
-  double kineticEnergy() const;                      // J
+  double kineticEnergy() const;                     // J
 
  private:
   void rebuildStiffness();

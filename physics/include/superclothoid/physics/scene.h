@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "superclothoid/geometry/curve.h"
-#include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/geometry/render_hints.h"
+#include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/physics/rod.h"
@@ -46,10 +46,10 @@ struct LeftEndSpec {
 };
 
 struct RodDef {
-  std::string name;                 // unique in the scene
-  std::string where;                // JSON path, for messages ("$.rods[2]")
+  std::string name;   // unique in the scene
+  std::string where;  // JSON path, for messages ("$.rods[2]")
   RodModel model = RodModel::SuperClothoid;
-  std::size_t elements = 8;         // N
+  std::size_t elements = 8;  // N
   // Geometry, world metres: `curve` when the rod is given by its exact curve (with `model`
   // and `elements` matching it), else `points`, approximated by `elements` elements.
   std::optional<AngleBasisCurve> curve;
@@ -58,10 +58,10 @@ struct RodDef {
   RestShape rest = RestShape::AsDrawn;
   std::vector<double> restCoordinates;  // RestShape::Explicit: one per curvature coordinate
   LeftEndSpec leftEnd;
-  Vec2 initialVelocity{0.0, 0.0};   // m/s, rigid translation at t = 0
+  Vec2 initialVelocity{0.0, 0.0};       // m/s, rigid translation at t = 0
   double initialAngularVelocity = 0.0;  // rad/s, rigid rotation about r0 at t = 0
-  std::string color;                // render hints ("" = unset)
-  double width = 0.0;               // px, 0 = unset
+  std::string color;                    // render hints ("" = unset)
+  double width = 0.0;                   // px, 0 = unset
 };
 
 // An abscissa on a rod: metres, or the rod's end (resolved against its length).
@@ -74,40 +74,40 @@ struct Abscissa {
 struct ConstraintDef {
   enum class Type { Position, Angle, Curvature, Loop, Glue };
   Type type = Type::Position;
-  std::string where;                 // JSON path, for messages
+  std::string where;  // JSON path, for messages
   std::size_t rod = 0;
   Abscissa s;
   std::optional<Vec2> targetPosition;  // position: default r(s) at t = 0
   std::optional<double> target;        // angle (rad) / curvature (1/m): default as drawn
   std::size_t other = 0;               // glue: the other rod (default `rod`)
   Abscissa otherS;
-  int continuity = 0;                  // 0, 1, 2 (G0, G1, G2)
-  std::optional<double> offset;        // glue G1: angle offset (rad), default as drawn
+  int continuity = 0;            // 0, 1, 2 (G0, G1, G2)
+  std::optional<double> offset;  // glue G1: angle offset (rad), default as drawn
 };
 
 // The ground: a half-plane through (0, y) with an upward (or given) normal.
 struct GroundDef {
-  double y = 0.0;                  // m
-  double friction = 0.5;           // Coulomb mu
-  std::optional<Vec2> normal;      // non-zero, as given (normalized where used); none: (0, 1)
+  double y = 0.0;              // m
+  double friction = 0.5;       // Coulomb mu
+  std::optional<Vec2> normal;  // non-zero, as given (normalized where used); none: (0, 1)
 };
 
 struct SceneDef {
-  std::string source;               // file name for messages
-  Vec2 gravity{0.0, -9.81};         // m/s^2
-  double duration = 2.0;            // s
-  double dt = 0.001;                // s, nominal step
+  std::string source;        // file name for messages
+  Vec2 gravity{0.0, -9.81};  // m/s^2
+  double duration = 2.0;     // s
+  double dt = 0.001;         // s, nominal step
   bool adaptive = true;
-  double fps = 30.0;                // output frames per second
-  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;   // how frames map metres to pixels
-  double width = 0.0, height = 0.0;  // canvas px (0 = unknown)
+  double fps = 30.0;                                            // output frames per second
+  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;  // how frames map metres to pixels
+  double width = 0.0, height = 0.0;                             // canvas px (0 = unknown)
   std::vector<RodDef> rods;
-  std::vector<PointForce> pointForces;          // world.h; PointForce::s clamped to [0, L]
+  std::vector<PointForce> pointForces;  // world.h; PointForce::s clamped to [0, L]
   std::vector<DistributedForce> distributedForces;
   std::vector<ConstraintDef> constraints;
   std::optional<GroundDef> ground;
   std::vector<Obstacle> obstacles;
-  ContactOptions contact;           // radius, margin, self, rods, friction between rods
+  ContactOptions contact;  // radius, margin, self, rods, friction between rods
   InverseStaticsOptions inverseStatics;
   RenderHints render;
 
@@ -141,14 +141,14 @@ struct TrajectoryOptions {
 
 // One rod in one recorded frame.
 struct RodFrame {
-  std::vector<Vec2> points;       // samples uniform in arc length, world metres
-  std::vector<double> q;          // generalized coordinates
+  std::vector<Vec2> points;  // samples uniform in arc length, world metres
+  std::vector<double> q;     // generalized coordinates
   double kinetic = 0.0, elastic = 0.0, gravity = 0.0;  // J
 };
 
 struct FrameRecord {
-  double t = 0.0;                 // s
-  std::vector<RodFrame> rods;     // in the scene's rod order
+  double t = 0.0;              // s
+  std::vector<RodFrame> rods;  // in the scene's rod order
 };
 
 // What the built rods are (the world may re-approximate a definition's geometry).
@@ -156,7 +156,7 @@ struct RodSummary {
   std::string name;
   RodModel model = RodModel::SuperClothoid;
   std::size_t elements = 0;
-  double length = 0.0;            // m
+  double length = 0.0;  // m
 };
 
 struct SimulationRecord {

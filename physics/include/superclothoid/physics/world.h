@@ -47,9 +47,9 @@ struct DistributedForce {
 };
 
 struct StepOptions {
-  double maxStep = 0.01;    // s: the nominal step h (the scene's dt)
-  bool adaptive = true;     // halve / grow h; otherwise every step uses maxStep
-  double minStep = 1e-8;    // s: below this a failing step is an error
+  double maxStep = 0.01;  // s: the nominal step h (the scene's dt)
+  bool adaptive = true;   // halve / grow h; otherwise every step uses maxStep
+  double minStep = 1e-8;  // s: below this a failing step is an error
   // Accept a step when ||v+ - v||_M <= maxRelativeChange ||v||_M + sqrt(m) (floor + |g| h).
   double maxRelativeChange = 0.5;
   double velocityFloor = 0.05;  // m/s
@@ -58,15 +58,15 @@ struct StepOptions {
 
 // One rod's linear system for the current step, over its free coordinates.
 struct RodStep {
-  std::vector<int> free;          // indices into q of the unknowns
-  Eigen::MatrixXd A;              // nf x nf, symmetric positive definite
-  Eigen::VectorXd b;              // nf
-  Eigen::LLT<Eigen::MatrixXd> factor;  // of A
-  Eigen::VectorXd freeVelocity;   // A^-1 b: the unconstrained v+ over the free coordinates
-  Eigen::VectorXd velocity;       // nf: v+ used by the update (hooks may overwrite it)
-  Eigen::VectorXd prescribedNext; // n: values of prescribed q at t+h (others unused)
+  std::vector<int> free;                   // indices into q of the unknowns
+  Eigen::MatrixXd A;                       // nf x nf, symmetric positive definite
+  Eigen::VectorXd b;                       // nf
+  Eigen::LLT<Eigen::MatrixXd> factor;      // of A
+  Eigen::VectorXd freeVelocity;            // A^-1 b: the unconstrained v+ over the free coordinates
+  Eigen::VectorXd velocity;                // nf: v+ used by the update (hooks may overwrite it)
+  Eigen::VectorXd prescribedNext;          // n: values of prescribed q at t+h (others unused)
   Eigen::VectorXd prescribedVelocityNext;  // n: their velocities at t+h
-  RodDynamics dynamics;           // M, f, energies at the start of the step
+  RodDynamics dynamics;                    // M, f, energies at the start of the step
 };
 
 class World;
@@ -76,16 +76,16 @@ class World;
 class StepHook {
  public:
   virtual ~StepHook() = default;
-  virtual bool adjustVelocities(const World& world, std::vector<RodStep>& steps, double t,
-                                double h, std::string* why) = 0;
+  virtual bool adjustVelocities(const World& world, std::vector<RodStep>& steps, double t, double h,
+                                std::string* why) = 0;
 };
 
 struct WorldStats {
-  long long steps = 0;     // accepted steps
-  long long retries = 0;   // rejected attempts (each followed by a retry with h/2)
-  double minStep = 0.0;    // s, smallest accepted step
-  double maxStep = 0.0;    // s, largest accepted step
-  double cpuSeconds = 0.0; // CPU time spent stepping
+  long long steps = 0;      // accepted steps
+  long long retries = 0;    // rejected attempts (each followed by a retry with h/2)
+  double minStep = 0.0;     // s, smallest accepted step
+  double maxStep = 0.0;     // s, largest accepted step
+  double cpuSeconds = 0.0;  // CPU time spent stepping
 };
 
 class World {

@@ -30,33 +30,33 @@ using namespace sc::physics;
 using namespace sc::render;
 
 struct AnimateOptions {
-  std::filesystem::path input;         // sketch (.svg/.json with "strokes") or scene (.json)
-  std::filesystem::path outputDir;     // frames, trajectory.json, scene.json, animation.mp4
-  double tolerance = 1.0;              // px, fit tolerance (a scene's "fit" wins)
-  std::optional<double> duration;      // s (default: the scene's, 4 s for sketches)
-  std::optional<double> fps;           // default: the scene's, 30 for sketches
-  bool gust = true;                    // the default gust for bare sketches
-  double gustStrength = 0.6;           // x weight per length
-  bool strict = false;                 // unstable material -> error instead of raising EI
-  double safety = 1.5;                 // EI = safety x threshold when raised
-  std::string backend = "cairo";       // "cairo" | "gl"
-  bool video = true;                   // MP4 through ffmpeg when it is installed
-  int width = 0, height = 0;           // canvas override, px
-  std::size_t samples = 48;            // points per rod per frame in trajectory.json
-  std::optional<double> accuracy;      // target error / L: choose the cheapest model and N
+  std::filesystem::path input;      // sketch (.svg/.json with "strokes") or scene (.json)
+  std::filesystem::path outputDir;  // frames, trajectory.json, scene.json, animation.mp4
+  double tolerance = 1.0;           // px, fit tolerance (a scene's "fit" wins)
+  std::optional<double> duration;   // s (default: the scene's, 4 s for sketches)
+  std::optional<double> fps;        // default: the scene's, 30 for sketches
+  bool gust = true;                 // the default gust for bare sketches
+  double gustStrength = 0.6;        // x weight per length
+  bool strict = false;              // unstable material -> error instead of raising EI
+  double safety = 1.5;              // EI = safety x threshold when raised
+  std::string backend = "cairo";    // "cairo" | "gl"
+  bool video = true;                // MP4 through ffmpeg when it is installed
+  int width = 0, height = 0;        // canvas override, px
+  std::size_t samples = 48;         // points per rod per frame in trajectory.json
+  std::optional<double> accuracy;   // target error / L: choose the cheapest model and N
 };
 
 struct StageReport {
-  std::string stage;    // "fit", "simulate", "render", "video"
-  double seconds = 0.0; // wall time
-  std::string summary;  // one line
+  std::string stage;     // "fit", "simulate", "render", "video"
+  double seconds = 0.0;  // wall time
+  std::string summary;   // one line
 };
 
 struct AnimateResult {
   std::vector<StageReport> stages;
-  std::vector<std::string> notes;     // remarks (EI raised, corners clamped, ...)
+  std::vector<std::string> notes;  // remarks (EI raised, corners clamped, ...)
   int frames = 0;
-  std::filesystem::path video;        // empty when none was written
+  std::filesystem::path video;  // empty when none was written
 };
 
 // The scene a sketch or scene file becomes (strokes fitted and mapped to world metres as

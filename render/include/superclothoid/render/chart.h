@@ -32,26 +32,26 @@ struct Axis {
 enum class MarkerShape { None, Circle, Square, Triangle, Cross };
 
 struct Series {
-  std::string name;                // shown in the legend when not empty
+  std::string name;  // shown in the legend when not empty
   std::vector<double> x, y;
   Rgba color;
-  double lineWidth = 1.5;          // px; 0 = no line
+  double lineWidth = 1.5;  // px; 0 = no line
   MarkerShape marker = MarkerShape::None;
-  double markerSize = 5.0;         // px
+  double markerSize = 5.0;  // px
   bool dashed = false;
-  bool step = false;               // draw as a staircase: y[i] held on [x[i], x[i+1])
+  bool step = false;  // draw as a staircase: y[i] held on [x[i], x[i+1])
 };
 
 struct HeatCell {
-  double x0, x1, y0, y1;           // data coordinates of the cell
-  double value;                    // mapped through the colour scale
+  double x0, x1, y0, y1;  // data coordinates of the cell
+  double value;           // mapped through the colour scale
 };
 
 class Chart {
  public:
   std::string title;
   Axis x, y;
-  bool equalAspect = false;        // one data unit is as long on both axes (drawings)
+  bool equalAspect = false;  // one data unit is as long on both axes (drawings)
   bool legend = true;
   bool grid = true;
   std::vector<Series> series;

@@ -29,8 +29,8 @@ struct RodDrawing {
   std::vector<CubicBezier> path;
   Rgba color;
   double rootWidth = 4.0;
-  double tipWidth = 4.0;     // == rootWidth without taper
-  bool ghost = false;        // drawn faded and thin (rest shape overlay)
+  double tipWidth = 4.0;  // == rootWidth without taper
+  bool ghost = false;     // drawn faded and thin (rest shape overlay)
 };
 
 struct Disc {
@@ -50,7 +50,7 @@ struct FrameDrawing {
   int width = 0;
   int height = 0;
   Rgba background{1.0, 1.0, 1.0, 1.0};
-  std::shared_ptr<const Image> picture;   // scaled to pictureRect
+  std::shared_ptr<const Image> picture;  // scaled to pictureRect
   Vec2 pictureMin{0.0, 0.0}, pictureMax{0.0, 0.0};
   std::vector<std::vector<Vec2>> polygons;  // ground, half-planes (clipped to the canvas)
   std::vector<Rgba> polygonColors;
@@ -61,9 +61,9 @@ struct FrameDrawing {
 
 // World metres <-> canvas pixels: px = (x * scale + offset.x, offset.y - y * scale).
 struct CanvasMapping {
-  double scale = 1000.0;      // px per metre
+  double scale = 1000.0;  // px per metre
   Vec2 offset{0.0, 0.0};
-  int width = 0, height = 0;  // canvas px
+  int width = 0, height = 0;                    // canvas px
   Vec2 sceneMin{0.0, 0.0}, sceneMax{0.0, 0.0};  // the scene's canvas inside ours (picture)
   Vec2 toPixels(const Vec2& world) const {
     return {world.x() * scale + offset.x(), offset.y() - world.y() * scale};

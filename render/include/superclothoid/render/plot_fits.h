@@ -14,21 +14,20 @@ namespace sc::render {
 using namespace sc::geometry;
 
 struct FitPlotInput {
-  std::string label;        // panel title, e.g. "clothoid" (default: the model of the curves)
+  std::string label;  // panel title, e.g. "clothoid" (default: the model of the curves)
   CurvesDocument curves;
 };
 
 struct FitPlotOptions {
-  int width = 1400;         // px of the whole picture
+  int width = 1400;  // px of the whole picture
   int height = 900;
-  bool nodes = true;        // node markers
+  bool nodes = true;  // node markers
 };
 
 // Writes PNG or SVG by the extension of `output` (.png, .svg). `strokes` are the input
 // polylines in the curves' units (may be empty). Throws InputError for an unknown
 // extension or no fits, std::runtime_error when the file cannot be written.
-void plotFits(const std::vector<std::vector<Vec2>>& strokes,
-              const std::vector<FitPlotInput>& fits, const std::filesystem::path& output,
-              const FitPlotOptions& options = {});
+void plotFits(const std::vector<std::vector<Vec2>>& strokes, const std::vector<FitPlotInput>& fits,
+              const std::filesystem::path& output, const FitPlotOptions& options = {});
 
 }  // namespace sc::render

@@ -24,22 +24,22 @@ struct Overlays {
 Overlays parseOverlays(const std::string& list);
 
 struct RenderOptions {
-  int width = 0;                  // canvas px; 0 = the scene's (or derived) canvas
+  int width = 0;  // canvas px; 0 = the scene's (or derived) canvas
   int height = 0;
   RenderBackend backend = RenderBackend::Cairo;
-  std::optional<double> fps;      // output frames per second; unset = the recorded frames
+  std::optional<double> fps;  // output frames per second; unset = the recorded frames
   std::optional<std::filesystem::path> background;  // overrides the scene's picture (PNG)
   Overlays overlays;
-  bool taper = true;              // honour the rods' tip_width
-  int threads = 0;                // worker threads; 0 = all cores
-  bool png = true;                // write frame_NNNN.png
-  bool svg = false;               // also frame_NNNN.svg (Cairo SVG surface)
-  bool pdf = false;               // also frame_NNNN.pdf
-  double curveTolerance = 0.05;   // px: Bezier conversion of exact curves
-  double defaultRodWidth = 4.0;   // px, rods without "width"
-  double margin = 40.0;           // px around the frames' box when the canvas is derived
+  bool taper = true;             // honour the rods' tip_width
+  int threads = 0;               // worker threads; 0 = all cores
+  bool png = true;               // write frame_NNNN.png
+  bool svg = false;              // also frame_NNNN.svg (Cairo SVG surface)
+  bool pdf = false;              // also frame_NNNN.pdf
+  double curveTolerance = 0.05;  // px: Bezier conversion of exact curves
+  double defaultRodWidth = 4.0;  // px, rods without "width"
+  double margin = 40.0;          // px around the frames' box when the canvas is derived
   std::uint32_t backgroundColor = 0xffffffff;  // ARGB, under the picture
-  int pngCompression = 1;         // zlib level 0..9 (1: fast, files ~ level 6 + 20 %)
+  int pngCompression = 1;                      // zlib level 0..9 (1: fast, files ~ level 6 + 20 %)
 
   // Empty when valid, else the first problem, naming the field ("width: expected ...").
   std::string validate() const;

@@ -2,8 +2,8 @@
 // A trajectory to a folder of frames (frame_0001.png, ...), rendered in parallel, and the
 // frames to a video through the ffmpeg command.
 
-#include <functional>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "superclothoid/render/render_options.h"
@@ -16,10 +16,10 @@ using namespace sc::geometry;
 using RenderProgress = std::function<void(int done, int total)>;
 
 struct SequenceResult {
-  int frames = 0;          // frames written
+  int frames = 0;  // frames written
   int width = 0, height = 0;
-  double fps = 0.0;        // of the written frames
-  double seconds = 0.0;    // wall time
+  double fps = 0.0;      // of the written frames
+  double seconds = 0.0;  // wall time
   std::filesystem::path firstFrame;
 };
 

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "superclothoid/geometry/curve.h"
-#include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/geometry/render_hints.h"
+#include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/geometry/types.h"
 
 namespace sc::render {
@@ -32,25 +32,25 @@ using namespace sc::geometry;
 // How a rod is drawn; everything optional falls back to RenderStyle.
 struct RodStyle {
   std::string name;
-  std::string model;                  // "super-clothoid", ... (informational)
-  int elements = 0;                   // element count N (0 when unknown)
-  double length = 0.0;                // m (0 when unknown)
-  std::optional<std::string> color;   // "#rrggbb"
-  std::optional<double> width;        // px at the root
-  std::optional<double> tipWidth;     // px at the tip (taper), when given
+  std::string model;                         // "super-clothoid", ... (informational)
+  int elements = 0;                          // element count N (0 when unknown)
+  double length = 0.0;                       // m (0 when unknown)
+  std::optional<std::string> color;          // "#rrggbb"
+  std::optional<double> width;               // px at the root
+  std::optional<double> tipWidth;            // px at the tip (taper), when given
   std::optional<AngleBasisCurve> restCurve;  // world metres ("rest_curve"), for the ghost overlay
 };
 
 struct TrajectoryScene {
-  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;     // px / m
-  double width = 0.0;                 // canvas px; 0 = derive from the frames
+  double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;  // px / m
+  double width = 0.0;  // canvas px; 0 = derive from the frames
   double height = 0.0;
-  Vec2 gravity{0.0, -9.81};           // m / s^2
-  std::optional<double> groundY;      // m
+  Vec2 gravity{0.0, -9.81};       // m / s^2
+  std::optional<double> groundY;  // m
   double groundFriction = 0.0;
   std::vector<Obstacle> obstacles;
-  double fps = 30.0;                  // frames per second of the recorded frames
-  double duration = 0.0;              // s; 0 = time of the last frame
+  double fps = 30.0;      // frames per second of the recorded frames
+  double duration = 0.0;  // s; 0 = time of the last frame
   std::vector<RodStyle> rods;
   std::optional<std::string> backgroundName;        // the picture as the file names it
   std::optional<std::filesystem::path> background;  // resolved against the trajectory's folder
@@ -59,10 +59,10 @@ struct TrajectoryScene {
 
 struct RodState {
   std::string name;
-  std::vector<Vec2> points;                 // K samples uniform in arc length, world metres
-  std::optional<AngleBasisCurve> curve;     // exact curve in world metres, when written
-  std::vector<Vec2> contacts;               // world metres
-  std::vector<double> q;                    // generalized coordinates, when recorded
+  std::vector<Vec2> points;              // K samples uniform in arc length, world metres
+  std::optional<AngleBasisCurve> curve;  // exact curve in world metres, when written
+  std::vector<Vec2> contacts;            // world metres
+  std::vector<double> q;                 // generalized coordinates, when recorded
   double kinetic = 0.0, elastic = 0.0, gravity = 0.0;  // J
 };
 

@@ -46,13 +46,12 @@ struct Fig1Track {
   std::vector<double> curvature;          // 1/m at arcLength, last frame
   double length = 0.0;                    // m
   bool ok = true;
-  std::string message;                    // why the run stopped, when !ok
+  std::string message;  // why the run stopped, when !ok
 };
 
 // The stroke fitted with `fitModel` (no corner splitting: one rod), mapped to metres,
 // clamped at its first point with its rest shape as drawn, simulated with the matching rod.
-Fig1Track runFig1Track(const CorpusStroke& stroke, CurveModel fitModel,
-                       const Fig1Options& options);
+Fig1Track runFig1Track(const CorpusStroke& stroke, CurveModel fitModel, const Fig1Options& options);
 
 struct Fig1StudyOptions {
   Fig1Options simulation;

@@ -55,9 +55,9 @@ FitCount countSegments(const CorpusStroke& stroke, CurveModel model, double tole
 struct FitStudyOptions {
   std::vector<double> tolerances = {0.5, 1.0, 2.0};  // px RMS
   int maxSegments = 48;
-  bool includeBundled = true;      // add every stroke of the sketches under sketchDir
+  bool includeBundled = true;  // add every stroke of the sketches under sketchDir
   std::filesystem::path sketchDir;
-  std::size_t maxStrokes = 0;      // keep only the first strokes of the corpus (0: all)
+  std::size_t maxStrokes = 0;  // keep only the first strokes of the corpus (0: all)
   int threads = 2;
 };
 

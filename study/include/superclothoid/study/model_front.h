@@ -42,7 +42,7 @@ struct FrontFile {
   double gravityNumber = 0.0;  // rhoS g L^3 / EI
   double duration = 0.0;       // s simulated
   int referenceElements = 0;
-  double timeStep = 0.0;       // s
+  double timeStep = 0.0;  // s
   std::vector<FrontEntry> front;
 };
 

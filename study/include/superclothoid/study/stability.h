@@ -36,12 +36,12 @@ struct StabilityCase {
   RodModel model = RodModel::SuperClothoid;
   bool adaptive = false;
   int elements = 8;
-  double dt = 1e-3;              // fixed step, or the adaptive driver's largest step (s)
-  double gravityNumber = 10.0;   // rhoS g L^3 / EI
-  double length = 0.4;           // m
-  double massPerLength = 0.02;   // kg/m
-  double duration = 2.0;         // s
-  double cpuBudget = 4.0;        // s of thread CPU before the run is called too slow
+  double dt = 1e-3;             // fixed step, or the adaptive driver's largest step (s)
+  double gravityNumber = 10.0;  // rhoS g L^3 / EI
+  double length = 0.4;          // m
+  double massPerLength = 0.02;  // kg/m
+  double duration = 2.0;        // s
+  double cpuBudget = 4.0;       // s of thread CPU before the run is called too slow
 };
 
 struct StabilityResult {

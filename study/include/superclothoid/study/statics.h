@@ -53,8 +53,8 @@ struct StaticsPoint {
 
 struct StaticsStudy {
   StaticsStudyOptions options;
-  StaticsPoint reference;        // error 0 when converged
-  StaticsPoint check;            // the reference check
+  StaticsPoint reference;            // error 0 when converged
+  StaticsPoint check;                // the reference check
   std::vector<StaticsPoint> points;  // by model (allModels()), then N
 
   const StaticsPoint* find(RodModel model, int elements) const;

@@ -38,8 +38,8 @@ StudyOptions quickStudyOptions(int threads);
 
 // How the run was made, as RESULTS.md reports it.
 struct RunInfo {
-  std::string commandLine;   // e.g. "superclothoid compare -o docs/results"
-  bool quick = false;        // the reduced grids
+  std::string commandLine;  // e.g. "superclothoid compare -o docs/results"
+  bool quick = false;       // the reduced grids
   int threads = 2;
   double wallSeconds = 0.0;  // of the whole command
   double cpuSeconds = 0.0;   // process CPU of the whole command

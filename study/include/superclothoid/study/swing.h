@@ -89,13 +89,13 @@ struct SwingPoint {
   SwingVariant variant = SwingVariant::Undamped;
   RodModel model = RodModel::SuperClothoid;
   int elements = 0;
-  double dt = 0.0;  // s
+  double dt = 0.0;                                          // s
   double error = std::numeric_limits<double>::quiet_NaN();  // RMS distance to reference / L
   double medianCpu = 0.0;  // s of thread CPU for the whole run, median over the repeats
   int repeats = 1;
   long long steps = 0;
   bool ok = true;
-  std::string message;  // why the run stopped, when !ok
+  std::string message;                                          // why the run stopped, when !ok
   double tipPeriod = std::numeric_limits<double>::quiet_NaN();  // s, see tipPeriod()
 };
 

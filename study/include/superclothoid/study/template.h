@@ -35,7 +35,7 @@ class TemplateValues {
   // next item is added to the same list.
   TemplateValues& addItem(const std::string& name);
 
-  const std::string* value(const std::string& name) const;                // nullptr if unset
+  const std::string* value(const std::string& name) const;                 // nullptr if unset
   const std::vector<TemplateValues>* list(const std::string& name) const;  // nullptr if unset
 
  private:
