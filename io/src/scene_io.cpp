@@ -187,11 +187,6 @@ ConstraintDef parseConstraint(const JsonView& c, const SceneDef& scene) {
   return def;
 }
 
-double frictionOf(const JsonView& o) {
-  const auto f = o.find("friction");
-  return f ? f->nonNegativeNumber() : 0.5;
-}
-
 // "ground": y | {"y" (default 0), "friction" (default 0.5), "normal"} | false.
 std::optional<GroundDef> parseGround(const JsonView& g) {
   if (g.raw().is_boolean() && !g.raw().get<bool>()) return std::nullopt;
@@ -204,7 +199,7 @@ std::optional<GroundDef> parseGround(const JsonView& g) {
     g.fail("expected a number (y), an object {\"y\", \"friction\", \"normal\"} or false");
   g.requireKeys({"y", "friction", "normal"});
   ground.y = g.number("y", 0.0);
-  ground.friction = frictionOf(g);
+  ground.friction = detail::frictionOf(g);
   if (const auto n = g.find("normal")) {
     detail::unitNormalOf(*n);  // checks it is non-zero
     ground.normal = n->vec2();
@@ -220,12 +215,6 @@ InverseStaticsOptions parseInverseStatics(const JsonView& v, InverseStaticsOptio
   return defaults;
 }
 
-bool isColour(const std::string& s) {
-  return (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
-         std::all_of(s.begin() + 1, s.end(),
-                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
-}
-
 RenderHints parseRenderHints(const JsonView& v) {
   v.requireKeys({"background", "style"});
   RenderHints hints;
@@ -238,7 +227,7 @@ RenderHints parseRenderHints(const JsonView& v) {
       const JsonView value = style->at(item.key());
       if (item.key().ends_with("_color")) {
         const std::string c = value.string();
-        if (!isColour(c)) value.fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
+        if (!detail::isColour(c)) value.fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
         hints.style[item.key()] = c;
       } else {
         hints.style[item.key()] = value.positiveNumber();
@@ -337,7 +326,8 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
   rod.initialAngularVelocity = v.number("initial_angular_velocity", rod.initialAngularVelocity);
   if (const auto c = v.find("color")) {
     rod.color = c->string();
-    if (!isColour(rod.color)) c->fail("expected a colour \"#rrggbb\", got \"" + rod.color + "\"");
+    if (!detail::isColour(rod.color))
+      c->fail("expected a colour \"#rrggbb\", got \"" + rod.color + "\"");
     given.color = true;
   }
   if (const auto w = v.find("width")) {
@@ -616,8 +606,7 @@ Obstacle parseObstacle(const JsonView& o) {
   o.requireObject();
   const JsonView typeView = o.at("type");
   const std::string type = typeView.string();
-  const auto f = o.find("friction");
-  const double mu = f ? f->nonNegativeNumber() : 0.5;
+  const double mu = frictionOf(o);
   if (type == "halfplane" || type == "half-plane" || type == "half_plane") {
     o.requireKeys({"type", "point", "normal", "friction"});
     return Obstacle::halfPlane(o.at("point").vec2(), unitNormalOf(o.at("normal")), mu);
@@ -654,6 +643,17 @@ nlohmann::json obstacleToJson(const Obstacle& o) {
   }
   j["friction"] = o.friction;
   return j;
+}
+
+double frictionOf(const JsonView& o) {
+  const auto f = o.find("friction");
+  return f ? f->nonNegativeNumber() : 0.5;
+}
+
+bool isColour(const std::string& s) {
+  return (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
+         std::all_of(s.begin() + 1, s.end(),
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
 }
 
 Vec2 unitNormalOf(const JsonView& v) {

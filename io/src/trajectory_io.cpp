@@ -25,12 +25,8 @@ RodStyle parseRodStyle(const JsonView& view) {
   if (auto l = view.find("length")) r.length = l->nonNegativeNumber();
   if (auto c = view.find("color")) {
     r.color = c->string();
-    const std::string& s = *r.color;
-    const bool hex = (s.size() == 7 || s.size() == 9) && s[0] == '#' &&
-                     std::all_of(s.begin() + 1, s.end(), [](char ch) {
-                       return std::isxdigit(static_cast<unsigned char>(ch));
-                     });
-    if (!hex) c->fail("expected a colour \"#rrggbb\", got \"" + s + "\"");
+    if (!detail::isColour(*r.color))
+      c->fail("expected a colour \"#rrggbb\", got \"" + *r.color + "\"");
   }
   if (auto w = view.find("width")) r.width = w->positiveNumber();
   if (auto w = view.find("tip_width")) r.tipWidth = w->nonNegativeNumber();
