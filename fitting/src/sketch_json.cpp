@@ -11,6 +11,13 @@
 namespace sc::fitting {
 using namespace sc::geometry;
 
+std::string SketchOrigin::describe() const {
+  if (tag.empty()) return element;
+  std::string s = tag + " '" + element + "'";
+  if (line > 0) s += " (line " + std::to_string(line) + ")";
+  return s;
+}
+
 Sketch parseSketchJson(const JsonView& root) {
   root.requireObject();
   Sketch sketch;
@@ -26,6 +33,12 @@ Sketch parseSketchJson(const JsonView& root) {
     out.closed = stroke.boolean("closed", false);
     if (auto c = stroke.find("color")) out.color = c->string();
     if (auto w = stroke.find("width")) out.width = w->positiveNumber();
+    out.paint.stroke = out.color.value_or("#000000");
+    out.paint.strokeWidth = out.width.value_or(1.0);
+    out.paint.cap = LineCap::Round;
+    out.paint.join = LineJoin::Round;
+    out.origin.element = out.name;
+    out.order = static_cast<int>(sketch.strokes.size());
     sketch.strokes.push_back(std::move(out));
   }
   return sketch;

@@ -327,7 +327,10 @@ TEST(Convergence, AnIterationCapOfOneShowsAsNotConverged) {
   EXPECT_GT(fit.rmsError, options.tolerance);
   // fitSketch reports it per stroke.
   Sketch sketch;
-  sketch.strokes.push_back({"s", points, false, std::nullopt, std::nullopt});
+  SketchStroke stroke;
+  stroke.name = "s";
+  stroke.points = points;
+  sketch.strokes.push_back(stroke);
   EXPECT_EQ(fitSketch(sketch, options).reports[0].status, FitStatus::NotConverged);
 }
 

@@ -52,7 +52,13 @@ TEST(SketchJson, RoundTrip) {
   Sketch s;
   s.width = 100;
   s.height = 50;
-  s.strokes.push_back({"x", {{1.5, 2}, {3, 4.25}}, true, std::string("#abcdef"), 2.0});
+  SketchStroke x;
+  x.name = "x";
+  x.points = {{1.5, 2}, {3, 4.25}};
+  x.closed = true;
+  x.color = "#abcdef";
+  x.width = 2.0;
+  s.strokes.push_back(x);
   const auto doc = JsonView::parseString(sketchToJson(s));
   const Sketch t = parseSketchJson(doc.root());
   ASSERT_EQ(t.strokes.size(), 1u);

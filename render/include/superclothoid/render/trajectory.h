@@ -6,7 +6,8 @@
 // {"scene": {"pixels_per_meter", "width", "height" (canvas px; 0 or absent: derived from the
 //            frames), "gravity", "ground": {"y", "friction"}, "obstacles": [...], "fps",
 //            "duration", "rods": [{"name", "model", "elements", "length", "color", "width",
-//            "tip_width"}], "render": {"background": "file.png", "style": {...}}},
+//            "tip_width", "order", "paint"}], "shapes": [...], "page_color",
+//            "render": {"background": "file.png", "style": {...}}},
 //  "frames": [{"t", "rods": [{"name", "points": [[x, y], ...], "q", "energy",
 //              "curve": {"model", "r0", "theta0", "lengths", "kappa"} (optional, exact),
 //              "contacts": [[x, y], ...] (optional)}]}],
@@ -22,6 +23,7 @@
 
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/obstacle.h"
+#include "superclothoid/geometry/paint.h"
 #include "superclothoid/geometry/render_hints.h"
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/geometry/types.h"
@@ -39,6 +41,48 @@ struct RodStyle {
   std::optional<double> width;               // px at the root
   std::optional<double> tipWidth;            // px at the tip (taper), when given
   std::optional<AngleBasisCurve> restCurve;  // world metres ("rest_curve"), for the ghost overlay
+  // From a drawing: the element's look (fill for closed rods, stroke colour, opacity, caps,
+  // joins; its width wins over `width` when set) and its place in the z order of the
+  // drawing (rods and shapes are drawn by increasing order; without one, rods are drawn
+  // after every shape, in file order).
+  std::optional<Paint> paint;
+  std::optional<int> order;
+};
+
+// A drawn polyline of a shape, world metres.
+struct ShapePath {
+  std::vector<Vec2> points;
+  bool closed = false;
+};
+
+// Text drawn as it is.
+struct ShapeText {
+  std::string text;
+  Vec2 position;           // baseline anchor, world metres
+  double angle = 0.0;      // baseline rotation, rad, counter-clockwise in the world (y up)
+  double fontSize = 16.0;  // canvas px at the trajectory's pixels_per_meter
+  std::string fontFamily = "sans-serif";
+  bool bold = false, italic = false;
+  std::string anchor = "start";  // "start" | "middle" | "end"
+};
+
+// A drawn element that is not simulated: static (drawn where it is in every frame) or
+// attached to a rod (moves rigidly with the rod's frame at abscissa s: the point and the
+// tangent angle of the rod there in frame 0 are `anchor` and `angle`; in frame k the shape
+// is rotated by angle_k - angle and translated so that `anchor` goes to the rod's point).
+struct Shape {
+  std::string id;  // the SVG id
+  std::vector<ShapePath> paths;
+  std::optional<ShapeText> text;
+  Paint paint;
+  int order = 0;  // z order with the rods'
+  struct Attachment {
+    std::string rod;     // rod name
+    double s = 0.0;      // m from the rod's start
+    Vec2 anchor;         // world metres, the rod's point at s in the drawn pose
+    double angle = 0.0;  // rad, the rod's tangent angle at s in the drawn pose
+  };
+  std::optional<Attachment> attachment;  // std::nullopt: static
 };
 
 struct TrajectoryScene {
@@ -52,7 +96,9 @@ struct TrajectoryScene {
   double fps = 30.0;      // frames per second of the recorded frames
   double duration = 0.0;  // s; 0 = time of the last frame
   std::vector<RodStyle> rods;
-  std::optional<std::string> backgroundName;        // the picture as the file names it
+  std::vector<Shape> shapes;
+  std::optional<std::string> pageColor;       // "#rrggbb": the drawing's page (below the picture)
+  std::optional<std::string> backgroundName;  // the picture as the file names it
   std::optional<std::filesystem::path> background;  // resolved against the trajectory's folder
   std::map<std::string, StyleValue> style;          // "render.style" overrides (render_hints.h)
 };
