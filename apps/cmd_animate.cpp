@@ -27,6 +27,7 @@ struct AnimateCommandOptions {
   bool noGust = false;
   bool noVideo = false;
   bool quiet = false;
+  bool verbose = false;
 };
 
 int runAnimateCommand(AnimateCommandOptions& o) {
@@ -44,6 +45,8 @@ int runAnimateCommand(AnimateCommandOptions& o) {
       },
       [&](int done, int total) { bar.update(done, total); });
   for (const std::string& note : result.notes) std::cout << "note: " << note << "\n";
+  if (o.verbose)
+    for (const std::string& line : result.details) std::cout << "detail: " << line << "\n";
   double total = 0.0;
   for (const StageReport& s : result.stages) total += s.seconds;
   std::cout << "total    " << std::fixed << std::setprecision(3) << std::setw(8) << total << " s  "
@@ -98,7 +101,8 @@ const CommandRegistration kAnimate{
           ->capture_default_str()
           ->check(CLI::IsMember({"cairo", "gl"}))
           ->group("Render");
-      sub.add_option("--width", o->pipeline.width, "Canvas width, px (default: the sketch's)")
+      sub.add_option("--width", o->pipeline.width,
+                     "Canvas width, px (default: a drawing's long side 1280 px)")
           ->check(CLI::PositiveNumber)
           ->group("Render");
       sub.add_option("--height", o->pipeline.height, "Canvas height, px")
@@ -106,6 +110,11 @@ const CommandRegistration kAnimate{
           ->group("Render");
       sub.add_flag("--no-video", o->noVideo, "Frames only, no animation.mp4")->group("Render");
       sub.add_flag("--quiet,-q", o->quiet, "No progress bar")->group("Render");
+      sub.add_option("--world-height", o->pipeline.worldHeight,
+                     "Height of the drawing's page in the world, m (default 0.5)")
+          ->check(CLI::PositiveNumber)
+          ->group("Simulation");
+      sub.add_flag("--verbose,-v", o->verbose, "Also print the exact numbers behind the notes");
       return [o] { return runAnimateCommand(*o); };
     }};
 

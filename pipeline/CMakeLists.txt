@@ -5,6 +5,7 @@ superclothoid_library(pipeline
   SOURCES
     src/animate.cpp
     src/assemble.cpp
+    src/drawing.cpp
     src/model_choice.cpp
   DEPS superclothoid::fitting superclothoid::physics superclothoid::render superclothoid::io)
 

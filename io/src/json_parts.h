@@ -7,6 +7,8 @@
 
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/geometry/obstacle.h"
+#include "superclothoid/geometry/paint.h"
+#include "superclothoid/geometry/shape.h"
 
 namespace sc::io::detail {
 using namespace sc::geometry;
@@ -19,6 +21,17 @@ nlohmann::json obstacleToJson(const Obstacle& obstacle);
 double frictionOf(const JsonView& view);
 // "#rrggbb" or "#rrggbbaa".
 bool isColour(const std::string& colour);
+// Paint (geometry/paint.h): {"fill": "#rrggbb" | null, "fill_opacity", "fill_rule":
+// "nonzero" | "evenodd", "stroke": "#rrggbb" | null, "stroke_opacity", "stroke_width" (px),
+// "cap", "join", "miter_limit", "opacity"}; every key optional (Paint's defaults).
+Paint parsePaint(const JsonView& view);
+nlohmann::json paintToJson(const Paint& paint);
+// Shape (geometry/shape.h): {"id", "order", "paths": [{"points": [[x, y], ...], "closed"}],
+// "text": {"text", "position", "angle", "font_size", "font_family", "bold", "italic",
+// "anchor"}, "paint": {...}, "attachment": {"rod", "s", "anchor", "angle"}}. The rod name of
+// an attachment is checked by the caller.
+Shape parseShape(const JsonView& view);
+nlohmann::json shapeToJson(const Shape& shape);
 // A non-zero [x, y], normalized.
 Vec2 unitNormalOf(const JsonView& view);
 

@@ -113,7 +113,7 @@ void parseForce(const JsonView& v, SceneDef& scene) {
   const std::string type = v.string("type", "point");
   if (type != "point" && type != "gust")
     v.at("type").fail("expected \"point\" or \"gust\", got \"" + type + "\"");
-  if (type == "point") v.requireKeys({"type", "rod", "s", "force", "from", "to"});
+  if (type == "point") v.requireKeys({"type", "rod", "s", "force", "torque", "from", "to"});
   else v.requireKeys({"type", "rod", "force", "from", "to"});
   const JsonView rodView = v.at("rod");
   const std::string name = rodView.string();
@@ -124,7 +124,8 @@ void parseForce(const JsonView& v, SceneDef& scene) {
   const double from = v.number("from", 0.0);
   const double to = v.number("to", 1e300);
   if (!(to > from)) v.at("to").fail("expected \"to\" > \"from\"");
-  if (type == "point") scene.pointForces.push_back({*rod, s, force, 0.0, from, to});
+  if (type == "point")
+    scene.pointForces.push_back({*rod, s, force, v.number("torque", 0.0), from, to});
   else scene.distributedForces.push_back({*rod, force, from, to});
 }
 
@@ -216,9 +217,17 @@ InverseStaticsOptions parseInverseStatics(const JsonView& v, InverseStaticsOptio
 }
 
 RenderHints parseRenderHints(const JsonView& v) {
-  v.requireKeys({"background", "style"});
+  v.requireKeys({"background", "style", "shapes", "page_color"});
   RenderHints hints;
   if (const auto bg = v.find("background")) hints.background = bg->string();
+  if (const auto shapes = v.find("shapes"))
+    for (const JsonView& shape : shapes->elements())
+      hints.shapes.push_back(detail::parseShape(shape));
+  if (const auto page = v.find("page_color")) {
+    const std::string c = page->string();
+    if (!detail::isColour(c)) page->fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
+    hints.pageColor = c;
+  }
   if (const auto style = v.find("style")) {
     style->requireKeys({"background_color", "ground_color", "obstacle_color", "rod_width",
                         "segment_width", "comb_scale"});
@@ -284,8 +293,8 @@ void readSettings(const JsonView& root, SceneDef& scene,
 RodKeys readRodProperties(const JsonView& v, RodDef& rod,
                           std::initializer_list<std::string_view> extraKeys) {
   std::vector<std::string_view> known = {
-      "name",  "material", "rest", "left_end", "initial_velocity", "initial_angular_velocity",
-      "color", "width"};
+      "name",  "material", "rest",  "left_end", "initial_velocity", "initial_angular_velocity",
+      "color", "width",    "paint", "order"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   v.requireKeys(known);
   RodKeys given;
@@ -334,6 +343,8 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
     rod.width = w->nonNegativeNumber();
     given.width = true;
   }
+  if (const auto p = v.find("paint")) rod.paint = detail::parsePaint(*p);
+  if (const auto o = v.find("order")) rod.order = static_cast<int>(o->integer());
   return given;
 }
 
@@ -447,7 +458,7 @@ void readInteractions(const JsonView& root, SceneDef& scene) {
 SceneDef parseScene(const JsonView& root) {
   SceneDef scene;
   root.requireObject();
-  for (const char* key : {"sketch", "defaults", "fit", "gust"})
+  for (const char* key : {"sketch", "defaults", "fit", "gust", "parts", "world_height"})
     if (root.has(key))
       root.at(key).fail(
           "a scene with a sketch (\"sketch\", \"defaults\", \"fit\", \"gust\") is "
@@ -465,6 +476,14 @@ SceneDef parseScene(const JsonView& root) {
       items[i].fail("duplicate rod name \"" + scene.rods[i].name + "\"");
   }
   readInteractions(root, scene);
+  for (std::size_t i = 0; i < scene.render.shapes.size(); ++i)
+    if (const auto& a = scene.render.shapes[i].attachment; a && !scene.rodIndex(a->rod))
+      root.at("render")
+          .at("shapes")
+          .at(i)
+          .at("attachment")
+          .at("rod")
+          .fail("no rod named \"" + a->rod + "\"");
   return scene;
 }
 
@@ -516,6 +535,8 @@ json sceneToJson(const SceneDef& scene) {
       r["initial_angular_velocity"] = rod.initialAngularVelocity;
     if (!rod.color.empty()) r["color"] = rod.color;
     if (rod.width > 0.0) r["width"] = rod.width;
+    if (rod.paint) r["paint"] = detail::paintToJson(*rod.paint);
+    if (rod.order) r["order"] = *rod.order;
     rods.push_back(std::move(r));
   }
   out["rods"] = std::move(rods);
@@ -528,6 +549,7 @@ json sceneToJson(const SceneDef& scene) {
   json forces = json::array();
   for (const PointForce& f : scene.pointForces) {
     json j = {{"type", "point"}, {"rod", rodName(f.rod)}, {"s", f.s}, {"force", vec(f.force)}};
+    if (f.torque != 0.0) j["torque"] = f.torque;
     window(j, f.from, f.to);
     forces.push_back(std::move(j));
   }
@@ -596,6 +618,12 @@ json sceneToJson(const SceneDef& scene) {
       std::visit([&](const auto& v) { style[key] = v; }, value);
     render["style"] = std::move(style);
   }
+  if (!scene.render.shapes.empty()) {
+    json shapes = json::array();
+    for (const Shape& shape : scene.render.shapes) shapes.push_back(detail::shapeToJson(shape));
+    render["shapes"] = std::move(shapes);
+  }
+  if (scene.render.pageColor) render["page_color"] = *scene.render.pageColor;
   if (!render.empty()) out["render"] = std::move(render);
   return out;
 }
@@ -642,6 +670,134 @@ nlohmann::json obstacleToJson(const Obstacle& o) {
       break;
   }
   j["friction"] = o.friction;
+  return j;
+}
+
+namespace {
+std::optional<std::string> paintColour(const JsonView& v) {
+  if (v.raw().is_null() || (v.isString() && v.string() == "none")) return std::nullopt;
+  const std::string c = v.string();
+  if (!isColour(c)) v.fail("expected a colour \"#rrggbb\" or null, got \"" + c + "\"");
+  return c;
+}
+double unitInterval(const JsonView& v) {
+  const double x = v.number();
+  if (!(x >= 0.0 && x <= 1.0)) v.fail("expected a number in [0, 1]");
+  return x;
+}
+}  // namespace
+
+Paint parsePaint(const JsonView& v) {
+  v.requireKeys({"fill", "fill_opacity", "fill_rule", "stroke", "stroke_opacity", "stroke_width",
+                 "cap", "join", "miter_limit", "opacity"});
+  Paint p;
+  p.fill.reset();
+  p.stroke.reset();
+  if (const auto f = v.find("fill")) p.fill = paintColour(*f);
+  if (const auto f = v.find("fill_opacity")) p.fillOpacity = unitInterval(*f);
+  if (const auto f = v.find("fill_rule")) {
+    const std::string rule = f->string();
+    if (rule != "nonzero" && rule != "evenodd") f->fail("expected \"nonzero\" or \"evenodd\"");
+    p.evenOdd = rule == "evenodd";
+  }
+  if (const auto f = v.find("stroke")) p.stroke = paintColour(*f);
+  if (const auto f = v.find("stroke_opacity")) p.strokeOpacity = unitInterval(*f);
+  if (const auto f = v.find("stroke_width")) p.strokeWidth = f->nonNegativeNumber();
+  if (const auto f = v.find("cap")) {
+    const auto cap = parseLineCap(f->string());
+    if (!cap) f->fail("expected \"butt\", \"round\" or \"square\"");
+    p.cap = *cap;
+  }
+  if (const auto f = v.find("join")) {
+    const auto join = parseLineJoin(f->string());
+    if (!join) f->fail("expected \"miter\", \"round\" or \"bevel\"");
+    p.join = *join;
+  }
+  if (const auto f = v.find("miter_limit")) p.miterLimit = f->positiveNumber();
+  if (const auto f = v.find("opacity")) p.opacity = unitInterval(*f);
+  return p;
+}
+
+nlohmann::json paintToJson(const Paint& p) {
+  nlohmann::json j = {{"fill", p.fill ? nlohmann::json(*p.fill) : nlohmann::json()},
+                      {"stroke", p.stroke ? nlohmann::json(*p.stroke) : nlohmann::json()},
+                      {"stroke_width", p.strokeWidth},
+                      {"cap", lineCapName(p.cap)},
+                      {"join", lineJoinName(p.join)}};
+  if (p.fillOpacity != 1.0) j["fill_opacity"] = p.fillOpacity;
+  if (p.evenOdd) j["fill_rule"] = "evenodd";
+  if (p.strokeOpacity != 1.0) j["stroke_opacity"] = p.strokeOpacity;
+  if (p.miterLimit != 4.0) j["miter_limit"] = p.miterLimit;
+  if (p.opacity != 1.0) j["opacity"] = p.opacity;
+  return j;
+}
+
+Shape parseShape(const JsonView& v) {
+  v.requireKeys({"id", "order", "paths", "text", "paint", "attachment"});
+  Shape shape;
+  shape.id = v.string("id", "");
+  if (const auto o = v.find("order")) shape.order = static_cast<int>(o->integer());
+  if (const auto paths = v.find("paths"))
+    for (const JsonView& path : paths->elements()) {
+      path.requireKeys({"points", "closed"});
+      shape.paths.push_back({path.at("points").points(), path.boolean("closed", false)});
+    }
+  if (const auto t = v.find("text")) {
+    t->requireKeys(
+        {"text", "position", "angle", "font_size", "font_family", "bold", "italic", "anchor"});
+    ShapeText text;
+    text.text = t->at("text").string();
+    text.position = t->at("position").vec2();
+    text.angle = t->number("angle", 0.0);
+    if (const auto f = t->find("font_size")) text.fontSize = f->positiveNumber();
+    text.fontFamily = t->string("font_family", text.fontFamily);
+    text.bold = t->boolean("bold", false);
+    text.italic = t->boolean("italic", false);
+    text.anchor = t->string("anchor", "start");
+    if (text.anchor != "start" && text.anchor != "middle" && text.anchor != "end")
+      t->at("anchor").fail("expected \"start\", \"middle\" or \"end\"");
+    shape.text = text;
+  }
+  if (shape.paths.empty() && !shape.text) v.fail("a shape needs \"paths\" or \"text\"");
+  if (const auto p = v.find("paint")) shape.paint = parsePaint(*p);
+  if (const auto a = v.find("attachment")) {
+    a->requireKeys({"rod", "s", "anchor", "angle"});
+    shape.attachment = Shape::Attachment{a->at("rod").string(), a->at("s").nonNegativeNumber(),
+                                         a->at("anchor").vec2(), a->at("angle").number()};
+  }
+  return shape;
+}
+
+nlohmann::json shapeToJson(const Shape& shape) {
+  nlohmann::json j = {{"id", shape.id}, {"order", shape.order}};
+  if (!shape.paths.empty()) {
+    nlohmann::json paths = nlohmann::json::array();
+    for (const ShapePath& path : shape.paths) {
+      nlohmann::json points = nlohmann::json::array();
+      for (const Vec2& p : path.points) points.push_back({p.x(), p.y()});
+      nlohmann::json pj = {{"points", std::move(points)}};
+      if (path.closed) pj["closed"] = true;
+      paths.push_back(std::move(pj));
+    }
+    j["paths"] = std::move(paths);
+  }
+  if (shape.text) {
+    const ShapeText& t = *shape.text;
+    j["text"] = {{"text", t.text},
+                 {"position", {t.position.x(), t.position.y()}},
+                 {"angle", t.angle},
+                 {"font_size", t.fontSize},
+                 {"font_family", t.fontFamily},
+                 {"bold", t.bold},
+                 {"italic", t.italic},
+                 {"anchor", t.anchor}};
+  }
+  j["paint"] = paintToJson(shape.paint);
+  if (shape.attachment) {
+    const Shape::Attachment& a = *shape.attachment;
+    j["attachment"] = {
+        {"rod", a.rod}, {"s", a.s}, {"anchor", {a.anchor.x(), a.anchor.y()}}, {"angle", a.angle}};
+  }
   return j;
 }
 

@@ -1,7 +1,9 @@
 // runAnimate: the stages in order, handing typed values to each other (animate.h).
 #include "superclothoid/pipeline/animate.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "stage_clock.h"
@@ -57,6 +59,10 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
     style.length = rod.length;
     if (i < scene.rods.size() && !scene.rods[i].color.empty()) style.color = scene.rods[i].color;
     if (i < scene.rods.size() && scene.rods[i].width > 0.0) style.width = scene.rods[i].width;
+    if (i < scene.rods.size()) {
+      style.paint = scene.rods[i].paint;
+      style.order = scene.rods[i].order;
+    }
     s.rods.push_back(std::move(style));
   }
   if (scene.render.background) {
@@ -66,6 +72,8 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
     s.backgroundName = s.background->string();
   }
   s.style = scene.render.style;
+  s.shapes = scene.render.shapes;
+  s.pageColor = scene.render.pageColor;
   for (const FrameRecord& frame : run.frames) {
     TrajectoryFrame f;
     f.t = frame.t;
@@ -94,7 +102,8 @@ AnimateResult runAnimate(const AnimateOptions& options,
     if (log) log(stage);
   };
   std::vector<StageReport> fitStages;
-  const SceneDef scene = assembleScene(options, result.notes, fitStages);
+  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details);
+  const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);
 
   std::filesystem::create_directories(options.outputDir);
@@ -140,6 +149,13 @@ AnimateResult runAnimate(const AnimateOptions& options,
   renderOptions.backend = *backend;
   renderOptions.width = options.width;
   renderOptions.height = options.height;
+  if (drawing && options.width <= 0 && options.height <= 0 && scene.width > 0 && scene.height > 0 &&
+      options.longSide > 0) {
+    // A drawing's frames follow its page's aspect ratio, the longer side options.longSide.
+    const double k = options.longSide / std::max(scene.width, scene.height);
+    renderOptions.width = std::max(1, static_cast<int>(std::lround(scene.width * k)));
+    renderOptions.height = std::max(1, static_cast<int>(std::lround(scene.height * k)));
+  }
   renderOptions.fps = scene.fps;
   const SequenceResult frames =
       renderSequence(trajectory, renderOptions, options.outputDir, [&](int done, int total) {

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -17,6 +21,7 @@
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/pipeline/animate.h"
+#include "superclothoid/pipeline/drawing.h"
 #include "superclothoid/pipeline/model_choice.h"
 
 namespace sc::pipeline {
@@ -46,40 +51,105 @@ Material defaultMaterial() {
   return m;
 }
 
-// A glue between the end of one piece and the start of the next, by rod name (resolved
-// once every rod of the scene is known).
-struct PendingGlue {
-  std::string parent, child;
+// Where a drawing's page is placed in the world (docs/DESIGN.md, 2): the page is
+// kDefaultWorldHeight metres tall unless the scene or --world-height says otherwise, so a
+// drawing behaves the same whatever unit or page size it was saved with. Half a metre is a
+// garden flower's or a cat's height when the drawing fills an A4 page; a tree drawn on a page
+// is a sapling unless asked (--world-height 4).
+constexpr double kDefaultWorldHeight = 0.5;  // m
+// Areal density of attached shapes: 0.2 kg/m^2 (heavy paper, a thin petal) makes a flower
+// head of 5-6 cm a few grams on a 10 g stem, so it nods instead of snapping the stem.
+constexpr double kDefaultArealDensity = 0.2;  // kg/m^2
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// The abscissa of the point of `curve` nearest to p: dense samples, then Newton on
+// (r(s) - p) . t(s) = 0 (the tangent is unit, so the step is the projection on it).
+double nearestAbscissa(const AngleBasisCurve& curve, const Vec2& p) {
+  constexpr int kSamples = 256;
+  const double L = curve.length();
+  double best = 0.0, bestD = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kSamples; ++i) {
+    const double s = L * i / kSamples;
+    const double d = (curve.position(s) - p).squaredNorm();
+    if (d < bestD) bestD = d, best = s;
+  }
+  for (int it = 0; it < 20; ++it) {
+    const double step = (p - curve.position(best)).dot(curve.tangent(best));
+    best = std::clamp(best + step, 0.0, L);
+    if (std::abs(step) < 1e-14 * std::max(L, 1.0)) break;
+  }
+  return best;
+}
+
+// Polygon area (shoelace, absolute) and centroid; the vertex mean for a degenerate polygon.
+std::pair<double, Vec2> areaAndCentroid(const std::vector<Vec2>& poly) {
+  double a2 = 0.0;
+  Vec2 c(0.0, 0.0);
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % poly.size()];
+    const double w = cross(p, q);
+    a2 += w;
+    c += w * (p + q);
+  }
+  if (std::abs(a2) < 1e-300) {
+    Vec2 mean(0.0, 0.0);
+    for (const Vec2& p : poly) mean += p;
+    return {0.0, poly.empty() ? mean : Vec2(mean / static_cast<double>(poly.size()))};
+  }
+  return {std::abs(a2) / 2.0, c / (3.0 * a2)};
+}
+
+// A rod of a drawing held by another rod at abscissa s (a joint at the drawn angle), or the
+// next piece of a stroke split at a corner (s = the parent's length).
+struct Join {
+  std::size_t parent = 0, child = 0;  // rod indices
+  double s = 0.0;                     // m on the parent
   std::string where;
+};
+
+// The weight of attached shapes, carried by a rod at abscissa s.
+struct Weight {
+  std::size_t rod = 0;
+  double s = 0.0;
+  double mass = 0.0;   // kg
+  Vec2 com{0.0, 0.0};  // m, world
+};
+
+// The rods a stroke became (pieces split at corners, root first).
+struct StrokeRods {
+  std::vector<std::size_t> rods;
 };
 
 // The strokes of a sketch as rods of a scene: fitted at the requested tolerance with the
 // model's own basis (clothoids for super-clothoids, arcs for super-circles, polylines for
-// rigid chains), mapped to world metres (y up), clamped at the requested end.
+// rigid chains), mapped to world metres (y up), rooted at the requested end.
 class StrokeRodBuilder {
  public:
   StrokeRodBuilder(const Sketch& sketch, const SketchFrame& page, double tolerance,
-                   std::optional<ModelChoice> choice, const Vec2& gravity,
-                   const InverseStaticsOptions& statics, std::vector<std::string>& notes)
+                   std::optional<ModelChoice> choice, std::vector<std::string>& notes)
       : sketch_(sketch),
         page_(page),
         tolerance_(tolerance),
         choice_(std::move(choice)),
-        gravity_(gravity),
-        statics_(statics),
         notes_(notes) {}
 
-  // Appends the rods of stroke `index` (one per piece when split at corners) to `rods`,
-  // from the `spec` object (model, elements, material, ...).
-  void add(std::size_t index, const JsonView& spec, std::vector<RodDef>& rods) {
+  // Appends the rods of stroke `index` (one per piece when split at corners, glued at the
+  // corners) to `rods`, from the `spec` object (model, elements, material, ...). `rootIsLast`
+  // is the plan's held end; a "clamp" in the spec wins. Returns the pieces (none when the
+  // stroke could not be fitted).
+  StrokeRods add(std::size_t index, const JsonView& spec, bool rootIsLast, bool loop,
+                 std::vector<RodDef>& rods, std::vector<Join>& joins) {
     const SketchStroke& stroke = sketch_.strokes.at(index);
+    const std::string who = describe(stroke);
     // Everything but the geometry, as for any rod; "name" defaults to the stroke's.
     const std::string base = stroke.name.empty() ? "stroke" + std::to_string(index) : stroke.name;
     RodDef proto;
     proto.name = base;
     proto.where = spec.path();
-    const io::RodKeys given =
-        io::readRodProperties(spec, proto, {"stroke", "clamp", "model", "elements"});
+    const io::RodKeys given = io::readRodProperties(
+        spec, proto, {"stroke", "clamp", "model", "elements", "role", "density"});
     // --accuracy picks the model and the least element count, unless the scene says.
     const bool chosen = choice_ && !given.model && !given.elements;
     const std::string modelName =
@@ -95,9 +165,13 @@ class StrokeRodBuilder {
       if (n < 1 || n > 1000) e->fail("expected an integer in [1, 1000]");
       fit.segments = static_cast<int>(n);
     }
-    const std::string clamp = spec.string("clamp", "first");
-    if (clamp != "first" && clamp != "last" && clamp != "lowest")
-      spec.at("clamp").fail("expected \"first\", \"last\" or \"lowest\", got \"" + clamp + "\"");
+    if (const auto c = spec.find("clamp")) {
+      const std::string clamp = c->string();
+      if (clamp != "first" && clamp != "last" && clamp != "lowest")
+        c->fail("expected \"first\", \"last\" or \"lowest\", got \"" + clamp + "\"");
+      rootIsLast = clamp == "last" ||
+                   (clamp == "lowest" && stroke.points.back().y() > stroke.points.front().y());
+    }
 
     const auto start = Clock::now();
     StrokeFit result = fitStroke(stroke.points, fit, stroke.closed);
@@ -109,28 +183,35 @@ class StrokeRodBuilder {
     }
     fitSeconds_ += since(start);
     if (result.status == FitStatus::Skipped) {
-      notes_.push_back("stroke '" + base + "' skipped: " + result.message);
-      return;
+      notes_.push_back(who + " skipped: " + result.message);
+      return {};
     }
     ++strokes_;
     segments_ += result.segments;
     rmsWorst_ = std::max(rmsWorst_, result.rmsError);
     if (result.status != FitStatus::Ok)  // missed its tolerance, or its solve did not converge
-      notes_.push_back("stroke '" + base + "': " + result.message);
-    if (stroke.closed || (!result.pieces.empty() && result.pieces.front().closed))
-      notes_.push_back("stroke '" + base +
-                       "' is closed; simulated as an open rod clamped at its first point");
-    // The pieces in order from the clamped end, in world metres.
+      notes_.push_back(who + ": " + result.message);
+    const bool closed = stroke.closed || (!result.pieces.empty() && result.pieces.front().closed);
+    if (loop && !(closed && result.pieces.size() == 1))
+      throw InputError(sketch_source(), who,
+                       "a loop must be one smooth closed stroke (this one " +
+                           std::string(closed ? "has corners" : "is open") +
+                           "); make it a rod or a shape");
+    if (closed && !loop)
+      notes_.push_back(who + " is closed; simulated as an open rod held at one point");
+    // The pieces in order from the root, in world metres.
     std::vector<AngleBasisCurve> chain;
     for (const CurveRecord& piece : result.pieces) chain.push_back(page_.toWorld(piece.curve));
-    const bool reverse =
-        clamp == "last" ||
-        (clamp == "lowest" && chain.back().nodePositions().back().y() < chain.front().origin().y());
-    if (reverse) {
+    if (rootIsLast) {
       std::reverse(chain.begin(), chain.end());
       for (AngleBasisCurve& c : chain) c = c.reversed();
     }
-    std::vector<RodDef> pieces;
+    // The fit leaves pieces within a fraction of its tolerance of each other at a corner;
+    // the glue closes that gap at the first step. Snap each piece onto its parent's end so
+    // that the drawing itself satisfies the constraint.
+    for (std::size_t p = 1; p < chain.size(); ++p)
+      chain[p].setOrigin(chain[p - 1].nodePositions().back());
+    StrokeRods out;
     for (std::size_t p = 0; p < chain.size(); ++p) {
       RodDef rod = proto;
       if (chain.size() > 1) rod.name.append(".").append(std::to_string(p));
@@ -138,76 +219,43 @@ class StrokeRodBuilder {
       rod.curve = chain[p];
       rod.elements = chain[p].elementCount();
       if (!given.material) rod.material = defaultMaterial();
-      if (!given.rest) rod.rest = RestShape::InverseStatics;
+      if (!given.rest) rod.rest = loop ? RestShape::AsDrawn : RestShape::InverseStatics;
       if (!given.color && stroke.color) rod.color = *stroke.color;
       if (!given.width && stroke.width) rod.width = *stroke.width;
-      pieces.push_back(std::move(rod));
-    }
-    if (chain.size() > 1) gluePieces(*model, chain, pieces, spec);
-    for (RodDef& rod : pieces) rods.push_back(std::move(rod));
-  }
-
-  // Pieces of a stroke split at corners become rods glued at their joints with the drawn
-  // angle (a rigid corner: a G1 glue, constraints.h), the first clamped and the others
-  // hanging on their parents. Composite inverse statics, from the tip piece to the root:
-  // each piece is solved as if clamped at its joint under gravity and the load its children
-  // put on its tip (their weight and the moment of their weight about the joint); that load
-  // is what the glue transmits at rest, so the drawing is an equilibrium of the glued
-  // assembly. The rest curvatures are explicit. Rigid chains keep the pieces clamped at the
-  // joints (their root-spring clamp shift has no explicit form).
-  void gluePieces(RodModel model, std::vector<AngleBasisCurve> chain, std::vector<RodDef>& pieces,
-                  const JsonView& spec) {
-    const bool inverseStatics = pieces.front().rest == RestShape::InverseStatics;
-    if (model == RodModel::RigidChain || !inverseStatics) {
-      for (std::size_t p = 1; p < pieces.size(); ++p)
-        notes_.push_back("rod '" + pieces[p].name +
-                         "' meets the previous piece at a corner; clamped at the joint");
-      return;
-    }
-    // The fit leaves pieces within a fraction of its tolerance of each other at a corner;
-    // the glue closes that gap at the first step. Snap each piece onto its parent's end so
-    // that the drawing itself satisfies the constraint.
-    for (std::size_t p = 1; p < chain.size(); ++p) {
-      chain[p].setOrigin(chain[p - 1].nodePositions().back());
-      pieces[p].curve = chain[p];
-    }
-    Vec2 tipForce(0.0, 0.0);  // N: the subtree beyond the current joint, acting on it
-    double tipTorque = 0.0;   // N m, counter-clockwise
-    for (std::size_t p = chain.size(); p-- > 0;) {
-      RodDef& rod = pieces[p];
-      Material m;
-      m.bendingStiffness = rod.material.bendingStiffness;
-      m.massPerLength = rod.material.massPerLength;
-      Rod probe(rod.name, model, chain[p], m);
-      InverseStaticsOptions options = statics_;
-      if (p + 1 < chain.size()) options.loads = {PointLoad{chain[p].length(), tipForce, tipTorque}};
-      const InverseStaticsResult r = applyInverseStatics(probe, gravity_, options);
-      if (!r.ok)
-        throw InputError(spec.source(), spec.path() + ".material", "inverse statics: " + r.message);
-      notes_.push_back(r.message +
-                       (p > 0 ? "; glued to the previous piece at the drawn corner" : ""));
-      if (r.stiffnessRaised) rod.material.bendingStiffness = r.stiffness;
-      const Eigen::VectorXd& rest = probe.restCoordinates();
-      rod.rest = RestShape::Explicit;
-      rod.restCoordinates.assign(rest.data(), rest.data() + rest.size());
-      // The subtree's load about this piece's base joint.
-      const Vec2 joint = chain[p].origin();
-      const Vec2 end = chain[p].nodePositions().back();
-      const double mass = m.massPerLength * chain[p].length();
-      const Vec2 arm = probe.centerOfMass() - joint;
-      auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
-      tipTorque += cross(end - joint, tipForce) + mass * cross(arm, gravity_);
-      tipForce += mass * gravity_;
-      if (p > 0) {
+      rod.paint = stroke.paint;
+      rod.order = stroke.order;
+      if (loop) {
         EndSpec free;
         free.end.mode = EndMode::Free;
         rod.leftEnd = {free, free, free};
-        glues_.push_back({pieces[p - 1].name, rod.name, spec.path()});
       }
+      if (p > 0) {
+        if (*model == RodModel::RigidChain || rod.rest != RestShape::InverseStatics) {
+          // Rigid chains keep the pieces clamped at the joints (their root-spring clamp shift
+          // has no explicit form for a glued piece).
+          notes_.push_back(who + ": piece " + std::to_string(p) +
+                           " meets the previous one at a corner; clamped at the joint");
+        } else {
+          EndSpec free;
+          free.end.mode = EndMode::Free;
+          rod.leftEnd = {free, free, free};
+          joins.push_back({rods.size() - 1, rods.size(), chain[p - 1].length(), spec.path()});
+        }
+      }
+      out.rods.push_back(rods.size());
+      rods.push_back(std::move(rod));
     }
+    return out;
   }
 
-  const std::vector<PendingGlue>& glues() const { return glues_; }
+  std::string sketch_source() const { return source_; }
+  void setSource(std::string s) { source_ = std::move(s); }
+
+  static std::string describe(const SketchStroke& s) {
+    return s.origin.tag.empty()
+               ? "stroke '" + (s.name.empty() ? std::string("unnamed") : s.name) + "'"
+               : s.origin.describe();
+  }
 
   std::string summary(std::size_t rods) const {
     std::ostringstream os;
@@ -221,14 +269,97 @@ class StrokeRodBuilder {
   SketchFrame page_;
   double tolerance_;
   std::optional<ModelChoice> choice_;
-  Vec2 gravity_;
-  InverseStaticsOptions statics_;
   std::vector<std::string>& notes_;
-  std::vector<PendingGlue> glues_;
+  std::string source_;
   int strokes_ = 0, segments_ = 0;
   double rmsWorst_ = 0.0;
   double fitSeconds_ = 0.0;
 };
+
+// Inverse statics of a tree of joined rods and attached weights (docs/DESIGN.md, 7.3): from
+// the leaves to the roots, each rod is solved as if clamped at its root under gravity and the
+// loads of everything it holds, put where it is held: the weight of each subtree and the
+// moment of that weight about the joint. That load is what a glue transmits at rest, so the
+// drawing is an equilibrium of the whole assembly. Rest curvatures become explicit; EI is
+// raised per rod when the rod alone, under those loads, would not be stable.
+void assemblyStatics(SceneDef& scene, const std::vector<Join>& joins,
+                     const std::vector<Weight>& weights, const InverseStaticsOptions& statics,
+                     const std::function<std::string(std::size_t)>& who,
+                     const std::function<void(std::size_t, const std::string&)>& refuse,
+                     std::vector<std::string>& notes, std::vector<std::string>& details) {
+  const std::size_t n = scene.rods.size();
+  std::vector<std::vector<const Join*>> children(n);
+  std::vector<bool> isChild(n, false);
+  for (const Join& j : joins) {
+    children[j.parent].push_back(&j);
+    isChild[j.child] = true;
+  }
+  std::vector<std::vector<const Weight*>> carried(n);
+  for (const Weight& w : weights) carried[w.rod].push_back(&w);
+  // Post-order from every root.
+  std::vector<std::size_t> order;
+  std::vector<int> state(n, 0);
+  std::function<void(std::size_t)> visit = [&](std::size_t r) {
+    state[r] = 1;
+    for (const Join* j : children[r])
+      if (state[j->child] == 0) visit(j->child);
+    order.push_back(r);
+  };
+  for (std::size_t r = 0; r < n; ++r)
+    if (!isChild[r] && state[r] == 0) visit(r);
+  for (std::size_t r = 0; r < n; ++r)
+    if (state[r] == 0) visit(r);  // a cycle cannot happen (joins form a tree), kept safe
+
+  std::vector<double> subtreeMass(n, 0.0);
+  std::vector<Vec2> subtreeMoment(n, Vec2(0.0, 0.0));  // sum of m_i r_i
+  const Vec2 g = scene.gravity;
+  for (const std::size_t r : order) {
+    RodDef& rod = scene.rods[r];
+    if (!rod.curve) continue;
+    const AngleBasisCurve& curve = *rod.curve;
+    Material m = rod.material;
+    Rod probe(rod.name, rod.model, curve, m);
+    InverseStaticsOptions options = statics;
+    double mass = probe.mass();
+    Vec2 moment = mass * probe.centerOfMass();
+    auto load = [&](double s, double mSub, const Vec2& comSub) {
+      const Vec2 at = curve.position(s);
+      options.loads.push_back({s, mSub * g, cross(comSub - at, mSub * g)});
+    };
+    for (const Join* j : children[r]) {
+      const double mc = subtreeMass[j->child];
+      if (mc > 0.0) load(j->s, mc, subtreeMoment[j->child] / mc);
+      mass += mc;
+      moment += subtreeMoment[j->child];
+    }
+    for (const Weight* w : carried[r]) {
+      if (w->mass > 0.0) load(w->s, w->mass, w->com);
+      mass += w->mass;
+      moment += w->mass * w->com;
+    }
+    subtreeMass[r] = mass;
+    subtreeMoment[r] = moment;
+    if (rod.rest != RestShape::InverseStatics || rod.model == RodModel::RigidChain) continue;
+    // A rod with a free base is held by its parent's glue: solved as clamped at its base.
+    const InverseStaticsResult res = applyInverseStatics(probe, g, options);
+    details.push_back(rod.name + ": " + res.message);
+    if (!res.ok) {
+      refuse(r, res.message);
+      continue;
+    }
+    if (res.stiffnessRaised) {
+      std::ostringstream os;
+      os.precision(2);
+      os << who(r) << " would fall over as drawn: made " << res.stiffness / res.originalStiffness
+         << "x stiffer so that it stands (--strict refuses instead)";
+      notes.push_back(os.str());
+      rod.material.bendingStiffness = res.stiffness;
+    }
+    const Eigen::VectorXd& rest = probe.restCoordinates();
+    rod.rest = RestShape::Explicit;
+    rod.restCoordinates.assign(rest.data(), rest.data() + rest.size());
+  }
+}
 
 // A smooth gust on rod `rod`: `strength` x weight per length along `direction`, sin^2 in
 // time over [from, to], as eight piecewise-constant windows (the simulator's distributed
@@ -263,16 +394,302 @@ std::size_t strokeIndex(const JsonView& stroke, const Sketch& sketch) {
   return static_cast<std::size_t>(i);
 }
 
+// The nearest point of a stroke's rods (its pieces) to p: (rod index, abscissa).
+std::pair<std::size_t, double> nearestOnRods(const SceneDef& scene,
+                                             const std::vector<std::size_t>& rods, const Vec2& p) {
+  std::pair<std::size_t, double> best{rods.front(), 0.0};
+  double bestD = std::numeric_limits<double>::infinity();
+  for (const std::size_t r : rods) {
+    const AngleBasisCurve& c = *scene.rods[r].curve;
+    const double s = nearestAbscissa(c, p);
+    const double d = (c.position(s) - p).norm();
+    if (d < bestD) bestD = d, best = {r, s};
+  }
+  return best;
+}
+
+// A drawing (sketch) becomes rods, joints, attached and static shapes (drawing.h has the
+// rule). Returns the fit stage's summary.
+std::string assembleDrawing(const Sketch& sketch, const std::string& source, const JsonView& root,
+                            double tolerance, const std::optional<ModelChoice>& choice,
+                            const AnimateOptions& options, SceneDef& scene,
+                            std::vector<std::string>& notes, std::vector<std::string>& details) {
+  const SketchFrame page{scene.pixelsPerMeter, scene.height};
+  for (const std::string& h : sketch.hidden) notes.push_back("left out (hidden): " + h);
+  auto describe = [&](std::size_t i) {
+    const SketchStroke& st = sketch.strokes[i];
+    return st.name.empty() && st.origin.tag.empty() ? "stroke " + std::to_string(i)
+                                                    : StrokeRodBuilder::describe(st);
+  };
+
+  // Elements by SVG id (all the subpaths of one element) and by stroke name.
+  std::map<std::string, std::vector<std::size_t>> byId;
+  for (std::size_t i = 0; i < sketch.strokes.size(); ++i) {
+    const SketchStroke& st = sketch.strokes[i];
+    byId[st.origin.element.empty() ? st.name : st.origin.element].push_back(i);
+    if (st.name != st.origin.element) byId[st.name].push_back(i);
+  }
+  // "parts": {"<id>": {"role", "density", rod keys...}}.
+  RoleOverrides overrides;
+  std::map<std::size_t, JsonView> partOf;
+  std::map<std::string, Role> textRoles;
+  const auto parts = root.find("parts");
+  if (parts) {
+    parts->requireObject();
+    for (auto it = parts->raw().begin(); it != parts->raw().end(); ++it) {
+      if (it.key() == "comment") continue;
+      const JsonView part = parts->at(it.key());
+      part.requireObject();
+      const bool isText =
+          std::any_of(sketch.texts.begin(), sketch.texts.end(),
+                      [&](const SketchText& t) { return t.origin.element == it.key(); });
+      const auto found = byId.find(it.key());
+      if (found == byId.end() && !isText)
+        part.fail("no element with id \"" + it.key() + "\" in " + source);
+      std::optional<Role> role;
+      if (const auto r = part.find("role")) {
+        role = parseRole(r->string());
+        if (!role)
+          r->fail("expected rod, attached, static, loop or hidden, got \"" + r->string() + "\"");
+      }
+      if (isText && role) textRoles[it.key()] = *role;
+      if (found == byId.end()) continue;
+      for (const std::size_t i : found->second) {
+        if (role) overrides[i] = *role;
+        partOf.emplace(i, part);
+      }
+    }
+  }
+  // "rods": [{"stroke": ...}] makes the listed strokes rods, with their own keys.
+  std::map<std::size_t, JsonView> rodEntry;
+  std::vector<JsonView> geometryRods;
+  if (const auto rods = root.find("rods")) {
+    for (const JsonView& rod : rods->elements()) {
+      if (const auto stroke = rod.find("stroke")) {
+        const std::size_t i = strokeIndex(*stroke, sketch);
+        overrides[i] = Role::Rod;
+        rodEntry.emplace(i, rod);
+      } else {
+        geometryRods.push_back(rod);
+      }
+    }
+    // Strokes the list leaves out are drawn (static or riding), never simulated.
+    for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+      if (!overrides.count(i) && !sketch.strokes[i].role && !isShape(sketch.strokes[i]))
+        overrides[i] = Role::Static;
+  }
+  const DrawingPlan plan = planDrawing(sketch, overrides);
+
+  // The keys of a stroke rod: its "rods" entry, else "defaults" overlaid with its "parts" entry.
+  std::deque<nlohmann::json> merged;
+  const auto defaults = root.find("defaults");
+  if (defaults) defaults->requireObject();
+  auto specOf = [&](std::size_t i) -> JsonView {
+    if (const auto e = rodEntry.find(i); e != rodEntry.end()) return e->second;
+    nlohmann::json j = defaults ? defaults->raw() : nlohmann::json::object();
+    std::string path = "$.defaults";
+    if (const auto p = partOf.find(i); p != partOf.end()) {
+      for (auto it = p->second.raw().begin(); it != p->second.raw().end(); ++it) j[it.key()] = *it;
+      path = p->second.path();
+    }
+    merged.push_back(std::move(j));
+    return JsonView(merged.back(), root.source(), path);
+  };
+  auto densityOf = [&](std::size_t i) {
+    const JsonView spec = specOf(i);
+    const auto d = spec.find("density");
+    return d ? d->nonNegativeNumber() : kDefaultArealDensity;
+  };
+
+  // Rods, parents before children.
+  StrokeRodBuilder builder(sketch, page, tolerance, choice, notes);
+  builder.setSource(source);
+  std::vector<Join> joins;
+  std::map<std::size_t, StrokeRods> rodsOf;
+  for (const std::size_t i : plan.rodOrder) {
+    const ElementPlan& e = plan.strokes[i];
+    const bool loop = e.role == Role::Loop;
+    StrokeRods made = builder.add(i, specOf(i), e.rootIsLast, loop, scene.rods, joins);
+    if (made.rods.empty()) continue;
+    std::string reason = e.reason;
+    if (loop) {
+      ConstraintDef c;
+      c.type = ConstraintDef::Type::Loop;
+      c.where = describe(i);
+      c.rod = made.rods.front();
+      c.continuity = 2;
+      scene.constraints.push_back(c);
+    } else if (e.holder == Holder::Rod) {
+      const auto parent = rodsOf.find(e.parent);
+      if (parent == rodsOf.end()) {
+        reason = "its holder " + describe(e.parent) + " was not fitted: clamped where drawn";
+      } else {
+        // Joined where its root lies on the parent: the drawing is snapped onto the parent
+        // (a shift within the touch tolerance) so that the glue holds at t = 0.
+        RodDef& root0 = scene.rods[made.rods.front()];
+        const auto [rod, s] = nearestOnRods(scene, parent->second.rods, root0.curve->origin());
+        const Vec2 shift = scene.rods[rod].curve->position(s) - root0.curve->origin();
+        for (const std::size_t r : made.rods)
+          scene.rods[r].curve->setOrigin(scene.rods[r].curve->origin() + shift);
+        EndSpec free;
+        free.end.mode = EndMode::Free;
+        root0.leftEnd = {free, free, free};
+        joins.push_back({rod, made.rods.front(), s, describe(i)});
+        std::ostringstream os;
+        os.precision(3);
+        os << reason << " (at " << 100.0 * s / scene.rods[rod].curve->length() << "% of "
+           << scene.rods[rod].name << ")";
+        reason = os.str();
+      }
+    }
+    notes.push_back(describe(i) + ": rod, " + reason);
+    rodsOf.emplace(i, std::move(made));
+  }
+
+  // Shapes: riding on their carrier, or static.
+  auto worldPaths = [&](std::size_t i) {
+    ShapePath path;
+    for (const Vec2& p : sketch.strokes[i].points) path.points.push_back(page.toWorld(p));
+    path.closed = sketch.strokes[i].closed;
+    return path;
+  };
+  auto shapeOf = [&](std::size_t i) {
+    Shape shape;
+    shape.id = sketch.strokes[i].name;
+    shape.paths.push_back(worldPaths(i));
+    shape.paint = sketch.strokes[i].paint;
+    shape.order = sketch.strokes[i].order;
+    return shape;
+  };
+  std::vector<Weight> weights;
+  for (const ClusterPlan& c : plan.clusters) {
+    const auto carrier = c.carrier ? rodsOf.find(*c.carrier) : rodsOf.end();
+    if (c.isStatic || carrier == rodsOf.end()) {
+      for (const std::size_t m : c.strokes) {
+        if (plan.strokes[m].role == Role::Hidden) continue;
+        scene.render.shapes.push_back(shapeOf(m));
+        notes.push_back(describe(m) + ": " +
+                        (c.isStatic ? plan.strokes[m].reason
+                                    : "static (the rod it would ride on was not fitted)"));
+      }
+      continue;
+    }
+    const auto [rod, s] = nearestOnRods(scene, carrier->second.rods, page.toWorld(c.attachPoint));
+    const AngleBasisCurve& curve = *scene.rods[rod].curve;
+    Shape::Attachment at{scene.rods[rod].name, s, curve.position(s), curve.angle(s)};
+    double mass = 0.0;
+    Vec2 moment(0.0, 0.0);
+    for (const std::size_t m : c.strokes) {
+      Shape shape = shapeOf(m);
+      const auto [area, centroid] = areaAndCentroid(shape.paths.front().points);
+      const double mm = area * densityOf(m);
+      mass += mm;
+      moment += mm * centroid;
+      shape.attachment = at;
+      scene.render.shapes.push_back(std::move(shape));
+      std::ostringstream os;
+      os.precision(3);
+      os << describe(m) << ": attached, " << plan.strokes[m].reason << " at "
+         << 100.0 * s / curve.length() << "% of " << scene.rods[rod].name;
+      notes.push_back(os.str());
+    }
+    if (mass > 0.0) {
+      const Vec2 com = moment / mass;
+      weights.push_back({rod, s, mass, com});
+      const Vec2 f = mass * scene.gravity;
+      scene.pointForces.push_back({rod, s, f, cross(com - curve.position(s), f), 0.0, 1e300});
+    }
+  }
+  for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+    if (plan.strokes[i].role == Role::Static && plan.strokes[i].cluster < 0) {
+      scene.render.shapes.push_back(shapeOf(i));  // a static open stroke (a drawn ground, ...)
+      notes.push_back(describe(i) + ": " + plan.strokes[i].reason);
+    } else if (plan.strokes[i].role == Role::Hidden && plan.strokes[i].cluster < 0) {
+      notes.push_back(describe(i) + ": hidden (as asked)");
+    }
+  for (const SketchText& t : sketch.texts) {
+    const auto role = textRoles.find(t.origin.element);
+    if ((role != textRoles.end() && role->second == Role::Hidden) ||
+        (t.role && *t.role == "hidden"))
+      continue;
+    Shape shape;
+    shape.id = t.origin.element;
+    ShapeText text;
+    text.text = t.text;
+    text.position = page.toWorld(t.position);
+    text.angle = -t.angle;  // y down, clockwise on the page -> y up, counter-clockwise
+    text.fontSize = t.fontSize;
+    text.fontFamily = t.fontFamily;
+    text.bold = t.bold;
+    text.italic = t.italic;
+    text.anchor = t.anchor;
+    shape.text = text;
+    shape.paint = t.paint;
+    shape.order = t.order;
+    scene.render.shapes.push_back(std::move(shape));
+  }
+  std::stable_sort(scene.render.shapes.begin(), scene.render.shapes.end(),
+                   [](const Shape& a, const Shape& b) { return a.order < b.order; });
+  if (sketch.pageColor) scene.render.pageColor = sketch.pageColor;
+
+  // Rods given by their geometry in a sketch scene, then the scene's own interactions.
+  for (const JsonView& rod : geometryRods)
+    scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene,
+                                     root.source().empty()
+                                         ? std::filesystem::path()
+                                         : std::filesystem::path(root.source()).parent_path()));
+  io::readInteractions(root, scene);
+  for (const Join& j : joins) {
+    ConstraintDef glue;
+    glue.type = ConstraintDef::Type::Glue;
+    glue.where = j.where;
+    glue.rod = j.parent;
+    glue.s = {j.s, false};
+    glue.other = j.child;
+    glue.otherS = {0.0, false};
+    glue.continuity = 1;
+    scene.constraints.push_back(glue);
+  }
+
+  // The assembly stands as drawn.
+  std::map<std::size_t, std::size_t> strokeOfRod;
+  for (const auto& [stroke, made] : rodsOf)
+    for (const std::size_t r : made.rods) strokeOfRod[r] = stroke;
+  auto whoRod = [&](std::size_t r) {
+    const auto it = strokeOfRod.find(r);
+    return it == strokeOfRod.end() ? "rod '" + scene.rods[r].name + "'" : describe(it->second);
+  };
+  assemblyStatics(
+      scene, joins, weights, scene.inverseStatics, whoRod,
+      [&](std::size_t r, const std::string& why) {
+        // The material comes from a scene file the user wrote, or is the default one.
+        const std::string from = root.raw().empty() ? ""
+                                                    : "; its material is " + root.source() + " " +
+                                                          scene.rods[r].where + ".material";
+        throw InputError(source, whoRod(r),
+                         "would fall over as drawn, and --strict forbids making it stiffer (" +
+                             why + ")" + from);
+      },
+      notes, details);
+  (void)options;
+  std::ostringstream os;
+  os << builder.summary(scene.rods.size()) << ", " << scene.render.shapes.size() << " shapes";
+  return os.str();
+}
+
 }  // namespace
 
 SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
-                       std::vector<StageReport>& stages) {
+                       std::vector<StageReport>& stages, std::vector<std::string>* verbose) {
+  std::vector<std::string> ignored;
+  std::vector<std::string>& details = verbose ? *verbose : ignored;
   const std::filesystem::path& input = options.input;
   const std::string ext = lower(input.extension().string());
   std::optional<Sketch> sketch;
   const std::filesystem::path baseDir = input.parent_path();
   bool bareSketch = false;
   JsonView::Document doc{nlohmann::json::object(), input.string()};
+  std::string sketchSource = input.string();
   if (ext == ".svg") {
     sketch = readSketch(input);
     bareSketch = true;
@@ -286,6 +703,7 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
       doc.json = nlohmann::json::object();  // a bare sketch: the scene is all defaults
     } else if (const auto s = root.find("sketch")) {
       sketch = readSketch(baseDir / s->string());
+      sketchSource = (baseDir / s->string()).string();
     }
   } else {
     throw InputError(input.string(), "", "expected a sketch (.svg, .json) or a scene (.json)");
@@ -306,7 +724,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   InverseStaticsOptions statics;
   statics.safety = options.safety;
   statics.strict = options.strict;
-  io::readSettings(root, scene, {"sketch", "fit", "gust", "defaults"}, statics);
+  io::readSettings(root, scene, {"sketch", "fit", "gust", "defaults", "parts", "world_height"},
+                   statics);
   double tolerance = options.tolerance;
   if (const auto fit = root.find("fit")) {
     fit->requireKeys({"tolerance"});
@@ -324,51 +743,35 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
     notes.push_back("--accuracy " + std::to_string(*options.accuracy) + ": " + choice->reason);
   }
 
-  // The rods, in the order of the scene's "rods" (each stroke rod expanded into its pieces).
   const auto fitStart = Clock::now();
-  std::vector<PendingGlue> glues;
   if (sketch) {
-    StrokeRodBuilder builder(*sketch, SketchFrame{scene.pixelsPerMeter, scene.height}, tolerance,
-                             choice, scene.gravity, scene.inverseStatics, notes);
-    if (const auto rods = root.find("rods")) {
-      for (const JsonView& rod : rods->elements()) {
-        if (const auto stroke = rod.find("stroke"))
-          builder.add(strokeIndex(*stroke, *sketch), rod, scene.rods);
-        else scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene, baseDir));
+    // The world size comes from the drawing, not from its unit (docs/DESIGN.md, 2).
+    if (!root.has("pixels_per_meter") && sketch->height > 0.0) {
+      double worldHeight = kDefaultWorldHeight;
+      if (const auto h = root.find("world_height")) worldHeight = h->positiveNumber();
+      if (options.worldHeight) {
+        if (!(*options.worldHeight > 0.0) || !std::isfinite(*options.worldHeight))
+          throw InputError("--world-height", "", "expected a height > 0 in metres");
+        worldHeight = *options.worldHeight;
       }
-    } else {
-      nlohmann::json none = nlohmann::json::object();
-      const auto d = root.find("defaults");
-      const JsonView spec = d ? *d : JsonView(none, input.string(), "$.defaults");
-      spec.requireObject();
-      for (std::size_t i = 0; i < sketch->strokes.size(); ++i) builder.add(i, spec, scene.rods);
+      scene.pixelsPerMeter = sketch->height / worldHeight;
     }
-    glues = builder.glues();
-    stages.push_back({"fit", since(fitStart), builder.summary(scene.rods.size())});
-    if (scene.rods.empty()) throw InputError(input.string(), "", "no stroke could be fitted");
+    const std::string summary = assembleDrawing(*sketch, sketchSource, root, tolerance, choice,
+                                                options, scene, notes, details);
+    stages.push_back({"fit", since(fitStart), summary});
+    if (scene.rods.empty() && scene.render.shapes.empty())
+      throw InputError(input.string(), "", "nothing to draw: no stroke could be fitted");
   } else {
     const JsonView rods = root.at("rods");
     for (const JsonView& rod : rods.elements())
       scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene, baseDir));
     if (scene.rods.empty()) rods.fail("expected at least one rod");
+    io::readInteractions(root, scene);
   }
   for (std::size_t i = 0; i < scene.rods.size(); ++i)
     if (scene.rodIndex(scene.rods[i].name) != i)
       throw InputError(input.string(), scene.rods[i].where,
                        "duplicate rod name \"" + scene.rods[i].name + "\"");
-
-  io::readInteractions(root, scene);
-  for (const PendingGlue& g : glues) {
-    ConstraintDef glue;
-    glue.type = ConstraintDef::Type::Glue;
-    glue.where = g.where;
-    glue.rod = *scene.rodIndex(g.parent);
-    glue.s = {0.0, true};
-    glue.other = *scene.rodIndex(g.child);
-    glue.otherS = {0.0, false};
-    glue.continuity = 1;
-    scene.constraints.push_back(glue);
-  }
 
   // The gust: on by default for bare sketches ("something must move"); `true` is the default
   // gust, `false` none.

@@ -57,13 +57,19 @@ TEST(Pipeline, SketchStrokesBecomeWorldCurves) {
   ASSERT_EQ(scene.rods.size(), 1u);
   ASSERT_TRUE(scene.rods[0].curve.has_value());
   const AngleBasisCurve& curve = *scene.rods[0].curve;
-  // pixels_per_meter 1000: r0 = (0.2, (300 - 250) / 1000) m.
-  constexpr double kFitTol = 2e-3;  // 1 px fit tolerance = 1e-3 m, ends a little looser
-  EXPECT_NEAR(curve.origin().x(), 0.2, kFitTol);
-  EXPECT_NEAR(curve.origin().y(), 0.05, kFitTol);
-  EXPECT_NEAR(curve.length(), M_PI / 2 * 0.1, 2 * kFitTol);        // a quarter of 2 pi 0.1 m
-  for (double k : curve.coordinates()) EXPECT_NEAR(k, 10.0, 0.5);  // 1 / 0.1 m, counter-clockwise
-  EXPECT_EQ(scene.rods[0].rest, RestShape::InverseStatics);
+  // The page is 0.5 m tall in the world: 600 px/m, r0 = (200, 300 - 250) / 600 m (the lower
+  // end is the root of a stroke that touches nothing).
+  const double ppm = 300.0 / 0.5;
+  EXPECT_DOUBLE_EQ(scene.pixelsPerMeter, ppm);
+  const double kFitTol = 2.0 / ppm;  // 1 px fit tolerance, ends a little looser
+  EXPECT_NEAR(curve.origin().x(), 200 / ppm, kFitTol);
+  EXPECT_NEAR(curve.origin().y(), 50 / ppm, kFitTol);
+  const double r = 100 / ppm;
+  EXPECT_NEAR(curve.length(), M_PI / 2 * r, 2 * kFitTol);  // a quarter of 2 pi r
+  // 1 / r; the 5% covers the fit's curvature noise at 1 px
+  for (double k : curve.coordinates()) EXPECT_NEAR(k, 1.0 / r, 0.05 / r);
+  // The pipeline solved the inverse statics itself (the assembly's, docs/DESIGN.md 7).
+  EXPECT_EQ(scene.rods[0].rest, RestShape::Explicit);
   // no gust when asked for none
   EXPECT_TRUE(scene.distributedForces.empty() && scene.pointForces.empty());
 }
@@ -77,8 +83,9 @@ TEST(Pipeline, ClampAtTheLowestEndReversesATopDownStroke) {
   json scene = {{"sketch", "sketch.json"}, {"defaults", {{"clamp", "lowest"}}}};
   std::ofstream(dir / "scene.json") << scene.dump();
   const SceneDef out = assemble(dir / "scene.json");
-  // The stroke was drawn top-down; the clamped start is now its bottom end (y = 0.05 m).
-  EXPECT_NEAR(out.rods[0].curve->origin().y(), 0.05, 2e-3);
+  // The stroke was drawn top-down; the clamped start is now its bottom end: 50 px above the
+  // page's bottom, the page 0.5 m tall (800 px/m).
+  EXPECT_NEAR(out.rods[0].curve->origin().y(), 50.0 / 800.0, 2.0 / 800.0);
   // A gust is added only for bare sketches unless the scene asks.
   EXPECT_TRUE(out.distributedForces.empty());
 }
@@ -114,14 +121,16 @@ TEST(Pipeline, StrictRefusesAMaterialThatCannotHoldTheDrawing) {
   const auto strict = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
                                     (dir / "out").string() + " --strict --no-video -q");
   EXPECT_EQ(strict.exitCode, 2);
-  // The material that cannot hold the drawing is the one the scene's defaults give.
-  EXPECT_NE(strict.err.find("$.defaults.material: inverse statics"), std::string::npos)
-      << strict.err;
-  EXPECT_NE(strict.err.find("below the stability threshold"), std::string::npos) << strict.err;
-  // Without --strict, EI is raised (and the output says so).
+  // The error names the stroke and the material that cannot hold it (the scene's defaults).
+  EXPECT_NE(strict.err.find("would fall over as drawn"), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find("$.defaults.material"), std::string::npos) << strict.err;
+  // Without --strict, EI is raised; the note says so in words, --verbose gives the numbers.
   const auto raised = test::runTool("animate " + (dir / "scene.json").string() + " -o " +
-                                    (dir / "out").string() + " --duration 0.2 --no-video -q");
+                                    (dir / "out").string() + " --duration 0.2 --no-video -q -v");
   EXPECT_EQ(raised.exitCode, 0) << raised.err;
+  EXPECT_NE(raised.out.find("x stiffer so that it stands (--strict refuses instead)"),
+            std::string::npos)
+      << raised.out;
   EXPECT_NE(raised.out.find("EI raised from 1e-07"), std::string::npos) << raised.out;
 }
 

@@ -6,6 +6,9 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
+
+#include "superclothoid/geometry/shape.h"
 
 namespace sc::geometry {
 
@@ -19,6 +22,9 @@ struct RenderHints {
   // "background_color", "ground_color", "obstacle_color": "#rrggbb";
   // "rod_width", "segment_width": px; "comb_scale": px^2.
   std::map<std::string, StyleValue> style;
+  // A drawing's static and attached shapes and text (in world metres), and its page colour.
+  std::vector<Shape> shapes;
+  std::optional<std::string> pageColor;  // "#rrggbb"
 };
 
 }  // namespace sc::geometry

@@ -14,6 +14,7 @@
 
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/obstacle.h"
+#include "superclothoid/geometry/paint.h"
 #include "superclothoid/geometry/render_hints.h"
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/physics/contact.h"
@@ -62,6 +63,8 @@ struct RodDef {
   double initialAngularVelocity = 0.0;  // rad/s, rigid rotation about r0 at t = 0
   std::string color;                    // render hints ("" = unset)
   double width = 0.0;                   // px, 0 = unset
+  std::optional<Paint> paint;           // render hint: the drawn element's look
+  std::optional<int> order;             // render hint: z order among the drawing's shapes
 };
 
 // An abscissa on a rod: metres, or the rod's end (resolved against its length).
