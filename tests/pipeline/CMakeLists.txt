@@ -7,3 +7,5 @@ target_compile_definitions(pipeline_tests PRIVATE
   SUPERCLOTHOID_BINARY="$<TARGET_FILE:superclothoid>"
   SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(pipeline_tests superclothoid)
+# Whole drawings (docs/DESIGN.md 9.2): roles, connectivity, the assembly standing as drawn.
+superclothoid_test(drawing_tests SOURCES drawing_test.cpp LIBS superclothoid::pipeline)

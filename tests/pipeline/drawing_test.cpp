@@ -1,0 +1,280 @@
+// Whole drawings (docs/DESIGN.md, 9.2): roles and connectivity inferred from small SVGs, and
+// the assembled drawing standing as drawn and holding its joints while it moves.
+#include "superclothoid/pipeline/drawing.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "superclothoid/fitting/sketch.h"
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/physics/scene.h"
+#include "superclothoid/pipeline/animate.h"
+
+namespace sc {
+using namespace sc::geometry;
+using namespace sc::physics;
+using namespace sc::pipeline;
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("sc_drawing_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string svg(const std::string& body, int w = 400, int h = 400) {
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(w) + "\" height=\"" +
+         std::to_string(h) + "\" viewBox=\"0 0 " + std::to_string(w) + " " + std::to_string(h) +
+         "\"><g fill=\"none\" stroke=\"#000000\" stroke-width=\"2\">" + body + "</g></svg>";
+}
+
+// The plan of an SVG, by stroke name.
+struct Planned {
+  fitting::Sketch sketch;
+  DrawingPlan plan;
+  std::size_t index(const std::string& name) const {
+    for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+      if (sketch.strokes[i].name == name) return i;
+    ADD_FAILURE() << "no stroke " << name;
+    return 0;
+  }
+  const ElementPlan& operator[](const std::string& name) const { return plan.strokes[index(name)]; }
+  const ClusterPlan& clusterOf(const std::string& name) const {
+    return plan.clusters.at(static_cast<std::size_t>((*this)[name].cluster));
+  }
+};
+
+Planned plan(const std::string& text) {
+  Planned p;
+  p.sketch = fitting::parseSvg(text, "test.svg");
+  p.plan = planDrawing(p.sketch, {});
+  return p;
+}
+
+// A flower: a stem standing on the page's bottom edge, a round centre on its top with five
+// closed petals around it, and a closed leaf touching the stem halfway up.
+const std::string kFlower = svg(R"(
+  <path id="stem" d="M 200 400 C 195 330 210 260 200 180"/>
+  <circle id="centre" cx="200" cy="160" r="20"/>
+  <path id="petal1" d="M 200 140 C 185 100 215 100 200 140 Z"/>
+  <path id="petal2" d="M 220 160 C 260 145 260 175 220 160 Z"/>
+  <path id="petal3" d="M 180 160 C 140 145 140 175 180 160 Z"/>
+  <path id="leaf" d="M 201 300 C 230 280 260 285 270 270 C 250 300 225 305 201 300 Z"/>)");
+
+TEST(DrawingRoles, AFlowersPetalsCentreAndLeafRideOnItsStem) {
+  const Planned p = plan(kFlower);
+  EXPECT_EQ(p["stem"].role, Role::Rod);
+  EXPECT_EQ(p["stem"].holder, Holder::PageBottom);
+  EXPECT_FALSE(p["stem"].rootIsLast);  // held at its lower, first point
+  const std::size_t stem = p.index("stem");
+  for (const char* name : {"centre", "petal1", "petal2", "petal3", "leaf"}) {
+    EXPECT_EQ(p[name].role, Role::Attached) << name;
+    ASSERT_TRUE(p.clusterOf(name).carrier.has_value()) << name;
+    EXPECT_EQ(*p.clusterOf(name).carrier, stem) << name;
+  }
+  // The centre and its petals are one rigid cluster, attached at the stem's top (y = 180 px);
+  // the leaf alone, where it touches the stem (y = 300 px). 3 px: the touch tolerance.
+  EXPECT_EQ(p["centre"].cluster, p["petal2"].cluster);
+  EXPECT_NE(p["centre"].cluster, p["leaf"].cluster);
+  EXPECT_NEAR(p.clusterOf("centre").attachPoint.y(), 180.0, 3.0);
+  EXPECT_NEAR(p.clusterOf("leaf").attachPoint.y(), 300.0, 3.0);
+}
+
+// A tree: a trunk on the page's bottom edge, a branch starting on the trunk (drawn from the
+// trunk outwards), a second branch drawn towards the trunk (its last point on it), a twig on
+// the first branch and a leaf at the twig's tip.
+const std::string kTree = svg(R"(
+  <path id="trunk" d="M 200 400 L 202 300 L 200 150"/>
+  <path id="branch1" d="M 201 280 C 240 260 280 240 320 200"/>
+  <path id="branch2" d="M 90 210 C 130 230 170 240 201 250"/>
+  <path id="twig" d="M 280 237 C 285 215 290 200 292 185"/>
+  <ellipse id="leaf" cx="292" cy="175" rx="6" ry="10"/>)");
+
+TEST(DrawingRoles, ATreesBranchesStayOnTheTrunkAndTheTwigOnItsBranch) {
+  const Planned p = plan(kTree);
+  EXPECT_EQ(p["trunk"].holder, Holder::PageBottom);
+  EXPECT_EQ(p["branch1"].holder, Holder::Rod);
+  EXPECT_EQ(p["branch1"].parent, p.index("trunk"));
+  EXPECT_FALSE(p["branch1"].rootIsLast);
+  EXPECT_EQ(p["branch2"].holder, Holder::Rod);
+  EXPECT_EQ(p["branch2"].parent, p.index("trunk"));
+  EXPECT_TRUE(p["branch2"].rootIsLast);  // drawn towards the trunk: held at its last point
+  EXPECT_EQ(p["twig"].holder, Holder::Rod);
+  EXPECT_EQ(p["twig"].parent, p.index("branch1"));
+  EXPECT_EQ(p["leaf"].role, Role::Attached);
+  EXPECT_EQ(*p.clusterOf("leaf").carrier, p.index("twig"));  // the twig, not the branch
+  // Parents come before their children in the rod order.
+  auto at = [&](const char* name) {
+    return std::find(p.plan.rodOrder.begin(), p.plan.rodOrder.end(), p.index(name)) -
+           p.plan.rodOrder.begin();
+  };
+  EXPECT_LT(at("trunk"), at("branch1"));
+  EXPECT_LT(at("branch1"), at("twig"));
+}
+
+// A cat: a body ellipse with a head on it, two legs hanging from the body, a tail rising from
+// it. The body is touched by three rod ends: it is static and holds them.
+const std::string kCat = svg(R"(
+  <ellipse id="body" cx="200" cy="250" rx="80" ry="40"/>
+  <circle id="head" cx="275" cy="205" r="30"/>
+  <path id="leg1" d="M 160 285 L 158 330 L 160 370"/>
+  <path id="leg2" d="M 240 285 L 242 330 L 240 370"/>
+  <path id="tail" d="M 121 245 C 80 230 70 180 100 160 C 120 150 130 170 115 180"/>)");
+
+TEST(DrawingRoles, ACatsBodyAndHeadStayPutAndHoldItsLegsAndTail) {
+  const Planned p = plan(kCat);
+  EXPECT_EQ(p["body"].role, Role::Static);
+  EXPECT_EQ(p["head"].role, Role::Static);  // in the body's cluster
+  for (const char* name : {"leg1", "leg2", "tail"}) {
+    EXPECT_EQ(p[name].role, Role::Rod) << name;
+    EXPECT_EQ(p[name].holder, Holder::Shape) << name;
+    EXPECT_FALSE(p[name].rootIsLast) << name;  // each drawn from the body outwards
+  }
+}
+
+TEST(DrawingRoles, AFreeStandingStrokeIsHeldAtItsLowerEnd) {
+  // Drawn top-down, touching nothing.
+  const Planned p = plan(svg(R"(<path id="grass" d="M 100 100 C 110 150 100 200 105 250"/>)"));
+  EXPECT_EQ(p["grass"].holder, Holder::Nothing);
+  EXPECT_TRUE(p["grass"].rootIsLast);
+  EXPECT_NE(p["grass"].reason.find("lower"), std::string::npos) << p["grass"].reason;
+}
+
+TEST(DrawingRoles, ExplicitRolesWin) {
+  fitting::Sketch sketch = fitting::parseSvg(kFlower, "test.svg");
+  RoleOverrides overrides;
+  std::size_t leaf = 0;
+  for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+    if (sketch.strokes[i].name == "leaf") leaf = i;
+  overrides[leaf] = Role::Static;
+  const DrawingPlan plan = planDrawing(sketch, overrides);
+  EXPECT_EQ(plan.strokes[leaf].role, Role::Static);
+  EXPECT_TRUE(plan.strokes[leaf].explicitRole);
+}
+
+TEST(DrawingRoles, NearestOnPolylineIsExact) {
+  // The nearest point of an L-shaped polyline to (5, 3): on the first leg at x = 5 (distance
+  // 3), arc length 5; to (12, 4): the second leg's point (10, 4), arc length 10 + 4.
+  const std::vector<Vec2> l = {{0, 0}, {10, 0}, {10, 10}};
+  PolylinePoint a = nearestOnPolyline(l, {5, 3});
+  EXPECT_DOUBLE_EQ(a.distance, 3.0);
+  EXPECT_DOUBLE_EQ(a.s, 5.0);
+  PolylinePoint b = nearestOnPolyline(l, {12, 4});
+  EXPECT_DOUBLE_EQ(b.distance, 2.0);
+  EXPECT_DOUBLE_EQ(b.s, 14.0);
+}
+
+// ---- the assembled drawing ------------------------------------------------------------------
+
+SceneDef assembleSvg(const std::string& name, const std::string& text, bool gust,
+                     std::vector<std::string>* notes = nullptr) {
+  const fs::path dir = tempDir(name);
+  std::ofstream(dir / (name + ".svg")) << text;
+  AnimateOptions options;
+  options.input = dir / (name + ".svg");
+  options.gust = gust;
+  std::vector<std::string> n;
+  std::vector<StageReport> stages;
+  return assembleScene(options, notes ? *notes : n, stages);
+}
+
+// The curve of rod r in a recorded frame (its generalized coordinates on the built shape).
+AngleBasisCurve curveAt(const SceneDef& scene, const SimulationRecord& run, std::size_t frame,
+                        std::size_t r) {
+  AngleBasisCurve c = *scene.rods[r].curve;
+  const std::vector<double>& q = run.frames[frame].rods[r].q;
+  c.setGeneralizedCoordinates(Eigen::Map<const Eigen::VectorXd>(q.data(), q.size()));
+  return c;
+}
+
+double largestMotion(const SceneDef& scene, const SimulationRecord& run, std::size_t r) {
+  double worst = 0.0;
+  const std::vector<Vec2>& first = run.frames.front().rods[r].points;
+  for (const FrameRecord& f : run.frames)
+    for (std::size_t k = 0; k < first.size(); ++k)
+      worst = std::max(worst, (f.rods[r].points[k] - first[k]).norm());
+  return worst / scene.rods[r].curve->length();
+}
+
+TEST(DrawingAssembly, TheTreeStandsStillWithoutAGust) {
+  SceneDef scene = assembleSvg("tree_still", kTree, /*gust=*/false);
+  scene.duration = 3.0;
+  ASSERT_GE(scene.rods.size(), 4u);
+  const SimulationRecord run = simulateScene(scene);
+  // The issue's bound: every point moves <= 1e-6 of its rod's length in 3 s.
+  for (std::size_t r = 0; r < scene.rods.size(); ++r)
+    EXPECT_LE(largestMotion(scene, run, r), 1e-6) << scene.rods[r].name;
+}
+
+TEST(DrawingAssembly, TheFlowerStandsStillWithItsHeadAndLeaf) {
+  SceneDef scene = assembleSvg("flower_still", kFlower, /*gust=*/false);
+  scene.duration = 3.0;
+  // The head and leaf weigh on the stem: point forces with the moment of their weight.
+  ASSERT_EQ(scene.pointForces.size(), 2u);
+  const SimulationRecord run = simulateScene(scene);
+  for (std::size_t r = 0; r < scene.rods.size(); ++r)
+    EXPECT_LE(largestMotion(scene, run, r), 1e-6) << scene.rods[r].name;
+}
+
+TEST(DrawingAssembly, JointsAtInteriorAbscissaeHoldThroughAGust) {
+  SceneDef scene = assembleSvg("tree_gust", kTree, /*gust=*/true);
+  scene.duration = 2.0;
+  const SimulationRecord run = simulateScene(scene);
+  int joints = 0;
+  for (const ConstraintDef& c : scene.constraints) {
+    if (c.type != ConstraintDef::Type::Glue) continue;
+    ++joints;
+    const double L = scene.rods[c.other].curve->length();
+    double worstGap = 0.0, worstAngle = 0.0, moved = 0.0;
+    const double drawnOffset =
+        scene.rods[c.other].curve->angle(0.0) - scene.rods[c.rod].curve->angle(c.s.s);
+    for (std::size_t f = 0; f < run.frames.size(); ++f) {
+      const AngleBasisCurve parent = curveAt(scene, run, f, c.rod);
+      const AngleBasisCurve child = curveAt(scene, run, f, c.other);
+      worstGap = std::max(worstGap, (parent.position(c.s.s) - child.position(0.0)).norm());
+      worstAngle =
+          std::max(worstAngle, std::abs(child.angle(0.0) - parent.angle(c.s.s) - drawnOffset));
+      moved = std::max(moved, (child.position(0.0) - scene.rods[c.other].curve->origin()).norm());
+    }
+    // The issue's bound, 1e-6 L, for the position and (times L) the drawn angle.
+    EXPECT_LE(worstGap, 1e-6 * L) << scene.rods[c.other].name;
+    EXPECT_LE(worstAngle * L, 1e-6 * L) << scene.rods[c.other].name;
+    // ... while the joint itself moves with the gust (a test that could not fail otherwise).
+    EXPECT_GT(moved, 1e-3 * L) << scene.rods[c.other].name;
+  }
+  EXPECT_GE(joints, 3);  // branch1, branch2 and the twig (and corner pieces)
+}
+
+TEST(DrawingAssembly, UnknownPartIdsAndBadRolesAreRefusedByName) {
+  const fs::path dir = tempDir("parts");
+  std::ofstream(dir / "flower.svg") << kFlower;
+  auto attempt = [&](const std::string& parts) {
+    std::ofstream(dir / "scene.json") << R"({"sketch": "flower.svg", "parts": )" << parts << "}";
+    AnimateOptions options;
+    options.input = dir / "scene.json";
+    std::vector<std::string> notes;
+    std::vector<StageReport> stages;
+    try {
+      assembleScene(options, notes, stages);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string unknown = attempt(R"({"stalk": {"role": "static"}})");
+  EXPECT_NE(unknown.find("no element with id \"stalk\""), std::string::npos) << unknown;
+  const std::string bad = attempt(R"({"leaf": {"role": "flaot"}})");
+  EXPECT_NE(bad.find("$.parts.leaf.role"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("expected rod, attached, static, loop or hidden"), std::string::npos) << bad;
+  EXPECT_TRUE(attempt(R"({"leaf": {"role": "static"}})").empty());
+}
+
+}  // namespace
+}  // namespace sc
