@@ -176,9 +176,28 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
       e.role = Role::Attached;  // provisional: step 4 decides static or riding
     } else if (isDrawnGround(s, sketch)) {
       e.role = Role::Static;
+      e.ground = true;
       e.reason = "static: a drawn ground";
     } else {
       e.role = Role::Rod;
+    }
+  }
+  // 2b. An open stroke drawn entirely inside a shape's outline is a detail of that shape (a
+  // mouth, an eyebrow): it goes with it.
+  std::vector<std::optional<std::size_t>> detailOf(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (plan.strokes[i].role != Role::Rod || plan.strokes[i].explicitRole) continue;
+    for (std::size_t k = 0; k < n && !detailOf[i]; ++k) {
+      const SketchStroke& shape = sketch.strokes[k];
+      if (k == i || !isShape(shape) || shape.points.size() < 3 ||
+          shape.origin.layer != sketch.strokes[i].origin.layer || !boxes[k].near(boxes[i], 0.0))
+        continue;
+      const auto& pts = sketch.strokes[i].points;
+      if (std::all_of(pts.begin(), pts.end(),
+                      [&](const Vec2& p) { return inside(shape.points, p); })) {
+        detailOf[i] = k;
+        plan.strokes[i].role = Role::Attached;
+      }
     }
   }
   auto isRod = [&](std::size_t i) { return plan.strokes[i].role == Role::Rod; };
@@ -200,6 +219,8 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
       if (isClusterRole(a) && isClusterRole(b) && isShape(sketch.strokes[a]) &&
           isShape(sketch.strokes[b]) && touches(a, b))
         uf.unite(a, b);
+  for (std::size_t i = 0; i < n; ++i)
+    if (detailOf[i]) uf.unite(i, *detailOf[i]);
   std::map<std::size_t, int> clusterOfRoot;
   for (std::size_t i = 0; i < n; ++i) {
     if (!isClusterRole(i)) continue;
@@ -215,13 +236,17 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
     const auto& p = sketch.strokes[rod].points;
     return last ? p.back() : p.front();
   };
-  auto endTouchesCluster = [&](std::size_t rod, bool last, int c) {
+  // The member of cluster c that the rod's end touches, if any.
+  auto endTouch = [&](std::size_t rod, bool last, int c) -> std::optional<std::size_t> {
     const Vec2 p = endPoint(rod, last);
     for (std::size_t m : plan.clusters[c].strokes) {
       const double tol = touchTolerance(sketch.strokes[rod], sketch.strokes[m]);
-      if (distanceToElement(sketch.strokes[m], p) <= tol) return true;
+      if (distanceToElement(sketch.strokes[m], p) <= tol) return m;
     }
-    return false;
+    return std::nullopt;
+  };
+  auto endTouchesCluster = [&](std::size_t rod, bool last, int c) {
+    return endTouch(rod, last, c).has_value();
   };
   auto onBottom = [&](const Vec2& p, double tol) {
     return sketch.height > 0.0 && p.y() >= sketch.height - tol;
@@ -272,8 +297,12 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
     std::size_t parent = 0;
     double y = 0.0;  // px, the end's height on the page (larger is lower)
   };
+  // Between two ends held alike: by shapes at both ends, the end the stroke was drawn from
+  // (hair, legs and whiskers are drawn from their roots outwards); on the ground or on rods,
+  // the lower end.
   auto better = [](const Candidate& a, const Candidate& b) {
-    return a.rank != b.rank ? a.rank < b.rank : a.y > b.y;
+    if (a.rank != b.rank) return a.rank < b.rank;
+    return a.rank == 0 ? !a.last : a.y > b.y;
   };
   auto candidateFor = [&](std::size_t r) {
     Candidate best;
@@ -284,12 +313,12 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
       c.last = last;
       c.y = p.y();
       for (std::size_t k = 0; k < plan.clusters.size() && c.rank > 0; ++k)
-        if (plan.clusters[k].isStatic && endTouchesCluster(r, last, static_cast<int>(k))) {
+        if (const auto member =
+                plan.clusters[k].isStatic ? endTouch(r, last, static_cast<int>(k)) : std::nullopt) {
           const bool ground =
               std::any_of(plan.clusters[k].strokes.begin(), plan.clusters[k].strokes.end(),
-                          [&](std::size_t m) { return !isShape(sketch.strokes[m]); });
-          c = {ground ? 1 : 0, last, ground ? Holder::Ground : Holder::Shape,
-               plan.clusters[k].strokes.front(), p.y()};
+                          [&](std::size_t m) { return plan.strokes[m].ground; });
+          c = {ground ? 1 : 0, last, ground ? Holder::Ground : Holder::Shape, *member, p.y()};
         }
       if (c.rank > 1 && onBottom(p, tol)) c = {1, last, Holder::PageBottom, 0, p.y()};
       if (c.rank > 2)

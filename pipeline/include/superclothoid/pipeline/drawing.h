@@ -8,14 +8,16 @@
 //     from its groups). A scene with a "rods" list makes the listed strokes rods.
 //  2. Text is static. An open stroke with no fill is a rod, except a drawn ground (a nearly
 //     level stroke across at least half the page in its lower half), which is static. A
-//     closed or filled element is a shape.
+//     closed or filled element is a shape; an open stroke drawn entirely inside a shape is a
+//     detail of it (a mouth on a face: same layer) and goes with it.
 //  3. Shapes that touch or overlap form one rigid cluster.
 //  4. A cluster is static when it touches the page's bottom edge, has a static member, is
 //     touched by the ends of two or more rods (a body holding legs and a tail, a head holding
 //     hair) or by no rod at all.
 //  5. Support flows from what is fixed: a rod is held at an end that touches a static shape,
 //     else the page's bottom edge or a drawn ground, else a rod already held (joined there at
-//     the drawn angle); when several ends qualify, the lower end. When nothing holds any
+//     the drawn angle); when both ends qualify alike, the end the stroke was drawn from if
+//     both are on shapes (hair, legs, whiskers are drawn from the root), else the lower end. When nothing holds any
 //     remaining rod, the one with the lowest end is held at that end (free-standing), and
 //     support flows on from it.
 //  6. Every other cluster rides on the held rod nearest to it (the latest held among equally
@@ -44,6 +46,7 @@ enum class Holder { Shape, PageBottom, Ground, Rod, Nothing };
 struct ElementPlan {
   Role role = Role::Static;
   bool explicitRole = false;  // from "parts", data-role or the scene's "rods"
+  bool ground = false;        // a drawn ground (step 2)
   int cluster = -1;           // shapes: index into DrawingPlan::clusters
   // Rods: the held end, its holder and, for a rod held by a rod, where on the parent.
   bool rootIsLast = false;  // held at the stroke's last point
