@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sketch_roles.h"
 #include "superclothoid/fitting/sketch.h"
 
 namespace sc::fitting {
@@ -18,11 +19,28 @@ std::string SketchOrigin::describe() const {
   return s;
 }
 
+namespace {
+
+// "#rrggbb", as Paint keeps colours.
+std::string hexColour(const JsonView& value) {
+  const std::string s = value.string();
+  if (s.size() != 7 || s[0] != '#' ||
+      s.find_first_not_of("0123456789abcdefABCDEF", 1) != std::string::npos)
+    value.fail("expected a colour \"#rrggbb\", got \"" + s + "\"");
+  std::string out = s;
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+}  // namespace
+
 Sketch parseSketchJson(const JsonView& root) {
   root.requireObject();
   Sketch sketch;
   if (auto w = root.find("width")) sketch.width = w->nonNegativeNumber();
   if (auto h = root.find("height")) sketch.height = h->nonNegativeNumber();
+  if (auto c = root.find("page_color")) sketch.pageColor = hexColour(*c);
   const JsonView strokes = root.at("strokes");
   strokes.requireArray();
   for (const JsonView& stroke : strokes.elements()) {
@@ -37,6 +55,15 @@ Sketch parseSketchJson(const JsonView& root) {
     out.paint.strokeWidth = out.width.value_or(1.0);
     out.paint.cap = LineCap::Round;
     out.paint.join = LineJoin::Round;
+    if (auto f = stroke.find("fill")) out.paint.fill = hexColour(*f);
+    if (auto o = stroke.find("opacity")) {
+      out.paint.opacity = o->nonNegativeNumber();
+      if (out.paint.opacity > 1.0) o->fail("expected a number between 0 and 1");
+    }
+    if (auto r = stroke.find("role")) {
+      out.role = r->string();
+      if (!isSketchRole(*out.role)) r->fail("\"" + *out.role + "\": " + kSketchRolesText);
+    }
     out.origin.element = out.name;
     out.order = static_cast<int>(sketch.strokes.size());
     sketch.strokes.push_back(std::move(out));
@@ -54,9 +81,13 @@ std::string sketchToJson(const Sketch& sketch) {
     if (stroke.closed) s["closed"] = true;
     if (stroke.color) s["color"] = *stroke.color;
     if (stroke.width) s["width"] = *stroke.width;
+    if (stroke.paint.fill) s["fill"] = *stroke.paint.fill;
+    if (stroke.paint.opacity != 1.0) s["opacity"] = stroke.paint.opacity;
+    if (stroke.role) s["role"] = *stroke.role;
     strokes.push_back(std::move(s));
   }
   nlohmann::json doc = {{"width", sketch.width}, {"height", sketch.height}, {"strokes", strokes}};
+  if (sketch.pageColor) doc["page_color"] = *sketch.pageColor;
   return doc.dump(1) + "\n";
 }
 

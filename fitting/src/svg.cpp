@@ -1,681 +1,635 @@
-// SVG sketches: shapes flattened to polylines in the canvas's user units (y down).
-// Grammar after SVG 1.1 sections 8.3 (path data), 7.6 (transform), F.6 (elliptical arcs).
+// SVG sketches: the page and its units, the walk through the document, hidden elements,
+// <use> clones and <text> (docs/FORMATS.md, SVG sketches). Everything is converted to
+// rendered-page pixels (CSS px, 96 per inch) through the root's viewBox and
+// preserveAspectRatio (SVG 1.1 section 7.8). Numbers and flattening: svg_path.cpp; colours
+// and the style cascade: svg_style.cpp.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
-#include <numbers>
-#include <optional>
-#include <sstream>
+#include <set>
 
-#include <Eigen/Dense>
-#include <pugixml.hpp>
-
-#include "superclothoid/fitting/sketch.h"
+#include "sketch_roles.h"
+#include "svg_internal.h"
 
 namespace sc::fitting {
 using namespace sc::geometry;
 namespace {
+using namespace svg;
 
-// Guards against adversarial files (fuzzing): flattening stops being meaningful long before.
-constexpr std::size_t kMaxPointsPerDocument = 4'000'000;
-constexpr int kMaxPiecesPerCurve = 4096;
-constexpr int kMaxDepth = 256;
-
-struct Affine {
-  Eigen::Matrix2d a = Eigen::Matrix2d::Identity();
-  Vec2 b{0, 0};
-  Vec2 operator()(const Vec2& p) const { return a * p + b; }
-  Affine then(const Affine& inner) const {  // this * inner
-    Affine r;
-    r.a = a * inner.a;
-    r.b = a * inner.b + b;
-    return r;
-  }
-  double maxScale() const {
-    const Eigen::JacobiSVD<Eigen::Matrix2d> svd(a);
-    return svd.singularValues()[0];
-  }
+// The strokes of a <use> clone all take the use element's origin and name.
+struct Clone {
+  SketchOrigin origin;
+  std::string name;
+  int next = 0;  // strokes made so far (names "use1", "use1.1", ...)
+  std::map<std::string, int> counts;
 };
 
-struct Style {
-  std::optional<std::string> stroke;  // "#rrggbb", or nullopt when unset
-  bool strokeNone = false;
-  std::optional<double> width;
+// What flows down the tree.
+struct Frame {
+  Affine xf;  // user units of the element -> page px
+  Style style;
+  std::optional<std::string> role;
+  std::string layer;
+  std::string hiddenBy;  // why an ancestor hides everything below it ("" when none does)
+  Clone* clone = nullptr;
 };
+
+std::string localName(const pugi::xml_node& node) {
+  std::string name = node.name();
+  const auto colon = name.find(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+// Inkscape's and Sodipodi's own elements (namedview, path-effect, ...) draw nothing.
+bool isEditorElement(const pugi::xml_node& node) {
+  const std::string name = node.name();
+  return name.rfind("inkscape:", 0) == 0 || name.rfind("sodipodi:", 0) == 0;
+}
+
+std::string href(const pugi::xml_node& node) {
+  for (const pugi::xml_attribute& a : node.attributes()) {
+    const std::string name = a.name();
+    if (name == "href" || (name.size() > 5 && name.ends_with(":href"))) return a.value();
+  }
+  return "";
+}
+
+// XML whitespace handling of text without xml:space="preserve" (SVG 1.1 section 10.15).
+std::string collapseSpace(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\n' || c == '\r') continue;
+    if (c == '\t') c = ' ';
+    if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
 
 class SvgReader {
  public:
-  SvgReader(std::string source) : source_(std::move(source)) {}
+  explicit SvgReader(std::string source) : ctx_(std::move(source)) {}
 
   Sketch read(const std::string& text) {
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') newlines_.push_back(static_cast<std::ptrdiff_t>(i));
     pugi::xml_document doc;
     const pugi::xml_parse_result parsed =
         doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
     if (!parsed)
-      throw InputError(source_, "byte " + std::to_string(parsed.offset),
-                       std::string("XML error: ") + parsed.description());
+      ctx_.fail("line " + std::to_string(lineOf(parsed.offset)),
+                std::string("XML error: ") + parsed.description());
     const pugi::xml_node root = doc.document_element();
     if (localName(root) != "svg")
-      throw InputError(source_, "<" + std::string(root.name()) + ">",
-                       "the root element is not <svg>");
-    Affine canvas;
-    const std::string rootWhere = "svg";
-    std::optional<double> width, height;
-    if (auto w = root.attribute("width")) width = length(w.value(), rootWhere + " attribute width");
-    if (auto h = root.attribute("height"))
-      height = length(h.value(), rootWhere + " attribute height");
-    if (auto vb = root.attribute("viewBox")) {
-      const std::vector<double> v = numberList(vb.value(), rootWhere + " attribute viewBox");
-      if (v.size() != 4 || !(v[2] > 0.0) || !(v[3] > 0.0))
-        throw InputError(source_, rootWhere + " attribute viewBox",
-                         "expected 4 numbers 'min-x min-y width height' with width, height > 0");
-      // Sketch units are the viewBox's user units, origin at its top-left corner.
-      canvas.b = Vec2(-v[0], -v[1]);
-      sketch_.width = v[2];
-      sketch_.height = v[3];
-    } else {
-      sketch_.width = width.value_or(0.0);
-      sketch_.height = height.value_or(0.0);
+      ctx_.fail("<" + std::string(root.name()) + ">", "the root element is not <svg>");
+    // Every id of the document (the first element with an id wins), iteratively: a deep file
+    // must not overflow the stack here.
+    for (pugi::xml_node n = root; n;) {
+      if (n.type() == pugi::node_element) {
+        const std::string id = n.attribute("id").value();
+        if (!id.empty()) ids_.emplace(id, n);
+      }
+      if (n.first_child()) {
+        n = n.first_child();
+        continue;
+      }
+      while (n && n != root && !n.next_sibling()) n = n.parent();
+      n = n == root ? pugi::xml_node() : n.next_sibling();
     }
-    walk(root, canvas, Style{}, 0);
+    Frame frame;
+    frame.xf = page(root);
+    const std::string where = "svg (line " + std::to_string(lineOf(root)) + ")";
+    const Declarations props = declarations(root);
+    frame.style = cascade(ctx_, props, Style{}, where, gradientLookup(), diagonal_);
+    frame.role = role(root, where);
+    if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
+      frame.hiddenBy = "display:none on the root svg";
+    for (pugi::xml_node child = root.first_child(); child; child = child.next_sibling())
+      if (child.type() == pugi::node_element && localName(child) == "namedview")
+        if (auto colour = child.attribute("pagecolor")) pageColour(colour.value(), child);
+    children(root, frame, 0);
     return std::move(sketch_);
   }
 
  private:
-  static std::string localName(const pugi::xml_node& node) {
-    std::string name = node.name();
-    const auto colon = name.find(':');
-    return colon == std::string::npos ? name : name.substr(colon + 1);
+  int lineOf(std::ptrdiff_t offset) const {
+    if (offset < 0) return 0;
+    return static_cast<int>(std::upper_bound(newlines_.begin(), newlines_.end(), offset) -
+                            newlines_.begin()) +
+           1;
+  }
+  int lineOf(const pugi::xml_node& node) const { return lineOf(node.offset_debug()); }
+
+  // ---- the page ---------------------------------------------------------------------------
+
+  void pageColour(const std::string& value, const pugi::xml_node& node) {
+    const auto c = parseColour(value);
+    if (!c || c->kind != PaintValue::Kind::Colour)
+      ctx_.fail(
+          "sodipodi:namedview (line " + std::to_string(lineOf(node)) + ") attribute pagecolor",
+          "unknown colour '" + value + "'");
+    sketch_.pageColor = c->hex;
   }
 
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw InputError(source_, where, what);
-  }
-
-  // ---- numbers ------------------------------------------------------------------------
-
-  // Scan one SVG number at text[pos...]; returns false when none is there.
-  bool scanNumber(std::string_view text, std::size_t& pos, double& value,
-                  const std::string& where) const {
-    std::size_t i = pos;
-    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ','))
-      ++i;
-    const std::size_t start = i;
-    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    std::size_t digits = 0;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i, ++digits;
-    if (i < text.size() && text[i] == '.') {
-      ++i;
-      while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i, ++digits;
-    }
-    if (digits == 0) return false;
-    if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-      std::size_t j = i + 1;
-      if (j < text.size() && (text[j] == '+' || text[j] == '-')) ++j;
-      if (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) {
-        while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
-        i = j;
-      }
-    }
-    const char* first = text.data() + start;
-    if (*first == '+') ++first;
-    const auto [ptr, ec] = std::from_chars(first, text.data() + i, value);
-    if (ec != std::errc() || !std::isfinite(value))
-      fail(where, "number '" + std::string(text.substr(start, i - start)) + "' is out of range");
-    (void)ptr;
-    pos = i;
-    return true;
-  }
-
-  std::vector<double> numberList(std::string_view text, const std::string& where) const {
-    std::vector<double> out;
-    std::size_t pos = 0;
-    double v;
-    while (scanNumber(text, pos, v, where)) out.push_back(v);
-    while (pos < text.size() &&
-           (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ','))
-      ++pos;
-    if (pos != text.size())
-      fail(where, "unexpected '" + std::string(text.substr(pos, 12)) + "' in a list of numbers");
-    return out;
-  }
-
-  double number(const pugi::xml_node& node, const char* attr, const std::string& where,
-                double fallback) const {
-    const pugi::xml_attribute a = node.attribute(attr);
-    if (!a) return fallback;
-    return length(a.value(), where + " attribute " + attr);
-  }
-
-  // A length: a number with an optional unit (px or none; pt, mm, cm, in converted to px).
-  double length(std::string_view text, const std::string& where) const {
-    std::size_t pos = 0;
-    double v;
-    if (!scanNumber(text, pos, v, where))
-      fail(where, "expected a number, got '" + std::string(text) + "'");
-    std::string unit(text.substr(pos));
-    unit.erase(
-        std::remove_if(unit.begin(), unit.end(), [](unsigned char c) { return std::isspace(c); }),
-        unit.end());
-    static const std::map<std::string, double> kUnits = {
-        {"", 1.0},           {"px", 1.0},         {"pt", 96.0 / 72.0}, {"pc", 16.0},
-        {"mm", 96.0 / 25.4}, {"cm", 96.0 / 2.54}, {"in", 96.0}};
-    const auto it = kUnits.find(unit);
-    if (it == kUnits.end())
-      fail(where, "unsupported unit '" + unit + "' (expected px, pt, pc, mm, cm or in)");
-    return v * it->second;
-  }
-
-  // ---- transforms and style -------------------------------------------------------------
-
-  Affine transform(std::string_view text, const std::string& where) const {
-    Affine total;
-    std::size_t pos = 0;
-    auto skipSpace = [&] {
-      while (pos < text.size() &&
-             (std::isspace(static_cast<unsigned char>(text[pos])) || text[pos] == ','))
-        ++pos;
+  // The root's width, height, viewBox and preserveAspectRatio: user units -> page px.
+  Affine page(const pugi::xml_node& root) {
+    const std::string where = "svg (line " + std::to_string(lineOf(root)) + ")";
+    // A percentage (of a viewport the file does not give) leaves the size unknown.
+    auto size = [&](const char* name) -> std::optional<double> {
+      const pugi::xml_attribute a = root.attribute(name);
+      const std::string value = a.value();
+      if (!a || value.find('%') != std::string::npos || value.empty()) return std::nullopt;
+      const double v = ctx_.length(value, where + " attribute " + name);
+      if (v < 0.0 || v > kMaxPagePx)
+        ctx_.fail(where + " attribute " + name, "must be >= 0 and <= 1e15");
+      return v > 0.0 ? std::optional<double>(v) : std::nullopt;
     };
-    while (true) {
-      skipSpace();
-      if (pos >= text.size()) break;
-      std::size_t nameEnd = pos;
-      while (nameEnd < text.size() && std::isalpha(static_cast<unsigned char>(text[nameEnd])))
-        ++nameEnd;
-      const std::string name(text.substr(pos, nameEnd - pos));
-      pos = nameEnd;
-      skipSpace();
-      if (pos >= text.size() || text[pos] != '(') fail(where, "expected '(' after '" + name + "'");
-      const std::size_t close = text.find(')', pos);
-      if (close == std::string_view::npos) fail(where, "missing ')' after '" + name + "('");
-      const std::vector<double> v = numberList(text.substr(pos + 1, close - pos - 1), where);
-      pos = close + 1;
-      Affine t;
-      auto need = [&](std::initializer_list<std::size_t> counts) {
-        if (std::find(counts.begin(), counts.end(), v.size()) == counts.end())
-          fail(where, name + "() has " + std::to_string(v.size()) + " arguments");
-      };
-      const double deg = std::numbers::pi / 180.0;
-      if (name == "matrix") {
-        need({6});
-        t.a << v[0], v[2], v[1], v[3];
-        t.b = Vec2(v[4], v[5]);
-      } else if (name == "translate") {
-        need({1, 2});
-        t.b = Vec2(v[0], v.size() > 1 ? v[1] : 0.0);
-      } else if (name == "scale") {
-        need({1, 2});
-        t.a = Eigen::DiagonalMatrix<double, 2>(v[0], v.size() > 1 ? v[1] : v[0]);
-      } else if (name == "rotate") {
-        need({1, 3});
-        const double c = std::cos(v[0] * deg), s = std::sin(v[0] * deg);
-        t.a << c, -s, s, c;
-        if (v.size() == 3) t.b = Vec2(v[1], v[2]) - t.a * Vec2(v[1], v[2]);
-      } else if (name == "skewX") {
-        need({1});
-        t.a << 1.0, std::tan(v[0] * deg), 0.0, 1.0;
-      } else if (name == "skewY") {
-        need({1});
-        t.a << 1.0, 0.0, std::tan(v[0] * deg), 1.0;
-      } else {
-        fail(where, "unknown transform '" + name +
-                        "' (expected matrix, translate, scale, rotate, skewX, skewY)");
+    std::optional<double> width = size("width"), height = size("height");
+    Affine canvas;
+    const pugi::xml_attribute vbAttr = root.attribute("viewBox");
+    if (!vbAttr) {
+      sketch_.width = width.value_or(0.0);
+      sketch_.height = height.value_or(0.0);
+      viewport_ = Vec2(sketch_.width, sketch_.height);
+      diagonal_ = viewport_.norm() / std::sqrt(2.0);
+      return canvas;
+    }
+    const std::vector<double> v = ctx_.numberList(vbAttr.value(), where + " attribute viewBox");
+    if (v.size() != 4 || !(v[2] > 0.0) || !(v[3] > 0.0))
+      ctx_.fail(where + " attribute viewBox",
+                "expected 4 numbers 'min-x min-y width height' with width, height > 0");
+    if (!width && !height) {
+      width = v[2];
+      height = v[3];
+    } else if (!width) {
+      width = *height * v[2] / v[3];
+    } else if (!height) {
+      height = *width * v[3] / v[2];
+    }
+    double sx = *width / v[2], sy = *height / v[3];
+    Vec2 offset(0, 0);
+    // SVG 1.1 section 7.8: "[defer] <align> [meet | slice]", default xMidYMid meet.
+    std::string align = "xmidymid", fit = "meet";
+    {
+      std::string par = root.attribute("preserveAspectRatio").value();
+      std::transform(par.begin(), par.end(), par.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      std::vector<std::string> words;
+      std::string word;
+      for (char c : par + " ") {
+        if (std::isspace(static_cast<unsigned char>(c))) {
+          if (!word.empty() && word != "defer") words.push_back(word);
+          word.clear();
+        } else {
+          word += c;
+        }
       }
-      if (!t.a.allFinite() || !t.b.allFinite()) fail(where, name + "() is not finite");
-      total = total.then(t);
+      if (!words.empty()) align = words[0];
+      if (words.size() > 1) fit = words[1];
+      static const std::set<std::string> kAligns = {"none",     "xminymin", "xmidymin", "xmaxymin",
+                                                    "xminymid", "xmidymid", "xmaxymid", "xminymax",
+                                                    "xmidymax", "xmaxymax"};
+      if (!kAligns.count(align) || (fit != "meet" && fit != "slice") || words.size() > 2)
+        ctx_.fail(where + " attribute preserveAspectRatio",
+                  "expected none or xMinYMin ... xMaxYMax, then meet or slice, got '" +
+                      std::string(root.attribute("preserveAspectRatio").value()) + "'");
     }
-    return total;
+    if (align != "none") {
+      const double s = fit == "meet" ? std::min(sx, sy) : std::max(sx, sy);
+      sx = sy = s;
+      const double freeX = *width - v[2] * s, freeY = *height - v[3] * s;
+      const std::string ax = align.substr(1, 3), ay = align.substr(5, 3);
+      offset = Vec2(ax == "min"   ? 0.0
+                    : ax == "mid" ? freeX / 2
+                                  : freeX,
+                    ay == "min"   ? 0.0
+                    : ay == "mid" ? freeY / 2
+                                  : freeY);
+    }
+    canvas.a = Eigen::DiagonalMatrix<double, 2>(sx, sy);
+    canvas.b = offset - Vec2(v[0] * sx, v[1] * sy);
+    sketch_.width = *width;
+    sketch_.height = *height;
+    // With preserveAspectRatio="none" the two scales differ: their geometric mean.
+    sketch_.pixelsPerUnit = std::sqrt(sx * sy);
+    viewport_ = Vec2(v[2], v[3]);
+    diagonal_ = viewport_.norm() / std::sqrt(2.0);  // SVG 1.1 section 7.10
+    return canvas;
   }
 
-  static std::optional<std::string> colour(std::string value) {
-    value.erase(
-        std::remove_if(value.begin(), value.end(), [](unsigned char c) { return std::isspace(c); }),
-        value.end());
-    std::transform(value.begin(), value.end(), value.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    auto hex = [](int v) {
-      static const char* digits = "0123456789abcdef";
-      return std::string{digits[(v >> 4) & 15], digits[v & 15]};
-    };
-    if (value.size() == 7 && value[0] == '#' &&
-        value.find_first_not_of("0123456789abcdef", 1) == std::string::npos)
-      return value;
-    if (value.size() == 4 && value[0] == '#' &&
-        value.find_first_not_of("0123456789abcdef", 1) == std::string::npos)
-      return std::string("#") + value[1] + value[1] + value[2] + value[2] + value[3] + value[3];
-    if (value.rfind("rgb(", 0) == 0 && value.back() == ')') {
-      std::stringstream in(value.substr(4, value.size() - 5));
-      int rgb[3];
-      char comma;
-      if ((in >> rgb[0] >> comma >> rgb[1] >> comma >> rgb[2]) && in.peek() == EOF) {
-        std::string out = "#";
-        for (int c : rgb) out += hex(std::clamp(c, 0, 255));
-        return out;
-      }
-      return std::nullopt;
-    }
-    static const std::map<std::string, std::string> kNamed = {
-        {"black", "#000000"},     {"white", "#ffffff"},       {"red", "#ff0000"},
-        {"green", "#008000"},     {"blue", "#0000ff"},        {"gray", "#808080"},
-        {"grey", "#808080"},      {"brown", "#a52a2a"},       {"orange", "#ffa500"},
-        {"yellow", "#ffff00"},    {"purple", "#800080"},      {"pink", "#ffc0cb"},
-        {"darkgreen", "#006400"}, {"forestgreen", "#228b22"}, {"olive", "#808000"},
-        {"navy", "#000080"},      {"maroon", "#800000"},      {"teal", "#008080"},
-        {"silver", "#c0c0c0"}};
-    const auto it = kNamed.find(value);
-    if (it != kNamed.end()) return it->second;
-    return std::nullopt;
-  }
+  // ---- style helpers ----------------------------------------------------------------------
 
-  Style style(const pugi::xml_node& node, Style inherited, const std::string& where) const {
-    std::map<std::string, std::string> props;
-    for (const char* name : {"stroke", "stroke-width"})
-      if (auto a = node.attribute(name)) props[name] = a.value();
-    if (auto a = node.attribute("style")) {
-      std::stringstream in(a.value());
-      std::string decl;
-      while (std::getline(in, decl, ';')) {
-        const auto colon = decl.find(':');
-        if (colon == std::string::npos) continue;
-        auto trim = [](std::string s) {
-          const auto b = s.find_first_not_of(" \t\r\n");
-          const auto e = s.find_last_not_of(" \t\r\n");
-          return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-        };
-        props[trim(decl.substr(0, colon))] = trim(decl.substr(colon + 1));
-      }
-    }
-    if (auto it = props.find("stroke"); it != props.end()) {
-      if (it->second == "none") {
-        inherited.strokeNone = true;
-        inherited.stroke.reset();
-      } else if (auto c = colour(it->second)) {
-        inherited.stroke = c;
-        inherited.strokeNone = false;
-      }  // other paints (url(#gradient), currentColor) keep the inherited colour
-    }
-    if (auto it = props.find("stroke-width"); it != props.end())
-      inherited.width = std::abs(length(it->second, where + " attribute stroke-width"));
-    return inherited;
-  }
-
-  // ---- flattening -----------------------------------------------------------------------
-
-  void addPoints(std::size_t count) {
-    total_ += count;
-    if (total_ > kMaxPointsPerDocument)
-      fail(current_,
-           "more than " + std::to_string(kMaxPointsPerDocument) + " points after flattening");
-  }
-
-  static int piecesFor(double bound, double tol) {
-    if (!(bound > 0.0)) return 1;
-    const double n = std::ceil(std::sqrt(bound / tol));
-    return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(kMaxPiecesPerCurve)));
-  }
-
-  void cubic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3,
-             double tol) {
-    // |B''| <= 6 max(|p0 - 2p1 + p2|, |p1 - 2p2 + p3|); chord error <= |B''| / (8 n^2).
-    const double m = 6.0 * std::max((p0 - 2 * p1 + p2).norm(), (p1 - 2 * p2 + p3).norm());
-    const int n = piecesFor(m / 8.0, tol);
-    addPoints(static_cast<std::size_t>(n));
-    for (int i = 1; i <= n; ++i) {
-      const double t = static_cast<double>(i) / n, u = 1.0 - t;
-      out.push_back(u * u * u * p0 + 3 * u * u * t * p1 + 3 * u * t * t * p2 + t * t * t * p3);
-    }
-  }
-
-  void quadratic(std::vector<Vec2>& out, const Vec2& p0, const Vec2& p1, const Vec2& p2,
-                 double tol) {
-    const double m = 2.0 * (p0 - 2 * p1 + p2).norm();
-    const int n = piecesFor(m / 8.0, tol);
-    addPoints(static_cast<std::size_t>(n));
-    for (int i = 1; i <= n; ++i) {
-      const double t = static_cast<double>(i) / n, u = 1.0 - t;
-      out.push_back(u * u * p0 + 2 * u * t * p1 + t * t * p2);
-    }
-  }
-
-  // Elliptical arc from p0 to p1 (SVG 1.1 appendix F.6.5, endpoint to centre conversion).
-  void arc(std::vector<Vec2>& out, const Vec2& p0, double rx, double ry, double phiDeg, bool large,
-           bool sweep, const Vec2& p1, double tol) {
-    rx = std::abs(rx);
-    ry = std::abs(ry);
-    if (p0 == p1) return;
-    if (rx == 0.0 || ry == 0.0) {
-      addPoints(1);
-      out.push_back(p1);
-      return;
-    }
-    const double phi = phiDeg * std::numbers::pi / 180.0;
-    const double c = std::cos(phi), s = std::sin(phi);
-    const Vec2 h = 0.5 * (p0 - p1);
-    const Vec2 q(c * h.x() + s * h.y(), -s * h.x() + c * h.y());
-    const double lambda = (q.x() * q.x()) / (rx * rx) + (q.y() * q.y()) / (ry * ry);
-    if (lambda > 1.0) {
-      rx *= std::sqrt(lambda);
-      ry *= std::sqrt(lambda);
-    }
-    const double num = rx * rx * ry * ry - rx * rx * q.y() * q.y() - ry * ry * q.x() * q.x();
-    const double den = rx * rx * q.y() * q.y() + ry * ry * q.x() * q.x();
-    double k = den > 0.0 ? std::sqrt(std::max(0.0, num / den)) : 0.0;
-    if (large == sweep) k = -k;
-    const Vec2 cq(k * rx * q.y() / ry, -k * ry * q.x() / rx);
-    const Vec2 centre = Vec2(c * cq.x() - s * cq.y(), s * cq.x() + c * cq.y()) + 0.5 * (p0 + p1);
-    auto angleOf = [](const Vec2& v) { return std::atan2(v.y(), v.x()); };
-    const double theta1 = angleOf(Vec2((q.x() - cq.x()) / rx, (q.y() - cq.y()) / ry));
-    double dtheta = angleOf(Vec2((-q.x() - cq.x()) / rx, (-q.y() - cq.y()) / ry)) - theta1;
-    if (sweep && dtheta < 0.0) dtheta += 2.0 * std::numbers::pi;
-    if (!sweep && dtheta > 0.0) dtheta -= 2.0 * std::numbers::pi;
-    if (!std::isfinite(dtheta) || !centre.allFinite()) {
-      addPoints(1);
-      out.push_back(p1);
-      return;
-    }
-    // Sagitta r (1 - cos(d/2)) <= tol.
-    const double r = std::max(rx, ry);
-    const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    // Clamp before converting: a huge radius makes step 0 (found by fuzz_svg), and with a zero
-    // sweep the count is 0 / 0 (also found by fuzz_svg): one piece then.
-    double pieces = std::ceil(std::abs(dtheta) / step);
-    if (!(pieces >= 1.0)) pieces = 1.0;
-    const int n = static_cast<int>(std::min(pieces, double(kMaxPiecesPerCurve)));
-    addPoints(static_cast<std::size_t>(n));
-    for (int i = 1; i <= n; ++i) {
-      const double t = theta1 + dtheta * i / n;
-      const Vec2 e(rx * std::cos(t), ry * std::sin(t));
-      out.push_back(i == n ? p1
-                           : Vec2(centre + Vec2(c * e.x() - s * e.y(), s * e.x() + c * e.y())));
-    }
-  }
-
-  // ---- elements ---------------------------------------------------------------------------
-
-  void emit(std::vector<Vec2> points, bool closed, const Affine& xf, const Style& st,
-            const std::string& name) {
-    if (points.size() < 2) return;
-    SketchStroke stroke;
-    stroke.name = name;
-    for (Vec2& p : points) p = xf(p);
-    stroke.points = std::move(points);
-    stroke.closed = closed;
-    stroke.color = st.stroke;
-    if (st.width) stroke.width = *st.width * std::sqrt(std::abs(xf.a.determinant()));
-    if (stroke.width && !(*stroke.width > 0.0 && std::isfinite(*stroke.width)))
-      stroke.width.reset();
-    for (const Vec2& p : stroke.points)
-      if (!p.allFinite()) fail(current_, "a transformed point is not finite");
-    sketch_.strokes.push_back(std::move(stroke));
-  }
-
-  void path(std::string_view d, const Affine& xf, const Style& st, const std::string& where,
-            const std::string& name) {
-    const double tol = kSvgFlatteningTolerance / std::max(xf.maxScale(), 1e-300);
-    std::vector<Vec2> current;
-    bool closed = false;
-    int subpath = 0;
-    Vec2 pen(0, 0), start(0, 0), lastControl(0, 0);
-    char lastCommand = 0;
-    auto flush = [&] {
-      emit(std::move(current), closed, xf, st,
-           subpath == 0 ? name : name + "." + std::to_string(subpath));
-      if (current.size() >= 2 || true) ++subpath;
-      current.clear();
-      closed = false;
-    };
-    std::size_t pos = 0;
-    char command = 0;
-    auto read = [&](double& v) {
-      if (!scanNumber(d, pos, v, where))
-        fail(where, std::string("command ") + command + " expects more numbers");
-    };
-    auto readFlag = [&](bool& flag) {
-      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ','))
-        ++pos;
-      if (pos >= d.size() || (d[pos] != '0' && d[pos] != '1'))
-        fail(where, "arc flag must be 0 or 1");
-      flag = d[pos] == '1';
-      ++pos;
-    };
-    auto ensureStarted = [&] {
-      if (current.empty()) {
-        current.push_back(pen);
-        addPoints(1);
-      }
-    };
-    while (true) {
-      while (pos < d.size() && (std::isspace(static_cast<unsigned char>(d[pos])) || d[pos] == ','))
-        ++pos;
-      if (pos >= d.size()) break;
-      const char c = d[pos];
-      if (std::isalpha(static_cast<unsigned char>(c))) {
-        command = c;
-        ++pos;
-      } else if (command == 0) {
-        fail(where, "path data must start with a command, got '" + std::string(1, c) + "'");
-      } else if (command == 'Z' || command == 'z') {
-        fail(where, "unexpected number after Z");
-      }
-      const bool rel = std::islower(static_cast<unsigned char>(command));
-      const Vec2 base = rel ? pen : Vec2(0, 0);
-      switch (std::toupper(static_cast<unsigned char>(command))) {
-        case 'M': {
-          double x, y;
-          read(x);
-          read(y);
-          if (!current.empty()) flush();
-          pen = base + Vec2(x, y);
-          start = pen;
-          current.push_back(pen);
-          addPoints(1);
-          command = rel ? 'l' : 'L';  // following pairs are line-to
-          break;
-        }
-        case 'L': {
-          double x, y;
-          read(x);
-          read(y);
-          ensureStarted();
-          pen = base + Vec2(x, y);
-          current.push_back(pen);
-          addPoints(1);
-          break;
-        }
-        case 'H': {
-          double x;
-          read(x);
-          ensureStarted();
-          pen = Vec2(rel ? pen.x() + x : x, pen.y());
-          current.push_back(pen);
-          addPoints(1);
-          break;
-        }
-        case 'V': {
-          double y;
-          read(y);
-          ensureStarted();
-          pen = Vec2(pen.x(), rel ? pen.y() + y : y);
-          current.push_back(pen);
-          addPoints(1);
-          break;
-        }
-        case 'C': {
-          double v[6];
-          for (double& x : v) read(x);
-          ensureStarted();
-          const Vec2 p1 = base + Vec2(v[0], v[1]), p2 = base + Vec2(v[2], v[3]),
-                     p3 = base + Vec2(v[4], v[5]);
-          cubic(current, pen, p1, p2, p3, tol);
-          lastControl = p2;
-          pen = p3;
-          break;
-        }
-        case 'S': {
-          double v[4];
-          for (double& x : v) read(x);
-          ensureStarted();
-          const char prev =
-              static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
-          const Vec2 p1 = (prev == 'C' || prev == 'S') ? Vec2(2 * pen - lastControl) : pen;
-          const Vec2 p2 = base + Vec2(v[0], v[1]), p3 = base + Vec2(v[2], v[3]);
-          cubic(current, pen, p1, p2, p3, tol);
-          lastControl = p2;
-          pen = p3;
-          break;
-        }
-        case 'Q': {
-          double v[4];
-          for (double& x : v) read(x);
-          ensureStarted();
-          const Vec2 p1 = base + Vec2(v[0], v[1]), p2 = base + Vec2(v[2], v[3]);
-          quadratic(current, pen, p1, p2, tol);
-          lastControl = p1;
-          pen = p2;
-          break;
-        }
-        case 'T': {
-          double v[2];
-          for (double& x : v) read(x);
-          ensureStarted();
-          const char prev =
-              static_cast<char>(std::toupper(static_cast<unsigned char>(lastCommand)));
-          const Vec2 p1 = (prev == 'Q' || prev == 'T') ? Vec2(2 * pen - lastControl) : pen;
-          const Vec2 p2 = base + Vec2(v[0], v[1]);
-          quadratic(current, pen, p1, p2, tol);
-          lastControl = p1;
-          pen = p2;
-          break;
-        }
-        case 'A': {
-          double rx, ry, phi, x, y;
-          bool large, sweepFlag;
-          read(rx);
-          read(ry);
-          read(phi);
-          readFlag(large);
-          readFlag(sweepFlag);
-          read(x);
-          read(y);
-          ensureStarted();
-          const Vec2 p1 = base + Vec2(x, y);
-          arc(current, pen, rx, ry, phi, large, sweepFlag, p1, tol);
-          pen = p1;
-          break;
-        }
-        case 'Z': {
-          if (!current.empty()) {
-            if (current.back() != start) {
-              current.push_back(start);
-              addPoints(1);
-            }
-            closed = true;
-            flush();
+  GradientLookup gradientLookup() {
+    return [this](const std::string& id) -> std::optional<PaintValue> {
+      pugi::xml_node g;
+      if (auto it = ids_.find(id); it != ids_.end()) g = it->second;
+      const std::string tag = g ? localName(g) : "";
+      if (tag != "linearGradient" && tag != "radialGradient") return std::nullopt;
+      // Inkscape keeps the stops in a gradient the others refer to (xlink:href).
+      for (int hops = 0; hops < 16 && g; ++hops) {
+        double rgb[3] = {0, 0, 0}, alpha = 0.0;
+        int stops = 0;
+        for (pugi::xml_node s = g.child("stop"); s; s = s.next_sibling("stop")) {
+          const Declarations props = declarations(s);
+          PaintValue c{PaintValue::Kind::Colour, "#000000", 1.0};
+          if (auto it = props.find("stop-color"); it != props.end())
+            if (auto parsed = parseColour(it->second.value);
+                parsed && parsed->kind == PaintValue::Kind::Colour)
+              c = *parsed;
+          double opacity = c.alpha;
+          if (auto it = props.find("stop-opacity"); it != props.end()) {
+            double v = 1.0;
+            std::size_t pos = 0;
+            if (ctx_.scanNumber(it->second.value, pos, v, "stop-opacity"))
+              opacity *= std::clamp(v, 0.0, 1.0);
           }
-          pen = start;
-          break;
+          for (int k = 0; k < 3; ++k) rgb[k] += std::stoi(c.hex.substr(1 + 2 * k, 2), nullptr, 16);
+          alpha += opacity;
+          ++stops;
         }
-        default: fail(where, "unknown path command '" + std::string(1, command) + "'");
+        if (stops > 0) {
+          // Flat approximation of the gradient: the average of its stops.
+          std::string hex = "#";
+          static const char* digits = "0123456789abcdef";
+          for (double c : rgb) {
+            const int v = static_cast<int>(std::lround(c / stops));
+            hex += digits[(v >> 4) & 15];
+            hex += digits[v & 15];
+          }
+          return PaintValue{PaintValue::Kind::Colour, hex, alpha / stops};
+        }
+        const std::string next = href(g);
+        if (next.size() < 2 || next[0] != '#') break;
+        auto it = ids_.find(next.substr(1));
+        g = it == ids_.end() ? pugi::xml_node() : it->second;
       }
-      lastCommand = command;
-    }
-    if (!current.empty()) flush();
+      return PaintValue{};  // a gradient without stops paints nothing (SVG 1.1 section 13.2.4)
+    };
   }
 
-  std::vector<Vec2> pointsAttribute(const pugi::xml_node& node, const std::string& where) {
-    const std::vector<double> v =
-        numberList(node.attribute("points").value(), where + " attribute points");
-    if (v.size() % 2 != 0)
-      fail(where + " attribute points",
-           "expected an even count of numbers, got " + std::to_string(v.size()));
-    addPoints(v.size() / 2);
-    std::vector<Vec2> out;
-    for (std::size_t i = 0; i + 1 < v.size(); i += 2) out.emplace_back(v[i], v[i + 1]);
-    return out;
+  std::optional<std::string> role(const pugi::xml_node& node, const std::string& where) const {
+    const pugi::xml_attribute a = node.attribute("data-role");
+    if (!a) return std::nullopt;
+    const std::string value = a.value();
+    if (!isSketchRole(value)) ctx_.fail(where, "data-role \"" + value + "\": " + kSketchRolesText);
+    return value;
   }
 
-  std::vector<Vec2> ellipse(const Vec2& c, double rx, double ry, double tol,
-                            const std::string& where) {
-    if (!(rx > 0.0) || !(ry > 0.0)) fail(where, "radius must be > 0");
-    const double r = std::max(rx, ry);
-    const double step = r > tol ? 2.0 * std::acos(1.0 - tol / r) : std::numbers::pi / 2.0;
-    const int n = static_cast<int>(
-        std::clamp(std::ceil(2.0 * std::numbers::pi / step), 8.0, double(kMaxPiecesPerCurve)));
-    addPoints(static_cast<std::size_t>(n) + 1);
-    std::vector<Vec2> out;
-    for (int i = 0; i <= n; ++i) {
-      const double t = 2.0 * std::numbers::pi * (i % n) / n;
-      out.push_back(c + Vec2(rx * std::cos(t), ry * std::sin(t)));
-    }
-    return out;
+  Paint paint(const Style& style, const Affine& xf, const std::string& where) const {
+    Paint p;
+    p.fillOpacity = style.fillOpacity;
+    p.fill = resolvePaint(style.fill, style, p.fillOpacity);
+    p.evenOdd = style.evenOdd;
+    p.strokeOpacity = style.strokeOpacity;
+    p.stroke = resolvePaint(style.stroke, style, p.strokeOpacity);
+    p.strokeWidth = style.strokeWidth * xf.areaScale();
+    if (!std::isfinite(p.strokeWidth) || p.strokeWidth > kMaxPagePx)
+      ctx_.fail(where + " stroke-width", "is beyond 1e15 px on the page after the transform");
+    p.cap = style.cap;
+    p.join = style.join;
+    p.miterLimit = style.miterLimit;
+    p.opacity = style.opacity;
+    return p;
   }
 
-  void walk(const pugi::xml_node& node, const Affine& parent, const Style& parentStyle, int depth) {
+  // Why a drawable element is left out, or "" when it is drawn.
+  std::string hiddenReason(const Frame& f, const Paint& p, bool canFill) const {
+    if (!f.hiddenBy.empty()) return f.hiddenBy;
+    if (f.role && *f.role == "hidden") return "data-role hidden";
+    if (f.style.visibility != "visible") return "visibility:" + f.style.visibility;
+    if (!(f.style.opacity > 0.0)) return "opacity 0";
+    if (!(canFill && p.hasFill()) && !p.hasStroke())
+      return canFill ? "nothing to paint (no fill and no stroke, or both transparent)"
+                     : "nothing to paint (a line without a stroke)";
+    return "";
+  }
+
+  std::string unique(std::string name) {
+    if (names_.insert(name).second) return name;
+    for (int k = 2;; ++k)
+      if (names_.insert(name + "~" + std::to_string(k)).second)
+        return name + "~" + std::to_string(k);
+  }
+
+  // ---- the walk ---------------------------------------------------------------------------
+
+  void children(const pugi::xml_node& node, const Frame& frame, int depth) {
+    for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling())
+      if (child.type() == pugi::node_element) element(child, frame, depth + 1, false);
+  }
+
+  double attr(const pugi::xml_node& node, const char* name, const std::string& where,
+              std::optional<double> percentOf, double fallback = 0.0) const {
+    const pugi::xml_attribute a = node.attribute(name);
+    if (!a) return fallback;
+    return ctx_.length(a.value(), where + " attribute " + name, percentOf);
+  }
+
+  void element(const pugi::xml_node& node, const Frame& parent, int depth, bool referenced) {
     if (depth > kMaxDepth)
-      fail(current_, "elements nested deeper than " + std::to_string(kMaxDepth));
-    for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling()) {
-      if (child.type() != pugi::node_element) continue;
-      const std::string tag = localName(child);
-      static const char* kSkipped[] = {"defs",           "clipPath",       "mask",     "symbol",
-                                       "marker",         "pattern",        "metadata", "title",
-                                       "desc",           "style",          "text",     "script",
-                                       "linearGradient", "radialGradient", "filter",   "image"};
-      if (std::find(std::begin(kSkipped), std::end(kSkipped), tag) != std::end(kSkipped)) continue;
+      ctx_.fail(node.name(), "elements nested deeper than " + std::to_string(kMaxDepth));
+    if (++visits_ > kMaxElementVisits)
+      ctx_.fail(node.name(), "more than " + std::to_string(kMaxElementVisits) +
+                                 " elements to draw (use clones included)");
+    if (isEditorElement(node)) return;
+    const std::string tag = localName(node);
+    static const char* kSkipped[] = {
+        "defs",   "clipPath", "mask",          "marker", "pattern",        "metadata",
+        "title",  "desc",     "style",         "script", "linearGradient", "radialGradient",
+        "filter", "image",    "foreignObject", "tspan",  "textPath",       "stop"};
+    if (std::find(std::begin(kSkipped), std::end(kSkipped), tag) != std::end(kSkipped)) return;
+    if (tag == "symbol" && !referenced) return;  // symbols are drawn only through <use>
+    // Who this is: its own origin (for messages), and the origin its strokes carry.
+    const std::string id = node.attribute("id").value();
+    SketchOrigin self;
+    self.tag = tag;
+    self.line = lineOf(node);
+    self.layer = parent.layer;
+    std::string where;
+    SketchOrigin origin;
+    std::string name;
+    if (parent.clone) {
+      const int ordinal = ++parent.clone->counts[tag];
+      self.element = id.empty() ? tag + std::to_string(ordinal) : id;
+      origin = parent.clone->origin;
+      where = self.describe() + " in " + origin.describe();
+    } else {
       const int ordinal = ++counts_[tag];
-      std::string where = tag + "#" + std::to_string(ordinal);
-      const std::string id = child.attribute("id").value();
-      if (!id.empty()) where += " (id " + id + ")";
-      current_ = where;
-      const std::string name = id.empty() ? tag + std::to_string(ordinal) : id;
-      Affine xf = parent;
-      if (auto t = child.attribute("transform"))
-        xf = parent.then(transform(t.value(), where + " attribute transform"));
-      const Style st = style(child, parentStyle, where);
-      const double tol = kSvgFlatteningTolerance / std::max(xf.maxScale(), 1e-300);
-      if (tag == "g" || tag == "svg" || tag == "a" || tag == "switch") {
-        walk(child, xf, st, depth + 1);
-      } else if (tag == "path") {
-        path(child.attribute("d").value(), xf, st, where + " attribute d", name);
-      } else if (tag == "polyline" || tag == "polygon") {
-        std::vector<Vec2> pts = pointsAttribute(child, where);
-        const bool closed = tag == "polygon";
-        if (closed && pts.size() >= 2 && pts.back() != pts.front()) pts.push_back(pts.front());
-        emit(std::move(pts), closed, xf, st, name);
-      } else if (tag == "line") {
-        const Vec2 a(number(child, "x1", where, 0.0), number(child, "y1", where, 0.0));
-        const Vec2 b(number(child, "x2", where, 0.0), number(child, "y2", where, 0.0));
-        addPoints(2);
-        emit({a, b}, false, xf, st, name);
-      } else if (tag == "rect") {
-        const double x = number(child, "x", where, 0.0), y = number(child, "y", where, 0.0);
-        const double w = number(child, "width", where, 0.0),
-                     h = number(child, "height", where, 0.0);
-        if (!(w > 0.0) || !(h > 0.0)) continue;  // SVG: a zero-size rect is not rendered
-        addPoints(5);
-        emit({{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}, {x, y}}, true, xf, st, name);
-      } else if (tag == "circle") {
-        const double r = number(child, "r", where, 0.0);
-        if (!(r > 0.0)) continue;
-        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, r, r, tol,
-                     where),
-             true, xf, st, name);
-      } else if (tag == "ellipse") {
-        const double rx = number(child, "rx", where, 0.0), ry = number(child, "ry", where, 0.0);
-        if (!(rx > 0.0) || !(ry > 0.0)) continue;
-        emit(ellipse({number(child, "cx", where, 0.0), number(child, "cy", where, 0.0)}, rx, ry,
-                     tol, where),
-             true, xf, st, name);
+      self.element = id.empty() ? tag + std::to_string(ordinal) : id;
+      origin = self;
+      name = self.element;
+      where = self.describe();
+    }
+    Frame frame = parent;
+    if (auto t = node.attribute("transform")) {
+      frame.xf = parent.xf.then(ctx_.transform(t.value(), where + " attribute transform"));
+      if (!frame.xf.a.allFinite() || !frame.xf.b.allFinite())
+        ctx_.fail(where + " attribute transform", "is not finite once composed with its groups'");
+    }
+    const Declarations props = declarations(node);
+    frame.style = cascade(ctx_, props, parent.style, where, gradientLookup(), diagonal_);
+    if (auto r = role(node, where)) frame.role = r;
+    if (frame.hiddenBy.empty())
+      if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
+        frame.hiddenBy = "display:none";
+    if (tag == "g" && std::string(node.attribute("inkscape:groupmode").value()) == "layer") {
+      const std::string label = node.attribute("inkscape:label").value();
+      frame.layer = label.empty() ? self.element : label;
+    }
+    const bool ownDisplayNone = frame.hiddenBy == "display:none" && parent.hiddenBy.empty();
+
+    if (tag == "g" || tag == "svg" || tag == "a" || tag == "switch" || tag == "symbol") {
+      // Below a hidden group, each element is listed with the group that hides it.
+      if (ownDisplayNone)
+        frame.hiddenBy = tag == "g" && frame.layer != parent.layer
+                             ? "display:none (hidden layer '" + frame.layer + "')"
+                             : "display:none on " + where;
+      children(node, frame, depth);
+      return;
+    }
+    if (tag == "use") {
+      use(node, frame, self, where, depth);
+      return;
+    }
+    if (tag == "text") {
+      text(node, frame, origin, where);
+      return;
+    }
+    static const char* kShapes[] = {"path", "polyline", "polygon", "line",
+                                    "rect", "circle",   "ellipse"};
+    if (std::find(std::begin(kShapes), std::end(kShapes), tag) == std::end(kShapes))
+      return;  // other elements draw nothing
+    const Paint look = paint(frame.style, frame.xf, where);
+    if (const std::string why = hiddenReason(frame, look, tag != "line"); !why.empty()) {
+      sketch_.hidden.push_back(where + ": " + why);
+      return;
+    }
+    shape(node, tag, frame, look, origin, name, where);
+  }
+
+  void shape(const pugi::xml_node& node, const std::string& tag, const Frame& frame,
+             const Paint& look, const SketchOrigin& origin, const std::string& name,
+             const std::string& where) {
+    const double tol = kSvgFlatteningTolerance / std::max(frame.xf.maxScale(), 1e-300);
+    const double vw = viewport_.x(), vh = viewport_.y();
+    std::vector<Subpath> parts;
+    std::string geometry = where;  // the attribute the points come from, for messages
+    if (tag == "path") {
+      geometry = where + " attribute d";
+      parts = flattenPath(ctx_, node.attribute("d").value(), tol, geometry);
+    } else if (tag == "polyline" || tag == "polygon") {
+      geometry = where + " attribute points";
+      const std::vector<double> v = ctx_.numberList(node.attribute("points").value(), geometry);
+      if (v.size() % 2 != 0)
+        ctx_.fail(geometry, "expected an even count of numbers, got " + std::to_string(v.size()));
+      ctx_.addPoints(v.size() / 2, geometry);
+      Subpath s;
+      for (std::size_t i = 0; i + 1 < v.size(); i += 2) s.points.emplace_back(v[i], v[i + 1]);
+      s.closed = tag == "polygon";
+      if (s.closed && s.points.size() >= 2 && s.points.back() != s.points.front())
+        s.points.push_back(s.points.front());
+      parts.push_back(std::move(s));
+    } else if (tag == "line") {
+      const Vec2 a(attr(node, "x1", where, vw), attr(node, "y1", where, vh));
+      const Vec2 b(attr(node, "x2", where, vw), attr(node, "y2", where, vh));
+      ctx_.addPoints(2, where);
+      parts.push_back({{a, b}, false, 0});
+    } else if (tag == "rect") {
+      const double x = attr(node, "x", where, vw), y = attr(node, "y", where, vh);
+      const double w = attr(node, "width", where, vw), h = attr(node, "height", where, vh);
+      if (!(w > 0.0) || !(h > 0.0)) return;  // SVG: a zero-size rect is not rendered
+      // SVG 1.1 section 9.2: a missing radius takes the other's value; both clamp to half.
+      std::optional<double> rx, ry;
+      if (node.attribute("rx")) rx = attr(node, "rx", where, vw);
+      if (node.attribute("ry")) ry = attr(node, "ry", where, vh);
+      if ((rx && *rx < 0.0) || (ry && *ry < 0.0)) ctx_.fail(where, "rx and ry must be >= 0");
+      const double rxv = std::min(rx.value_or(ry.value_or(0.0)), w / 2);
+      const double ryv = std::min(ry.value_or(rx.value_or(0.0)), h / 2);
+      parts.push_back({flattenRect(ctx_, x, y, w, h, rxv, ryv, tol, where), true, 0});
+    } else if (tag == "circle" || tag == "ellipse") {
+      const double diag = diagonal_;
+      const double rx =
+          tag == "circle" ? attr(node, "r", where, diag) : attr(node, "rx", where, vw);
+      const double ry = tag == "circle" ? rx : attr(node, "ry", where, vh);
+      if (!(rx > 0.0) || !(ry > 0.0)) return;  // SVG: not rendered
+      const Vec2 c(attr(node, "cx", where, vw), attr(node, "cy", where, vh));
+      parts.push_back({flattenEllipse(ctx_, c, rx, ry, tol, where), true, 0});
+    }
+    const int order = order_++;
+    for (Subpath& part : parts) {
+      if (part.points.size() < 2) continue;
+      SketchStroke stroke;
+      for (Vec2& p : part.points) {
+        p = frame.xf(p);
+        if (!p.allFinite() || std::abs(p.x()) > kMaxPagePx || std::abs(p.y()) > kMaxPagePx)
+          ctx_.fail(geometry, "a point lies beyond 1e15 px on the page after the transform");
       }
-      // Other elements draw no strokes.
+      if (frame.clone) {
+        const int k = frame.clone->next++;
+        stroke.name = frame.clone->name + (k == 0 ? "" : "." + std::to_string(k));
+        stroke.subpath = k;
+      } else {
+        stroke.name = part.index == 0 ? name : name + "." + std::to_string(part.index);
+        stroke.subpath = part.index;
+      }
+      stroke.name = unique(stroke.name);
+      stroke.points = std::move(part.points);
+      stroke.closed = part.closed;
+      stroke.paint = look;
+      if (look.hasStroke()) {
+        stroke.color = look.stroke;
+        stroke.width = look.strokeWidth;
+      }
+      stroke.role = frame.role;
+      stroke.origin = origin;
+      stroke.order = order;
+      sketch_.strokes.push_back(std::move(stroke));
     }
   }
 
-  std::string source_;
+  // <use>: the referenced element drawn as a child of the use, moved by x, y (SVG 1.1
+  // section 5.6); its style inherits from the use element.
+  void use(const pugi::xml_node& node, Frame frame, const SketchOrigin& self,
+           const std::string& where, int depth) {
+    const std::string ref = href(node);
+    if (ref.empty()) {
+      sketch_.hidden.push_back(where + ": no href");
+      return;
+    }
+    if (ref[0] != '#')
+      ctx_.fail(where + " attribute href",
+                "\"" + ref + "\": only references into the same file (#id) are supported");
+    const auto it = ids_.find(ref.substr(1));
+    if (it == ids_.end())
+      ctx_.fail(where + " attribute href", "\"" + ref + "\": no element has this id");
+    const pugi::xml_node target = it->second;
+    for (pugi::xml_node up = node; up; up = up.parent())
+      if (up == target)
+        ctx_.fail(where + " attribute href", "\"" + ref + "\" contains the use element itself");
+    if (std::find(active_.begin(), active_.end(), target) != active_.end())
+      ctx_.fail(where + " attribute href", "\"" + ref + "\" refers back to itself through use");
+    Affine shift;
+    shift.b = Vec2(attr(node, "x", where, viewport_.x()), attr(node, "y", where, viewport_.y()));
+    frame.xf = frame.xf.then(shift);
+    Clone clone;
+    if (!frame.clone) {
+      clone.origin = self;
+      clone.name = self.element;
+      frame.clone = &clone;
+    }
+    active_.push_back(target);
+    element(target, frame, depth + 1, true);
+    active_.pop_back();
+  }
+
+  // <text> -> SketchText, one per line: the text's own characters and plain tspans join the
+  // current line; a tspan with sodipodi:role="line" or its own y starts a new one.
+  void text(const pugi::xml_node& node, const Frame& frame, const SketchOrigin& origin,
+            const std::string& where) {
+    struct Line {
+      std::string chars;
+      Style style;
+      Vec2 at;
+      SketchOrigin self;
+    };
+    auto first = [&](const pugi::xml_node& n, const char* a, double fallback) {
+      const pugi::xml_attribute attrib = n.attribute(a);
+      if (!attrib) return fallback;
+      const std::vector<double> v = ctx_.numberList(attrib.value(), where + " attribute " + a);
+      return v.empty() ? fallback : v[0];
+    };
+    auto position = [&](const pugi::xml_node& n, const Vec2& fallback) {
+      return Vec2(first(n, "x", fallback.x()) + first(n, "dx", 0.0),
+                  first(n, "y", fallback.y()) + first(n, "dy", 0.0));
+    };
+    std::vector<Line> lines{{"", frame.style, position(node, Vec2(0, 0)), origin}};
+    // The characters of a tspan and its descendants, leaving out display:none ones.
+    std::function<void(const pugi::xml_node&, std::string&)> collect = [&](const pugi::xml_node& n,
+                                                                           std::string& out) {
+      for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
+        if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) {
+          out += c.value();
+        } else if (c.type() == pugi::node_element &&
+                   (localName(c) == "tspan" || localName(c) == "textPath")) {
+          const Declarations props = declarations(c);
+          if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
+            continue;
+          collect(c, out);
+        }
+      }
+    };
+    for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
+      if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) {
+        lines.back().chars += c.value();
+        continue;
+      }
+      if (c.type() != pugi::node_element) continue;
+      const std::string tag = localName(c);
+      if (tag != "tspan" && tag != "textPath") continue;
+      const Declarations props = declarations(c);
+      if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
+        continue;
+      const bool newLine =
+          tag == "tspan" &&
+          (std::string(c.attribute("sodipodi:role").value()) == "line" || c.attribute("y"));
+      if (newLine) {
+        SketchOrigin self = origin;
+        const std::string at = where + " tspan (line " + std::to_string(lineOf(c)) + ")";
+        Line line{"", cascade(ctx_, props, frame.style, at, gradientLookup(), diagonal_),
+                  position(c, lines.back().at), self};
+        // Inkscape writes the first line's tspan where the text starts: it replaces the
+        // empty line the text opened.
+        if (collapseSpace(lines.back().chars).empty()) lines.back() = line;
+        else lines.push_back(line);
+      }
+      collect(c, lines.back().chars);
+    }
+    const Paint look = paint(frame.style, frame.xf, where);
+    const std::string why = hiddenReason(frame, look, true);
+    if (!why.empty()) {
+      sketch_.hidden.push_back(where + ": " + why);
+      return;
+    }
+    const int order = order_++;
+    const Vec2 xAxis = frame.xf.a.col(0);
+    for (const Line& line : lines) {
+      SketchText out;
+      out.text = collapseSpace(line.chars);
+      if (!out.text.empty() && out.text.front() == ' ') out.text.erase(0, 1);
+      if (out.text.empty()) continue;
+      out.position = frame.xf(line.at);
+      if (!out.position.allFinite() || out.position.cwiseAbs().maxCoeff() > kMaxPagePx)
+        ctx_.fail(where + " attribute x", "the position lies beyond 1e15 px on the page");
+      out.angle = std::atan2(xAxis.y(), xAxis.x());
+      out.fontSize = line.style.fontSize * frame.xf.areaScale();
+      if (!std::isfinite(out.fontSize) || out.fontSize > kMaxPagePx)
+        ctx_.fail(where + " font-size", "is beyond 1e15 px on the page after the transform");
+      out.fontFamily = line.style.fontFamily;
+      out.bold = line.style.bold;
+      out.italic = line.style.italic;
+      out.anchor = line.style.anchor;
+      Frame lineFrame = frame;
+      lineFrame.style = line.style;
+      out.paint = paint(line.style, frame.xf, where);
+      out.role = frame.role;
+      out.origin = origin;
+      out.order = order;
+      if (hiddenReason(lineFrame, out.paint, true).empty()) sketch_.texts.push_back(std::move(out));
+    }
+  }
+
+  Context ctx_;
   Sketch sketch_;
+  std::vector<std::ptrdiff_t> newlines_;
+  std::map<std::string, pugi::xml_node> ids_;
   std::map<std::string, int> counts_;
-  std::string current_ = "svg";
-  std::size_t total_ = 0;
+  std::set<std::string> names_;
+  std::vector<pugi::xml_node> active_;  // <use> targets being drawn (recursion guard)
+  Vec2 viewport_{0, 0};                 // user units, for percentages
+  double diagonal_ = 0.0;
+  std::size_t visits_ = 0;
+  int order_ = 0;
 };
 
 }  // namespace

@@ -44,7 +44,7 @@ TEST(FitCommand, BadInputExitsTwoWithOneLine) {
   std::ofstream(bad) << "<svg><path d=\"M 0 0 L 1\"/></svg>";
   const auto r = test::runTool("fit " + bad.string());
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("path#1 attribute d"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("path 'path1' (line 1) attribute d"), std::string::npos) << r.err;
   std::filesystem::remove(bad);
   EXPECT_EQ(test::runTool("fit nothing.txt").exitCode, 2);
   EXPECT_EQ(test::runTool("fit " + kSource + "/samples/sketches/grass.svg --model spline").exitCode,

@@ -177,7 +177,7 @@ TEST(Svg, QuadraticSmoothQuadraticAndArcs) {
 }
 
 TEST(Svg, TransformsComposeThroughGroups) {
-  const Sketch s = svg(R"svg(<g transform="translate(100 50)">
+  const Sketch s = svg(R"svg(<g transform="translate(100 50)" stroke="black">
       <g transform="scale(2) rotate(90)"><line x1="0" y1="0" x2="10" y2="0"/></g>
       <polyline points="0,0 1,0" transform="matrix(1 0 0 1 5 6)"/>
       <polygon points="0,0 10,0 10,10" transform="skewX(45)"/>
@@ -202,17 +202,23 @@ TEST(Svg, ViewBoxShapesAndStyle) {
         <text>ignored</text>
       </g>)svg",
                        R"svg(viewBox="-10 -20 400 300" width="800" height="600")svg");
-  EXPECT_EQ(s.width, 400);
-  EXPECT_EQ(s.height, 300);
+  // The page is 800 x 600 px: the viewBox is scaled by 2 onto it (the old reader kept the
+  // viewBox's units and size, 400 x 300).
+  EXPECT_EQ(s.width, 800);
+  EXPECT_EQ(s.height, 600);
+  EXPECT_EQ(s.pixelsPerUnit, 2.0);
   ASSERT_EQ(s.strokes.size(), 3u);
-  EXPECT_LT((s.strokes[0].points[0] - Vec2(20, 40)).norm(), kExact);  // viewBox origin moved
+  EXPECT_LT((s.strokes[0].points[0] - Vec2(40, 80)).norm(), kExact);  // viewBox origin moved
   EXPECT_EQ(*s.strokes[0].color, "#ff0000");
-  EXPECT_EQ(*s.strokes[0].width, 3.0);
+  EXPECT_EQ(*s.strokes[0].width, 6.0);
   EXPECT_EQ(*s.strokes[1].color, "#00ff00");
-  for (const Vec2& p : s.strokes[1].points) EXPECT_NEAR((p - Vec2(60, 70)).norm(), 10.0, kOnCurve);
+  for (const Vec2& p : s.strokes[1].points)
+    EXPECT_NEAR((p - Vec2(120, 140)).norm(), 20.0, kOnCurve);
   EXPECT_TRUE(s.strokes[1].closed);
   EXPECT_EQ(*s.strokes[2].color, "#0000ff");
-  EXPECT_EQ(*s.strokes[2].width, 2.0);
+  EXPECT_EQ(*s.strokes[2].width, 4.0);
+  ASSERT_EQ(s.texts.size(), 1u);
+  EXPECT_EQ(s.texts[0].text, "ignored");
 }
 
 void expectSvgError(const std::string& text, const std::string& fragment) {
@@ -226,10 +232,13 @@ void expectSvgError(const std::string& text, const std::string& fragment) {
 }
 
 TEST(Svg, ErrorsNameTheElementAndAttribute) {
-  expectSvgError("<svg><path d=\"M 0 0 L 1\"/></svg>", "path#1 attribute d");
-  expectSvgError("<svg><path id=\"p\" d=\"X 0 0\"/></svg>", "path#1 (id p) attribute d");
-  expectSvgError("<svg><g transform=\"shear(1)\"><line/></g></svg>", "g#1 attribute transform");
-  expectSvgError("<svg><polyline points=\"0 0 1\"/></svg>", "polyline#1 attribute points");
+  expectSvgError("<svg><path d=\"M 0 0 L 1\"/></svg>", "path 'path1' (line 1) attribute d");
+  expectSvgError("<svg>\n<path id=\"p\" d=\"M 0 0 X 0 0\"/></svg>",
+                 "path 'p' (line 2) attribute d");
+  expectSvgError("<svg><g transform=\"shear(1)\"><line/></g></svg>",
+                 "g 'g1' (line 1) attribute transform");
+  expectSvgError("<svg><polyline points=\"0 0 1\"/></svg>",
+                 "polyline 'polyline1' (line 1) attribute points");
   expectSvgError("<svg><path d=\"M 0 0 A 1 1 0 2 0 3 3\"/></svg>", "arc flag");
   expectSvgError("<svg viewBox=\"0 0 -1 1\"></svg>", "viewBox");
   expectSvgError("<svg><path d=\"M 1e999 0\"/></svg>", "out of range");
@@ -239,10 +248,13 @@ TEST(Svg, ErrorsNameTheElementAndAttribute) {
 
 // Regression (fuzz_svg, UBSan): a huge arc radius made the piece count inf -> int.
 TEST(Svg, HugeRadiiStayBounded) {
-  const Sketch s = svg(R"svg(<path d="M 0 0 A 1e300 1e300 0 0 1 1 0"/><circle r="1e300"/>)svg");
+  const Sketch s = svg(R"svg(<path d="M 0 0 A 1e300 1e300 0 0 1 1 0"/><circle r="1e14"/>)svg");
   ASSERT_EQ(s.strokes.size(), 2u);
   EXPECT_LT((s.strokes[0].points.back() - Vec2(1, 0)).norm(), kExact);
   EXPECT_LE(s.strokes[1].points.size(), 4097u);
+  // A circle of radius 1e300 has points beyond 1e15 px on the page: an error now.
+  expectSvgError("<svg><circle r=\"1e300\"/></svg>",
+                 "circle 'circle1' (line 1): a point lies beyond");
 }
 
 // Regression (found by fuzz_svg under UBSan): an arc of a hugely eccentric ellipse (rx = 1.2e94,
