@@ -5,7 +5,7 @@ find_package(Ceres CONFIG REQUIRED)
 find_package(pugixml CONFIG REQUIRED)
 
 superclothoid_library(fitting
-  SOURCES src/sketch_json.cpp src/svg.cpp src/svg_path.cpp src/svg_style.cpp src/preprocess.cpp
+  SOURCES src/sketch_json.cpp src/svg.cpp src/svg_path.cpp src/svg_style.cpp src/svg_page.cpp src/preprocess.cpp
           src/tangent_sweep.cpp src/curve_jacobian.cpp src/foot_projection.cpp src/spline_cost.cpp
           src/levenberg_marquardt.cpp src/angle_segmentation.cpp src/spline_fit.cpp src/fit.cpp
   DEPS superclothoid::geometry

@@ -89,6 +89,10 @@ class SvgReader {
       if (n.type() == pugi::node_element) {
         const std::string id = n.attribute("id").value();
         if (!id.empty()) ids_.emplace(id, n);
+        if (localName(n) == "style")
+          for (pugi::xml_node t = n.first_child(); t; t = t.next_sibling())
+            if (t.type() == pugi::node_pcdata || t.type() == pugi::node_cdata)
+              sheet_.add(t.value());
       }
       if (n.first_child()) {
         n = n.first_child();
@@ -98,9 +102,15 @@ class SvgReader {
       n = n == root ? pugi::xml_node() : n.next_sibling();
     }
     Frame frame;
-    frame.xf = page(root);
     const std::string where = "svg (line " + std::to_string(lineOf(root)) + ")";
-    const Declarations props = declarations(root);
+    const Page pg = readPage(ctx_, root, where);
+    frame.xf = pg.canvas;
+    sketch_.width = pg.width;
+    sketch_.height = pg.height;
+    sketch_.pixelsPerUnit = pg.pixelsPerUnit;
+    viewport_ = pg.viewport;
+    diagonal_ = pg.viewport.norm() / std::sqrt(2.0);  // SVG 1.1 section 7.10
+    const Declarations props = declarations(root, &sheet_);
     frame.style = cascade(ctx_, props, Style{}, where, gradientLookup(), diagonal_);
     frame.role = role(root, where);
     if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
@@ -121,7 +131,7 @@ class SvgReader {
   }
   int lineOf(const pugi::xml_node& node) const { return lineOf(node.offset_debug()); }
 
-  // ---- the page ---------------------------------------------------------------------------
+  // ---- the page colour --------------------------------------------------------------------
 
   void pageColour(const std::string& value, const pugi::xml_node& node) {
     const auto c = parseColour(value);
@@ -130,92 +140,6 @@ class SvgReader {
           "sodipodi:namedview (line " + std::to_string(lineOf(node)) + ") attribute pagecolor",
           "unknown colour '" + value + "'");
     sketch_.pageColor = c->hex;
-  }
-
-  // The root's width, height, viewBox and preserveAspectRatio: user units -> page px.
-  Affine page(const pugi::xml_node& root) {
-    const std::string where = "svg (line " + std::to_string(lineOf(root)) + ")";
-    // A percentage (of a viewport the file does not give) leaves the size unknown.
-    auto size = [&](const char* name) -> std::optional<double> {
-      const pugi::xml_attribute a = root.attribute(name);
-      const std::string value = a.value();
-      if (!a || value.find('%') != std::string::npos || value.empty()) return std::nullopt;
-      const double v = ctx_.length(value, where + " attribute " + name);
-      if (v < 0.0 || v > kMaxPagePx)
-        ctx_.fail(where + " attribute " + name, "must be >= 0 and <= 1e15");
-      return v > 0.0 ? std::optional<double>(v) : std::nullopt;
-    };
-    std::optional<double> width = size("width"), height = size("height");
-    Affine canvas;
-    const pugi::xml_attribute vbAttr = root.attribute("viewBox");
-    if (!vbAttr) {
-      sketch_.width = width.value_or(0.0);
-      sketch_.height = height.value_or(0.0);
-      viewport_ = Vec2(sketch_.width, sketch_.height);
-      diagonal_ = viewport_.norm() / std::sqrt(2.0);
-      return canvas;
-    }
-    const std::vector<double> v = ctx_.numberList(vbAttr.value(), where + " attribute viewBox");
-    if (v.size() != 4 || !(v[2] > 0.0) || !(v[3] > 0.0))
-      ctx_.fail(where + " attribute viewBox",
-                "expected 4 numbers 'min-x min-y width height' with width, height > 0");
-    if (!width && !height) {
-      width = v[2];
-      height = v[3];
-    } else if (!width) {
-      width = *height * v[2] / v[3];
-    } else if (!height) {
-      height = *width * v[3] / v[2];
-    }
-    double sx = *width / v[2], sy = *height / v[3];
-    Vec2 offset(0, 0);
-    // SVG 1.1 section 7.8: "[defer] <align> [meet | slice]", default xMidYMid meet.
-    std::string align = "xmidymid", fit = "meet";
-    {
-      std::string par = root.attribute("preserveAspectRatio").value();
-      std::transform(par.begin(), par.end(), par.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      std::vector<std::string> words;
-      std::string word;
-      for (char c : par + " ") {
-        if (std::isspace(static_cast<unsigned char>(c))) {
-          if (!word.empty() && word != "defer") words.push_back(word);
-          word.clear();
-        } else {
-          word += c;
-        }
-      }
-      if (!words.empty()) align = words[0];
-      if (words.size() > 1) fit = words[1];
-      static const std::set<std::string> kAligns = {"none",     "xminymin", "xmidymin", "xmaxymin",
-                                                    "xminymid", "xmidymid", "xmaxymid", "xminymax",
-                                                    "xmidymax", "xmaxymax"};
-      if (!kAligns.count(align) || (fit != "meet" && fit != "slice") || words.size() > 2)
-        ctx_.fail(where + " attribute preserveAspectRatio",
-                  "expected none or xMinYMin ... xMaxYMax, then meet or slice, got '" +
-                      std::string(root.attribute("preserveAspectRatio").value()) + "'");
-    }
-    if (align != "none") {
-      const double s = fit == "meet" ? std::min(sx, sy) : std::max(sx, sy);
-      sx = sy = s;
-      const double freeX = *width - v[2] * s, freeY = *height - v[3] * s;
-      const std::string ax = align.substr(1, 3), ay = align.substr(5, 3);
-      offset = Vec2(ax == "min"   ? 0.0
-                    : ax == "mid" ? freeX / 2
-                                  : freeX,
-                    ay == "min"   ? 0.0
-                    : ay == "mid" ? freeY / 2
-                                  : freeY);
-    }
-    canvas.a = Eigen::DiagonalMatrix<double, 2>(sx, sy);
-    canvas.b = offset - Vec2(v[0] * sx, v[1] * sy);
-    sketch_.width = *width;
-    sketch_.height = *height;
-    // With preserveAspectRatio="none" the two scales differ: their geometric mean.
-    sketch_.pixelsPerUnit = std::sqrt(sx * sy);
-    viewport_ = Vec2(v[2], v[3]);
-    diagonal_ = viewport_.norm() / std::sqrt(2.0);  // SVG 1.1 section 7.10
-    return canvas;
   }
 
   // ---- style helpers ----------------------------------------------------------------------
@@ -231,19 +155,21 @@ class SvgReader {
         double rgb[3] = {0, 0, 0}, alpha = 0.0;
         int stops = 0;
         for (pugi::xml_node s = g.child("stop"); s; s = s.next_sibling("stop")) {
-          const Declarations props = declarations(s);
+          const Declarations props = declarations(s, &sheet_);
+          const std::string where = briefly(s);
           PaintValue c{PaintValue::Kind::Colour, "#000000", 1.0};
-          if (auto it = props.find("stop-color"); it != props.end())
-            if (auto parsed = parseColour(it->second.value);
-                parsed && parsed->kind == PaintValue::Kind::Colour)
-              c = *parsed;
-          double opacity = c.alpha;
-          if (auto it = props.find("stop-opacity"); it != props.end()) {
-            double v = 1.0;
-            std::size_t pos = 0;
-            if (ctx_.scanNumber(it->second.value, pos, v, "stop-opacity"))
-              opacity *= std::clamp(v, 0.0, 1.0);
+          if (auto it = props.find("stop-color"); it != props.end()) {
+            const auto parsed = parseColour(it->second.value);
+            if (!parsed)
+              ctx_.fail(describeProperty(where, props, "stop-color"),
+                        "unknown colour '" + it->second.value + "'");
+            if (parsed->kind == PaintValue::Kind::Colour) c = *parsed;  // currentColor: black
           }
+          double opacity = c.alpha;
+          if (auto it = props.find("stop-opacity"); it != props.end())
+            opacity *=
+                ctx_.length(it->second.value, describeProperty(where, props, "stop-opacity"), 1.0);
+          opacity = std::clamp(opacity, 0.0, 1.0);
           for (int k = 0; k < 3; ++k) rgb[k] += std::stoi(c.hex.substr(1 + 2 * k, 2), nullptr, 16);
           alpha += opacity;
           ++stops;
@@ -312,6 +238,13 @@ class SvgReader {
         return name + "~" + std::to_string(k);
   }
 
+  // "path 'stem' (line 12)" before the element's ordinal is known.
+  std::string briefly(const pugi::xml_node& node) const {
+    const std::string id = node.attribute("id").value();
+    return localName(node) + (id.empty() ? "" : " '" + id + "'") + " (line " +
+           std::to_string(lineOf(node)) + ")";
+  }
+
   // ---- the walk ---------------------------------------------------------------------------
 
   void children(const pugi::xml_node& node, const Frame& frame, int depth) {
@@ -328,17 +261,25 @@ class SvgReader {
 
   void element(const pugi::xml_node& node, const Frame& parent, int depth, bool referenced) {
     if (depth > kMaxDepth)
-      ctx_.fail(node.name(), "elements nested deeper than " + std::to_string(kMaxDepth));
+      ctx_.fail(briefly(node), "elements nested deeper than " + std::to_string(kMaxDepth));
     if (++visits_ > kMaxElementVisits)
-      ctx_.fail(node.name(), "more than " + std::to_string(kMaxElementVisits) +
-                                 " elements to draw (use clones included)");
+      ctx_.fail(briefly(node), "more than " + std::to_string(kMaxElementVisits) +
+                                   " elements to draw (use clones included)");
     if (isEditorElement(node)) return;
     const std::string tag = localName(node);
-    static const char* kSkipped[] = {
-        "defs",   "clipPath", "mask",          "marker", "pattern",        "metadata",
-        "title",  "desc",     "style",         "script", "linearGradient", "radialGradient",
-        "filter", "image",    "foreignObject", "tspan",  "textPath",       "stop"};
+    static const char* kSkipped[] = {"defs",    "clipPath", "mask",           "marker",
+                                     "pattern", "metadata", "title",          "desc",
+                                     "style",   "script",   "linearGradient", "radialGradient",
+                                     "filter",  "tspan",    "textPath",       "stop"};
     if (std::find(std::begin(kSkipped), std::end(kSkipped), tag) != std::end(kSkipped)) return;
+    // Drawn content the sketch cannot hold: said in the hidden list, not silently dropped.
+    if (tag == "image" || tag == "foreignObject" || tag == "flowRoot") {
+      sketch_.hidden.push_back(briefly(node) + ": " +
+                               (tag == "flowRoot" ? "flowed text is not read (Inkscape: Text > "
+                                                    "Convert to Text)"
+                                                  : tag + " is not read"));
+      return;
+    }
     if (tag == "symbol" && !referenced) return;  // symbols are drawn only through <use>
     // Who this is: its own origin (for messages), and the origin its strokes carry.
     const std::string id = node.attribute("id").value();
@@ -367,7 +308,7 @@ class SvgReader {
       if (!frame.xf.a.allFinite() || !frame.xf.b.allFinite())
         ctx_.fail(where + " attribute transform", "is not finite once composed with its groups'");
     }
-    const Declarations props = declarations(node);
+    const Declarations props = declarations(node, &sheet_);
     frame.style = cascade(ctx_, props, parent.style, where, gradientLookup(), diagonal_);
     if (auto r = role(node, where)) frame.role = r;
     if (frame.hiddenBy.empty())
@@ -552,7 +493,7 @@ class SvgReader {
           out += c.value();
         } else if (c.type() == pugi::node_element &&
                    (localName(c) == "tspan" || localName(c) == "textPath")) {
-          const Declarations props = declarations(c);
+          const Declarations props = declarations(c, &sheet_);
           if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
             continue;
           collect(c, out);
@@ -567,7 +508,7 @@ class SvgReader {
       if (c.type() != pugi::node_element) continue;
       const std::string tag = localName(c);
       if (tag != "tspan" && tag != "textPath") continue;
-      const Declarations props = declarations(c);
+      const Declarations props = declarations(c, &sheet_);
       if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
         continue;
       const bool newLine =
@@ -625,6 +566,7 @@ class SvgReader {
   std::map<std::string, pugi::xml_node> ids_;
   std::map<std::string, int> counts_;
   std::set<std::string> names_;
+  StyleSheet sheet_;
   std::vector<pugi::xml_node> active_;  // <use> targets being drawn (recursion guard)
   Vec2 viewport_{0, 0};                 // user units, for percentages
   double diagonal_ = 0.0;

@@ -71,6 +71,16 @@ class Context {
   std::size_t total_ = 0;
 };
 
+// ---- the page (svg_page.cpp) ------------------------------------------------------------
+
+struct Page {
+  Affine canvas;                     // user units -> page px
+  double width = 0.0, height = 0.0;  // page px, 0 when unknown
+  double pixelsPerUnit = 1.0;
+  Vec2 viewport{0, 0};  // user units: what percentages refer to
+};
+Page readPage(const Context& ctx, const pugi::xml_node& root, const std::string& where);
+
 // ---- flattening (svg_path.cpp) ----------------------------------------------------------
 
 struct Subpath {
@@ -129,7 +139,31 @@ struct Declaration {
   bool inStyle = false;  // from style="..." (for messages: "style fill" or "attribute fill")
 };
 using Declarations = std::map<std::string, Declaration>;
-Declarations declarations(const pugi::xml_node& node);
+
+// The rules of the document's <style> elements (CSS 2.1) with simple selectors: a type or
+// `*`, classes and an id (`path`, `.st0`, `#stem`, `g.leaf`, lists with commas). Rules with
+// other selectors (combinators, attributes, pseudo-classes) and @-rules are left out.
+class StyleSheet {
+ public:
+  void add(std::string_view css);
+  // Adds the declarations of the matching rules to `props`, by specificity, then in order.
+  void apply(const pugi::xml_node& node, Declarations& props) const;
+  std::size_t size() const { return rules_.size(); }
+
+ private:
+  struct Rule {
+    std::string tag;  // "" or "*": any
+    std::vector<std::string> classes;
+    std::string id;
+    int specificity = 0;  // CSS 2.1 section 6.4.3: 100 per id, 10 per class, 1 per type
+    int order = 0;
+    std::vector<std::pair<std::string, std::string>> declarations;
+  };
+  std::vector<Rule> rules_;
+};
+
+// Presentation attributes < the style sheet's rules < the style attribute.
+Declarations declarations(const pugi::xml_node& node, const StyleSheet* sheet = nullptr);
 // "path 'x' (line 3) attribute fill" or "path 'x' (line 3) style fill".
 std::string describeProperty(const std::string& where, const Declarations& props,
                              const std::string& name);

@@ -118,7 +118,114 @@ std::optional<PaintValue> parseColour(std::string_view text) {
   return std::nullopt;
 }
 
-Declarations declarations(const pugi::xml_node& node) {
+namespace {
+
+// "a: b; c: d" -> [(a, b), (c, d)], names in lower case, !important dropped.
+std::vector<std::pair<std::string, std::string>> declarationList(std::string_view text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::stringstream in{std::string(text)};
+  std::string decl;
+  while (std::getline(in, decl, ';')) {
+    const auto colon = decl.find(':');
+    if (colon == std::string::npos) continue;
+    std::string value = trim(decl.substr(colon + 1));
+    if (const auto bang = value.find("!important"); bang != std::string::npos)
+      value = trim(value.substr(0, bang));
+    out.emplace_back(lower(trim(decl.substr(0, colon))), value);
+  }
+  return out;
+}
+
+}  // namespace
+
+void StyleSheet::add(std::string_view css) {
+  std::string text(css);
+  for (auto open = text.find("/*"); open != std::string::npos; open = text.find("/*", open)) {
+    const auto close = text.find("*/", open + 2);
+    text.erase(open, close == std::string::npos ? std::string::npos : close + 2 - open);
+  }
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const auto open = text.find('{', pos);
+    if (open == std::string::npos) break;
+    // The block, to its matching brace (an @media block holds rules of its own).
+    std::size_t close = open + 1;
+    int depth = 1;
+    for (; close < text.size(); ++close) {
+      depth += text[close] == '{' ? 1 : text[close] == '}' ? -1 : 0;
+      if (depth == 0) break;
+    }
+    const std::string prelude = trim(std::string_view(text).substr(pos, open - pos));
+    const std::string body = text.substr(open + 1, close - open - 1);
+    pos = close + 1;
+    if (prelude.empty() || prelude[0] == '@') continue;
+    const auto decls = declarationList(body);
+    std::stringstream selectors(prelude);
+    std::string selector;
+    while (std::getline(selectors, selector, ',')) {
+      selector = trim(selector);
+      if (selector.empty() || selector.find_first_of(" \t\r\n>+~[]:()") != std::string::npos)
+        continue;  // not a simple selector
+      Rule rule;
+      std::size_t i = 0;
+      auto name = [&] {
+        const std::size_t start = i;
+        while (i < selector.size() && selector[i] != '.' && selector[i] != '#') ++i;
+        return selector.substr(start, i - start);
+      };
+      rule.tag = name();
+      if (!rule.tag.empty() && rule.tag != "*") rule.specificity += 1;
+      bool valid = true;
+      while (i < selector.size()) {
+        const char kind = selector[i++];
+        const std::string part = name();
+        if (part.empty()) valid = false;
+        if (kind == '.') {
+          rule.classes.push_back(part);
+          rule.specificity += 10;
+        } else {
+          if (!rule.id.empty()) valid = false;
+          rule.id = part;
+          rule.specificity += 100;
+        }
+      }
+      if (!valid) continue;
+      rule.order = static_cast<int>(rules_.size());
+      rule.declarations = decls;
+      rules_.push_back(std::move(rule));
+    }
+  }
+}
+
+void StyleSheet::apply(const pugi::xml_node& node, Declarations& props) const {
+  if (rules_.empty()) return;
+  std::string tag = node.name();
+  if (const auto colon = tag.find(':'); colon != std::string::npos) tag = tag.substr(colon + 1);
+  std::vector<std::string> classes;
+  {
+    std::stringstream in(node.attribute("class").value());
+    std::string c;
+    while (in >> c) classes.push_back(c);
+  }
+  const std::string id = node.attribute("id").value();
+  std::vector<const Rule*> matching;
+  for (const Rule& rule : rules_) {
+    if (!rule.tag.empty() && rule.tag != "*" && rule.tag != tag) continue;
+    if (!rule.id.empty() && rule.id != id) continue;
+    if (!std::all_of(rule.classes.begin(), rule.classes.end(), [&](const std::string& c) {
+          return std::find(classes.begin(), classes.end(), c) != classes.end();
+        }))
+      continue;
+    matching.push_back(&rule);
+  }
+  std::stable_sort(matching.begin(), matching.end(), [](const Rule* a, const Rule* b) {
+    return a->specificity != b->specificity ? a->specificity < b->specificity : a->order < b->order;
+  });
+  for (const Rule* rule : matching)
+    for (const auto& [name, value] : rule->declarations) props[name] = {value, true};
+}
+
+Declarations declarations(const pugi::xml_node& node, const StyleSheet* sheet) {
   static const char* kProperties[] = {"fill",           "fill-opacity",    "fill-rule",
                                       "stroke",         "stroke-width",    "stroke-opacity",
                                       "stroke-linecap", "stroke-linejoin", "stroke-miterlimit",
@@ -129,18 +236,9 @@ Declarations declarations(const pugi::xml_node& node) {
   Declarations props;
   for (const char* name : kProperties)
     if (auto a = node.attribute(name)) props[name] = {trim(a.value()), false};
-  if (auto a = node.attribute("style")) {
-    std::stringstream in(a.value());
-    std::string decl;
-    while (std::getline(in, decl, ';')) {
-      const auto colon = decl.find(':');
-      if (colon == std::string::npos) continue;
-      std::string value = trim(decl.substr(colon + 1));
-      if (const auto bang = value.find("!important"); bang != std::string::npos)
-        value = trim(value.substr(0, bang));
-      props[lower(trim(decl.substr(0, colon)))] = {value, true};
-    }
-  }
+  if (sheet) sheet->apply(node, props);
+  if (auto a = node.attribute("style"))
+    for (const auto& [name, value] : declarationList(a.value())) props[name] = {value, true};
   return props;
 }
 

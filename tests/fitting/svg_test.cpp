@@ -226,6 +226,32 @@ TEST(SvgPaint, BadValuesAreErrorsNamingTheElementAndProperty) {
       std::string::npos);
 }
 
+// Illustrator's exports style by class: <style> rules with simple selectors, between the
+// presentation attributes and the style attribute (CSS 2.1 section 6.4).
+TEST(SvgPaint, StyleSheetRulesBySpecificity) {
+  const Sketch s = svg(R"svg(<defs><style type="text/css"><![CDATA[
+      /* comment { fill: red } */
+      .st0 { fill: none; stroke: #112233; stroke-width: 2 }
+      path.st1, #special { stroke: red }
+      #special { stroke: blue }
+      .st1 { stroke: green; stroke-width: 5 }
+      g .st0, a:hover, [x] { stroke: magenta }
+      @media print { .st0 { stroke: yellow } }
+      * { stroke-linecap: round }
+    ]]></style></defs>
+    <path class="st0" d="M 0 0 L 1 1" stroke="black"/>
+    <path class="st0 st1" d="M 0 0 L 1 1"/>
+    <path id="special" class="st1" d="M 0 0 L 1 1" style="stroke-width: 7"/>)svg");
+  ASSERT_EQ(s.strokes.size(), 3u);
+  EXPECT_EQ(s.strokes[0].color, "#112233");  // the rule beats the presentation attribute
+  EXPECT_FALSE(s.strokes[0].paint.fill.has_value());
+  EXPECT_EQ(s.strokes[0].paint.cap, LineCap::Round);
+  EXPECT_EQ(s.strokes[1].color, "#ff0000");  // path.st1 (11) beats .st1 (10), written later
+  EXPECT_EQ(s.strokes[1].width, 5.0);
+  EXPECT_EQ(s.strokes[2].color, "#0000ff");  // #special (100), the later of the two
+  EXPECT_EQ(s.strokes[2].width, 7.0);        // the style attribute wins
+}
+
 // ---- 3. hidden elements -------------------------------------------------------------------
 
 TEST(SvgHidden, HiddenElementsAreLeftOutAndListed) {
@@ -246,7 +272,8 @@ TEST(SvgHidden, HiddenElementsAreLeftOutAndListed) {
 <path id="role" d="M 0 0 L 1 1" stroke="red" data-role="hidden"/>
 <defs><path id="in-defs" d="M 0 0 L 1 1" stroke="red"/></defs>
 <symbol><path id="in-symbol" d="M 0 0 L 1 1" stroke="red"/></symbol>
-<path id="collapse" d="M 0 0 L 1 1" stroke="red" style="visibility:collapse"/>)svg");
+<path id="collapse" d="M 0 0 L 1 1" stroke="red" style="visibility:collapse"/>
+<image href="cat.png" width="5" height="5"/><flowRoot id="flow"/>)svg");
   ASSERT_EQ(s.strokes.size(), 2u);
   EXPECT_EQ(s.strokes[0].name, "shown");
   EXPECT_EQ(s.strokes[1].name, "visible-again");
@@ -262,7 +289,9 @@ TEST(SvgHidden, HiddenElementsAreLeftOutAndListed) {
       "transparent)",
       "line 'fill-only' (line 14): nothing to paint (a line without a stroke)",
       "path 'role' (line 15): data-role hidden",
-      "path 'collapse' (line 18): visibility:collapse"};
+      "path 'collapse' (line 18): visibility:collapse",
+      "image (line 19): image is not read",
+      "flowRoot 'flow' (line 19): flowed text is not read (Inkscape: Text > Convert to Text)"};
   EXPECT_EQ(s.hidden, expected);
 }
 
