@@ -526,19 +526,23 @@ class SvgReader {
       }
       collect(c, lines.back().chars);
     }
-    const Paint look = paint(frame.style, frame.xf, where);
-    const std::string why = hiddenReason(frame, look, true);
-    if (!why.empty()) {
-      sketch_.hidden.push_back(where + ": " + why);
-      return;
-    }
-    const int order = order_++;
+    // A line is hidden as an element is (Inkscape often puts the fill on the tspans); the
+    // text is listed as hidden when every line with characters is.
+    std::string why;
+    std::vector<SketchText> shown;
     const Vec2 xAxis = frame.xf.a.col(0);
     for (const Line& line : lines) {
       SketchText out;
       out.text = collapseSpace(line.chars);
       if (!out.text.empty() && out.text.front() == ' ') out.text.erase(0, 1);
       if (out.text.empty()) continue;
+      Frame lineFrame = frame;
+      lineFrame.style = line.style;
+      out.paint = paint(line.style, frame.xf, where);
+      if (const std::string reason = hiddenReason(lineFrame, out.paint, true); !reason.empty()) {
+        if (why.empty()) why = reason;
+        continue;
+      }
       out.position = frame.xf(line.at);
       if (!out.position.allFinite() || out.position.cwiseAbs().maxCoeff() > kMaxPagePx)
         ctx_.fail(where + " attribute x", "the position lies beyond 1e15 px on the page");
@@ -550,13 +554,18 @@ class SvgReader {
       out.bold = line.style.bold;
       out.italic = line.style.italic;
       out.anchor = line.style.anchor;
-      Frame lineFrame = frame;
-      lineFrame.style = line.style;
-      out.paint = paint(line.style, frame.xf, where);
       out.role = frame.role;
       out.origin = origin;
+      shown.push_back(std::move(out));
+    }
+    if (shown.empty()) {
+      if (!why.empty()) sketch_.hidden.push_back(where + ": " + why);
+      return;
+    }
+    const int order = order_++;
+    for (SketchText& out : shown) {
       out.order = order;
-      if (hiddenReason(lineFrame, out.paint, true).empty()) sketch_.texts.push_back(std::move(out));
+      sketch_.texts.push_back(std::move(out));
     }
   }
 

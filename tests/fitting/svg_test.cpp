@@ -428,8 +428,15 @@ TEST(SvgText, LinesPositionsFontsAndFill) {
     <tspan sodipodi:role="line" x="5" y="32"></tspan>
   </text>
 </g>
-<text x="1" y="2" font-weight="300" font-style="oblique">plain <tspan dx="3">words</tspan></text>)svg");
-  ASSERT_EQ(s.texts.size(), 3u);
+<text x="1" y="2" font-weight="300" font-style="oblique">plain <tspan dx="3">words</tspan></text>
+<text id="fill-on-lines" style="fill:none"><tspan sodipodi:role="line" y="5" style="fill:#0000ff">blue</tspan>
+  <tspan sodipodi:role="line" y="9" visibility="hidden">hidden</tspan></text>
+<text id="all-hidden" fill="none"><tspan y="1">a</tspan><tspan y="2" fill-opacity="0">b</tspan></text>)svg");
+  ASSERT_EQ(s.texts.size(), 4u);
+  EXPECT_EQ(s.texts[3].text, "blue");
+  EXPECT_EQ(s.texts[3].paint.fill, "#0000ff");
+  EXPECT_EQ(s.hidden, std::vector<std::string>{"text 'all-hidden' (line 14): nothing to paint (no "
+                                               "fill and no stroke, or both transparent)"});
   const SketchText& a = s.texts[0];
   EXPECT_EQ(a.text, "Hello big world");
   const double c = std::cos(std::numbers::pi / 6), sn = std::sin(std::numbers::pi / 6);
