@@ -31,7 +31,9 @@ std::string fieldError(const char* field, const std::string& expected, double go
 
 struct PieceFit {
   AngleBasisCurve curve;
-  double rms = 0.0, max = 0.0;
+  // RMS and max of the raw points' distances to the curve; the curve's largest distance to
+  // the raw polyline; max is the larger of the two maxima (the Hausdorff distance).
+  double rms = 0.0, max = 0.0, maxPoint = 0.0, maxCurve = 0.0;
   double target = 0.0;  // the RMS model selection aimed at (input units)
   bool metTarget = true;
   // Missed the target with a fit whose solve stopped at the iteration limit (or failed): the
@@ -176,6 +178,41 @@ std::vector<Vec2> runMeans(const std::vector<Vec2>& raw, int count, double* run)
   return out;
 }
 
+// Chords from a corner to the ends of a window shorter than the stroke's own, relative to it.
+constexpr double kStraightLegs = 0.9;
+
+// The curve is sampled every kCurveSampleSpacing tolerances for its distance to the input
+// polyline: the reported maximum is then within 0.05 tolerance of the supremum.
+constexpr double kCurveSampleSpacing = 0.1;
+
+// A sparse piece's points with points added along its long edges: an edge longer than 4 times
+// the piece's spacing h (the larger of its median edge and its length over `count`) is split
+// into parts of at most h. A long edge among short ones is straight in the drawing (a side of
+// a polygon, a line of an SVG path); without points along it nothing keeps the curve from
+// bulging between its ends. Adds at most `count` points; a piece of even edges is unchanged.
+std::vector<Vec2> splitLongEdges(const std::vector<Vec2>& raw, int count) {
+  if (raw.size() < 3) return raw;
+  std::vector<double> edges;
+  for (std::size_t i = 1; i < raw.size(); ++i) edges.push_back((raw[i] - raw[i - 1]).norm());
+  std::vector<double> sorted = edges;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  double total = 0.0;
+  for (double e : edges) total += e;
+  const double h = std::max(sorted[sorted.size() / 2], total / static_cast<double>(count));
+  if (!(h > 0.0)) return raw;
+  std::vector<Vec2> out{raw.front()};
+  for (std::size_t i = 1; i < raw.size(); ++i) {
+    if (edges[i - 1] > 4.0 * h) {
+      const int parts = static_cast<int>(std::ceil(edges[i - 1] / h));
+      for (int k = 1; k < parts; ++k)
+        out.push_back(raw[i - 1] + (raw[i] - raw[i - 1]) * (static_cast<double>(k) / parts));
+    }
+    out.push_back(raw[i]);
+  }
+  return out;
+}
+
 // Fit one corner-free piece in its own normalized frame: `raw` are its input points (the
 // errors are reported on them), `noise` the stroke's estimated noise level (the
 // model-selection floor).
@@ -196,7 +233,7 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
   bool average = false;
   std::vector<Vec2> samples;
   if (raw.size() <= static_cast<std::size_t>(count)) {
-    samples = raw;
+    samples = splitLongEdges(raw, count);
   } else {
     if (raw.size() >= 2 * static_cast<std::size_t>(count)) {
       samples = runMeans(raw, count, &run);
@@ -269,13 +306,18 @@ PieceFit fitPiece(const std::vector<Vec2>& raw, const FitOptions& options, bool 
                (best.end == SplineFitEnd::IterationLimit || best.end == SplineFitEnd::Failed);
   out.target = target * scale;
   out.end = best.end;
+  // The reported errors (docs/DESIGN.md, Fitting, 10): every raw point to its nearest point of
+  // the curve, and the curve to the raw polyline.
   const std::vector<double> d = pointDistances(out.curve, raw);
   double sum = 0.0;
   for (double v : d) {
     sum += v * v;
-    out.max = std::max(out.max, v);
+    out.maxPoint = std::max(out.maxPoint, v);
   }
   out.rms = std::sqrt(sum / static_cast<double>(d.size()));
+  out.maxCurve =
+      curveToPolylineDistance(out.curve, raw, kCurveSampleSpacing * options.tolerance).distance;
+  out.max = std::max(out.maxPoint, out.maxCurve);
   return out;
 }
 
@@ -348,14 +390,46 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
 
   // Corners, found on the denoised polyline; a closed stroke with corners is unrolled to start
   // at its first corner and split like an open one, its last piece joining its first.
+  //
+  // The window scales with the stroke (3% of its length), which hides corners closer together
+  // than it: the two ends of a thin shape's short side (a 300 x 5 rectangle) fall in one
+  // window, which sees one U-turn. So the corners are looked for at windows halving down to
+  // the finest the noise allows (15 sigma, and half the tolerance: a detail below it hardly
+  // changes the fit's error), finest first; a corner found with a wider window is kept where
+  // no corner found before lies within that window (the same corner, seen wider). Below the
+  // stroke's own window a corner must also have straight legs (chords of at least 0.9 of the
+  // window): where the noise exceeds the point spacing, short windows see the zigzag of the
+  // noise, whose polyline is much longer than its chords.
   auto findCorners = [&](const std::vector<Vec2>& pts, bool isClosed) {
     std::vector<int> found;
     if (!options.detectCorners || pts.size() < 3) return found;
-    const double len = cumulativeLength(pts).back();
+    const std::vector<double> s = cumulativeLength(pts);
+    const double len = s.back();
     const double window =
         std::min(std::max({0.03 * len, 15.0 * fit.noiseLevel, 2.0 * options.tolerance}), 0.2 * len);
-    return detectCorners(pts, window, options.cornerAngleDegrees * std::numbers::pi / 180.0,
-                         isClosed, fit.noiseLevel);
+    const double finest =
+        std::min(window, std::max(15.0 * fit.noiseLevel, 0.5 * options.tolerance));
+    std::vector<double> windows{window};
+    while (windows.back() > 2.0 * finest) windows.push_back(0.5 * windows.back());
+    if (windows.back() > finest) windows.push_back(finest);
+    const double closedLength = isClosed ? len + (pts.back() - pts.front()).norm() : 0.0;
+    for (auto w = windows.rbegin(); w != windows.rend(); ++w) {
+      std::vector<int> more;
+      const double legs = *w < window ? kStraightLegs : 0.0;
+      for (int c : detectCorners(pts, *w, options.cornerAngleDegrees * std::numbers::pi / 180.0,
+                                 isClosed, fit.noiseLevel, legs)) {
+        bool seen = false;
+        for (int f : found) {
+          double d = std::abs(s[static_cast<std::size_t>(c)] - s[static_cast<std::size_t>(f)]);
+          if (isClosed) d = std::min(d, closedLength - d);
+          seen = seen || d < *w;
+        }
+        if (!seen) more.push_back(c);
+      }
+      found.insert(found.end(), more.begin(), more.end());
+    }
+    std::sort(found.begin(), found.end());
+    return found;
   };
   Denoised smooth = denoise(points, clusterSpan);
   std::vector<int> corners = findCorners(smooth.points, closed);
@@ -402,6 +476,8 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
     record.curve = pf.curve;
     record.rmsError = pf.rms;
     record.maxError = pf.max;
+    fit.maxPointError = std::max(fit.maxPointError, pf.maxPoint);
+    fit.maxCurveError = std::max(fit.maxCurveError, pf.maxCurve);
     fit.segments += static_cast<int>(pf.curve.elementCount());
     fit.solverIterations += pf.iterations;
     fit.maxError = std::max(fit.maxError, pf.max);

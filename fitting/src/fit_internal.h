@@ -26,7 +26,10 @@ double estimateNoise(const std::vector<Vec2>& points);
 // exceeds `angle`, and stays above 0.8 `angle` with a third of the window (a corner is sharp;
 // a tight smooth bend is not), and the vertex stands more than 5 `noise` off the chord (more
 // than the noise could push it). Ends excluded for open strokes. Non-maximum suppressed.
+// With straightLegs > 0 the chords from the vertex to both window ends must also be at least
+// straightLegs times the window: legs that are straight at this scale, not noise that makes the
+// polyline longer than its chords.
 std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, double angle,
-                               bool closed, double noise = 0.0);
+                               bool closed, double noise = 0.0, double straightLegs = 0.0);
 
 }  // namespace sc::fitting::detail

@@ -162,31 +162,214 @@ std::vector<CurvePoint> projectFeet(const AngleBasisCurve& curve, const std::vec
   return out;
 }
 
+namespace {
+
+// Discs that cover the consecutive parts of a curve or a polyline (every point of part k lies
+// within radius of centre), and discs that cover kGroup consecutive discs of the level below,
+// up to a top level of at most kGroup: a nearest search descends only into discs that come
+// nearer than the best distance found so far (|p - centre| - radius is a lower bound of the
+// distance to what a disc covers), about log(n) discs per level for a point near the set.
+class DiscCover {
+ public:
+  void add(const Vec2& c, double r) {
+    centre_[0].push_back(c);
+    radius_[0].push_back(r);
+  }
+  void build() {
+    while (centre_.back().size() > kGroup) {
+      const std::vector<Vec2>& cs = centre_.back();
+      const std::vector<double>& rs = radius_.back();
+      std::vector<Vec2> up;
+      std::vector<double> ur;
+      for (std::size_t g = 0; g < cs.size(); g += kGroup) {
+        const std::size_t end = std::min(g + kGroup, cs.size());
+        Vec2 lo = cs[g], hi = cs[g];
+        for (std::size_t k = g; k < end; ++k) {
+          lo = lo.cwiseMin(cs[k]);
+          hi = hi.cwiseMax(cs[k]);
+        }
+        const Vec2 c = 0.5 * (lo + hi);
+        double r = 0.0;
+        for (std::size_t k = g; k < end; ++k) r = std::max(r, (cs[k] - c).norm() + rs[k]);
+        up.push_back(c);
+        ur.push_back(r);
+      }
+      centre_.push_back(std::move(up));
+      radius_.push_back(std::move(ur));
+    }
+  }
+  // visit(k) for every part k whose disc comes nearer to p than `best` (which visit may lower),
+  // until visit returns true.
+  template <class Visit>
+  void search(const Vec2& p, const double& best, Visit&& visit) const {
+    descend(centre_.size() - 1, 0, centre_.back().size(), p, best, visit);
+  }
+
+ private:
+  static constexpr std::size_t kGroup = 16;
+  template <class Visit>
+  bool descend(std::size_t level, std::size_t from, std::size_t to, const Vec2& p,
+               const double& best, Visit& visit) const {
+    for (std::size_t k = from; k < to; ++k) {
+      if ((p - centre_[level][k]).norm() - radius_[level][k] >= best) continue;
+      if (level == 0
+              ? visit(k)
+              : descend(level - 1, k * kGroup,
+                        std::min((k + 1) * kGroup, centre_[level - 1].size()), p, best, visit))
+        return true;
+    }
+    return false;
+  }
+  std::vector<std::vector<Vec2>> centre_{1};
+  std::vector<std::vector<double>> radius_{1};
+};
+
+// Squared distance of p to the segment [a, b].
+double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double dd = d.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).squaredNorm();
+}
+
+// The curve points at local abscissae u = length (k + frac) / counts[e], k = 0 .. counts[e] - 1,
+// of every element e, by one sweep of the tangent along each element (no Fresnel evaluation).
+std::vector<CurvePoint> sweepPoints(const AngleBasisCurve& curve,
+                                    const std::vector<std::size_t>& counts, double frac) {
+  std::vector<CurvePoint> out;
+  for (std::size_t e = 0; e < curve.elementCount(); ++e) {
+    const ClothoidElement& el = curve.element(e);
+    CurvePoint q{e, 0.0, el.start, el.tangent(0.0)};
+    for (std::size_t k = 0; k < counts[e]; ++k) {
+      const double u = el.length * (static_cast<double>(k) + frac) / static_cast<double>(counts[e]);
+      if (curve.model() == CurveModel::Polyline) {
+        q.r = el.start + u * q.t;
+      } else {
+        Moments m;
+        integrateTangent<false>(el, q.u, u, q.t, m);
+        q.r += m.t0;
+      }
+      q.u = u;
+      out.push_back(q);
+    }
+  }
+  return out;
+}
+
+// Parts per element for parts of at most `spacing` (at least one per element).
+std::vector<std::size_t> partCounts(const AngleBasisCurve& curve, double spacing) {
+  std::vector<std::size_t> counts;
+  for (double l : curve.lengths())
+    counts.push_back(
+        static_cast<std::size_t>(std::clamp(std::ceil(l / std::max(spacing, 1e-300)), 1.0, 1e7)));
+  return counts;
+}
+
+}  // namespace
+
 std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vector<Vec2>& points) {
   std::vector<double> out(points.size(), 0.0);
   if (points.empty()) return out;
-  const std::vector<double> s = cumulativeLength(points);
   const double total = curve.length();
-  const double scale = s.back() > 0.0 ? total / s.back() : 0.0;
+  // The curve in chunks of at most 1/256 of its length (at least one per element), each
+  // covered by the disc of half its length around its middle point (a curve point within arc
+  // length l / 2 of it is within distance l / 2).
+  const std::vector<std::size_t> counts = partCounts(curve, total / 256.0);
+  const std::vector<CurvePoint> middles = sweepPoints(curve, counts, 0.5);
+  DiscCover cover;
+  {
+    std::size_t k = 0;
+    for (std::size_t e = 0; e < counts.size(); ++e)
+      for (std::size_t j = 0; j < counts[e]; ++j, ++k)
+        cover.add(middles[k].r, 0.5 * curve.lengths()[e] / static_cast<double>(counts[e]));
+  }
+  cover.build();
+  auto foot = [&](const Vec2& p, const CurvePoint& from) {
+    return curve.model() == CurveModel::Polyline ? projectFoot(curve, p, from.s(curve), 12)
+                                                 : refineFoot(curve, p, from, 12);
+  };
   CurvePoint previous = pointAt(curve, 0.0);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    // From the previous foot (the points are in order); where the polyline parameter points
-    // elsewhere on the curve, from there too, and keep the nearer foot.
-    CurvePoint q = curve.model() == CurveModel::Polyline
-                       ? projectFoot(curve, points[i], previous.s(curve), 12)
-                       : refineFoot(curve, points[i], previous, 12);
-    double d = (q.r - points[i]).norm();
-    if (std::abs(s[i] * scale - q.s(curve)) > 0.02 * total) {
-      const CurvePoint b = projectFoot(curve, points[i], s[i] * scale, 12);
-      const double db = (b.r - points[i]).norm();
-      if (db < d) {
-        q = b;
-        d = db;
+    // First from the previous foot (the points are in order: usually the nearest), then from
+    // every chunk that could hold a nearer point: the global nearest point of the curve, so a
+    // point never counts as near the curve by its distance to some far part of it, nor as far
+    // from it when a foot search stopped at a local minimum (the far side of a thin shape).
+    CurvePoint q = foot(points[i], previous);
+    double best = (q.r - points[i]).norm();
+    // Distances within 1e-12 of the length are equal (rounding).
+    const double slack = 1e-12 * (total + points[i].cwiseAbs().maxCoeff());
+    double bound = best - slack;
+    cover.search(points[i], bound, [&](std::size_t k) {
+      const double atMiddle = (middles[k].r - points[i]).norm();
+      const CurvePoint c = foot(points[i], middles[k]);
+      const double d = (c.r - points[i]).norm();
+      if (std::min(d, atMiddle) < best) {
+        best = std::min(d, atMiddle);
+        q = d <= atMiddle ? c : middles[k];
+        bound = best - slack;
       }
-    }
-    out[i] = d;
+      return false;
+    });
+    out[i] = best;
     previous = q;
   }
+  return out;
+}
+
+CurveToPolyline curveToPolylineDistance(const AngleBasisCurve& curve,
+                                        const std::vector<Vec2>& points, double spacing) {
+  CurveToPolyline out;
+  if (points.empty()) return out;
+  const double total = curve.length();
+  constexpr double kMaxSamples = 20000.0;
+  out.spacing = std::max(spacing, total / kMaxSamples);
+  DiscCover cover;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k)
+    cover.add(0.5 * (points[k] + points[k + 1]), 0.5 * (points[k + 1] - points[k]).norm());
+  if (points.size() == 1) cover.add(points[0], 0.0);
+  cover.build();
+  std::size_t nearest = 0;  // the previous sample's nearest segment: a first upper bound
+  // The distance of r to the polyline, or an upper bound of it at most the maximum so far (then
+  // r cannot raise the maximum and the search ends).
+  auto distance = [&](const Vec2& r) {
+    if (points.size() == 1) return (r - points[0]).norm();
+    double best2 = segmentDistanceSquared(r, points[nearest], points[nearest + 1]);
+    double best = std::sqrt(best2);
+    if (best <= out.distance) return best;
+    cover.search(r, best, [&](std::size_t k) {
+      const double d2 = segmentDistanceSquared(r, points[k], points[k + 1]);
+      if (d2 < best2) {
+        best2 = d2;
+        best = std::sqrt(d2);
+        nearest = k;
+      }
+      return best <= out.distance;
+    });
+    return best;
+  };
+  // Along each element from its start, by steps of the tangent sweep: `spacing`, or longer
+  // where the curve is nearer the polyline than the largest distance so far, by that margin
+  // (the distance grows by at most the arc length moved, so no point skipped can exceed the
+  // maximum); then the curve's end.
+  for (std::size_t e = 0; e < curve.elementCount(); ++e) {
+    const ClothoidElement& el = curve.element(e);
+    CurvePoint q{e, 0.0, el.start, el.tangent(0.0)};
+    while (true) {
+      const double d = distance(q.r);
+      out.distance = std::max(out.distance, d);
+      const double u = q.u + std::max(out.spacing, out.distance - d);
+      if (!(u < el.length)) break;
+      if (curve.model() == CurveModel::Polyline) {
+        q.r = el.start + u * q.t;
+      } else {
+        Moments m;
+        integrateTangent<false>(el, q.u, u, q.t, m);
+        q.r += m.t0;
+      }
+      q.u = u;
+    }
+  }
+  out.distance = std::max(out.distance, distance(curve.nodePositions().back()));
   return out;
 }
 

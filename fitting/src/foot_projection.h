@@ -79,8 +79,22 @@ bool crossNode(const AngleBasisCurve& curve, double delta, CurvePoint& q, Moment
 std::vector<CurvePoint> projectFeet(const AngleBasisCurve& curve, const std::vector<Vec2>& points,
                                     const std::vector<double>& s, int iterations);
 
-// Distance of every point to the curve (foot by Newton from the polyline parameter), for
-// the reported errors.
+// Distance of every point to the curve: to its global nearest point (Newton from the previous
+// point's foot, then from every chunk of the curve, 1/256 of its length, whose covering disc
+// comes nearer), for the reported errors.
 std::vector<double> pointDistances(const AngleBasisCurve& curve, const std::vector<Vec2>& points);
+
+// The largest distance from the curve to the polyline `points` (to its segments), over samples
+// of the curve at most `spacing` apart in arc length (widened to a 20000th of the length), and
+// farther apart only where the distance is below the maximum by more than the gap. The
+// supremum over the whole curve is within spacing / 2 above it (the distance to a set is
+// 1-Lipschitz). With pointDistances it is the other half of the Hausdorff distance between the
+// fit and its input: a curve that passes every input point can still bulge between two of them.
+struct CurveToPolyline {
+  double distance = 0.0;
+  double spacing = 0.0;  // the samples' largest spacing where the bound is tight
+};
+CurveToPolyline curveToPolylineDistance(const AngleBasisCurve& curve,
+                                        const std::vector<Vec2>& points, double spacing);
 
 }  // namespace sc::fitting::detail

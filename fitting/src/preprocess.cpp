@@ -97,7 +97,7 @@ Vec2 pointAt(const std::vector<Vec2>& points, const std::vector<double>& s, doub
 }  // namespace
 
 std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, double angle,
-                               bool closed, double noise) {
+                               bool closed, double noise, double straightLegs) {
   std::vector<int> corners;
   const std::size_t n = points.size();
   if (n < 3 || !(window > 0.0)) return corners;
@@ -121,6 +121,8 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
     const Vec2& p = ring[i];
     const Vec2 a = pointAt(ring, s, s[i] - window);
     const Vec2 b = pointAt(ring, s, s[i] + window);
+    if (straightLegs > 0.0 && std::min((p - a).norm(), (b - p).norm()) < straightLegs * window)
+      continue;
     const double wide = std::abs(turnAngle(p - a, b - p));
     if (wide <= angle) continue;
     const Vec2 a3 = pointAt(ring, s, s[i] - window / 3.0);

@@ -45,7 +45,7 @@ struct FitOptions {
   // disables the noise floor).
   double noiseFactor = 1.25;
   // Points the stroke is resampled to before the least-squares fit (>= 8). The reported
-  // errors are always measured on every input point.
+  // errors are always measured on every input point and along the whole curve.
   int fitPoints = 64;
   // Levenberg-Marquardt steps per solve (>= 1).
   int maxIterations = 40;
@@ -70,8 +70,16 @@ struct StrokeFit {
   std::string message;              // why it was skipped, missed the tolerance or did not converge
   std::vector<CurveRecord> pieces;  // joinedTo is relative to this vector (piece index)
   double noiseLevel = 0.0;          // estimated standard deviation of the input's noise
-  double rmsError = 0.0;            // over all pieces and input points (input units)
+  // The errors (input units; docs/DESIGN.md, Fitting, 10). rmsError: over every input point,
+  // its distance to the nearest point of its piece's curve. maxError: the Hausdorff distance
+  // between the fit and the input, the larger of maxPointError (the farthest input point from
+  // its curve) and maxCurveError (the farthest point of a curve, sampled every 0.1 tolerance,
+  // from its piece's input polyline: a curve that passes every input point but bulges between
+  // two of them shows here).
+  double rmsError = 0.0;
   double maxError = 0.0;
+  double maxPointError = 0.0;
+  double maxCurveError = 0.0;
   int segments = 0;          // total elements over all pieces
   int solverIterations = 0;  // Levenberg-Marquardt steps summed over all solves
 };
