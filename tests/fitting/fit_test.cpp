@@ -2,9 +2,11 @@
 // Euler spirals, closed curves, corners and degenerate inputs.
 #include "superclothoid/fitting/fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -350,6 +352,190 @@ TEST(Convergence, FitSplineSaysHowItsSolveEnded) {
   EXPECT_EQ(cut.end, fitting::detail::SplineFitEnd::IterationLimit);
   EXPECT_FALSE(cut.converged());
   EXPECT_GT(cut.rms, converged.rms);
+}
+
+// ---- thin closed shapes and the reported errors ------------------------------------------
+
+// Brute force, the independent truth of the reported errors: curves sampled every
+// kBruteSpacing px of arc length, distances to the samples (or, for a polyline, to its
+// segments in closed form). A point's distance to the samples exceeds its distance to the
+// curve by at most kBruteSpacing / 2 (the nearest curve point is within half a spacing of a
+// sample); the largest distance of the samples to a set falls short of the curve's by at most
+// as much (the distance to a set is 1-Lipschitz).
+constexpr double kBruteSpacing = 0.01;
+
+std::vector<Vec2> samplesEvery(const AngleBasisCurve& c, double spacing) {
+  return c.sample(static_cast<std::size_t>(std::ceil(c.length() / spacing)) + 1);
+}
+
+double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (a + t * d - p).norm();
+}
+
+double polylineDistance(const Vec2& p, const std::vector<Vec2>& polyline) {
+  double best = 1e300;
+  for (std::size_t k = 0; k + 1 < polyline.size(); ++k)
+    best = std::min(best, segmentDistance(p, polyline[k], polyline[k + 1]));
+  return best;
+}
+
+double nearestSample(const Vec2& p, const std::vector<Vec2>& samples) {
+  double best = 1e300;
+  for (const Vec2& q : samples) best = std::min(best, (q - p).squaredNorm());
+  return std::sqrt(best);
+}
+
+// A w x h rectangle turned by `angle` about its first corner `at`, as its 4 corners and the
+// first again (closed), optionally with points every `spacing` px along its sides.
+std::vector<Vec2> rectangle(double w, double h, const Vec2& at, double angle,
+                            double spacing = 0.0) {
+  const Vec2 u(std::cos(angle), std::sin(angle)), v(-std::sin(angle), std::cos(angle));
+  const std::vector<Vec2> corners = {at, at + w * u, at + w * u + h * v, at + h * v, at};
+  if (!(spacing > 0.0)) return corners;
+  std::vector<Vec2> out;
+  for (std::size_t k = 0; k + 1 < corners.size(); ++k) {
+    const int parts = static_cast<int>(std::ceil((corners[k + 1] - corners[k]).norm() / spacing));
+    for (int i = 0; i < parts; ++i)
+      out.push_back(corners[k] + (corners[k + 1] - corners[k]) * (double(i) / parts));
+  }
+  out.push_back(corners.front());
+  return out;
+}
+
+// The issue's thin shapes: a 300 x 5 rectangle, a 300 x 2 one and the first turned by 30
+// degrees, as 4 vertices (an SVG <rect> or <polygon>) and with a point every px. Each is fitted
+// along its outline: 4 pieces joined at 4 right-angle corners, within the tolerance of the
+// exact outline in both directions (the Hausdorff distance), and so reported.
+TEST(ThinShapes, FittedAlongTheOutlineWithFourCorners) {
+  struct Shape {
+    double w, h, angle;
+  };
+  const std::vector<Shape> shapes = {{300, 5, 0.0}, {300, 2, 0.0}, {300, 5, kPi / 6.0}};
+  // The Hausdorff distance by samples: the fit every 0.1 px against the outline's segments
+  // (short of the true one-sided distance by <= 0.05 px), the outline every 0.5 px against the
+  // fit's samples (short by <= 0.25 px, long by <= 0.05 px).
+  constexpr double kFitSpacing = 0.1, kOutlineSpacing = 0.5;
+  for (const Shape& shape : shapes)
+    for (const double density : {0.0, 1.0})
+      for (CurveModel model : {CurveModel::Clothoid, CurveModel::Arcs, CurveModel::Polyline}) {
+        const std::vector<Vec2> outline = rectangle(shape.w, shape.h, {100, 200}, shape.angle);
+        const std::vector<Vec2> points =
+            rectangle(shape.w, shape.h, {100, 200}, shape.angle, density);
+        FitOptions options;
+        options.model = model;
+        const StrokeFit fit = fitStroke(points, options, true);
+        const std::string what = std::to_string(shape.w) + " x " + std::to_string(shape.h) +
+                                 (density > 0.0 ? " dense " : " ") +
+                                 std::string(curveModelName(model));
+        ASSERT_EQ(fit.pieces.size(), 4u) << what;
+        EXPECT_EQ(fit.status, FitStatus::Ok) << what;
+        std::vector<Vec2> fitted;
+        double fitToOutline = 0.0;
+        for (const CurveRecord& piece : fit.pieces) {
+          ASSERT_TRUE(piece.joinedTo.has_value()) << what;  // the first joins the last
+          EXPECT_NEAR(std::abs(*piece.cornerAngle), kPi / 2.0, kCornerAngleTol) << what;
+          for (const Vec2& q : samplesEvery(piece.curve, kFitSpacing)) {
+            fitToOutline = std::max(fitToOutline, polylineDistance(q, outline));
+            fitted.push_back(q);
+          }
+        }
+        double outlineToFit = 0.0;
+        for (std::size_t k = 0; k + 1 < outline.size(); ++k) {
+          const double side = (outline[k + 1] - outline[k]).norm();
+          const int parts = static_cast<int>(std::ceil(side / kOutlineSpacing));
+          for (int i = 0; i < parts; ++i)
+            outlineToFit = std::max(
+                outlineToFit,
+                nearestSample(outline[k] + (outline[k + 1] - outline[k]) * (double(i) / parts),
+                              fitted));
+        }
+        const double hausdorff =
+            std::max(fitToOutline + 0.5 * kFitSpacing, outlineToFit + 0.5 * kOutlineSpacing);
+        EXPECT_LE(hausdorff, options.tolerance) << what;
+        EXPECT_LE(fit.maxError, options.tolerance) << what;
+        EXPECT_LE(fit.rmsError, options.tolerance) << what;
+      }
+}
+
+// The reported RMS and max against brute force, on single-piece fits: a noisy spline, a
+// 12-point circle (sparse: the fitted circle leaves the chords by their sagitta, 2.04 px), a
+// thin rectangle fitted with corners off (the bulge of issue 14: every corner is near the curve
+// but the curve leaves the outline) and a closed blob.
+TEST(ReportedErrors, MatchBruteForceOnEveryPointAndAlongTheCurve) {
+  std::mt19937 rng(14);
+  std::vector<std::pair<std::string, std::vector<Vec2>>> cases;
+  cases.emplace_back(
+      "noisy spline",
+      test::addNoise(test::randomClothoidSpline(rng, 3, 400.0).sample(200), 0.5, rng));
+  std::vector<Vec2> circle = arcPoints(60.0, 2.0 * kPi, 13);
+  cases.emplace_back("12-point circle", circle);
+  cases.emplace_back("thin rectangle, corners off", rectangle(300, 5, {100, 200}, 0.0));
+  std::vector<Vec2> blob;
+  for (int i = 0; i <= 240; ++i) {
+    const double t = 2.0 * kPi * i / 240;
+    const double r = 90.0 + 25.0 * std::cos(3.0 * t) + 10.0 * std::sin(2.0 * t);
+    blob.emplace_back(300.0 + r * std::cos(t), 200.0 + 0.7 * r * std::sin(t));
+  }
+  cases.emplace_back("blob", blob);
+  for (const auto& [name, points] : cases) {
+    FitOptions options;
+    options.detectCorners = false;
+    const StrokeFit fit = fitStroke(points, options);
+    ASSERT_EQ(fit.pieces.size(), 1u) << name;
+    const AngleBasisCurve& curve = fit.pieces[0].curve;
+    const std::vector<Vec2> samples = samplesEvery(curve, kBruteSpacing);
+    double sum = 0.0, pointMax = 0.0;
+    for (const Vec2& p : points) {
+      const double d = nearestSample(p, samples);
+      sum += d * d;
+      pointMax = std::max(pointMax, d);
+    }
+    const double rms = std::sqrt(sum / static_cast<double>(points.size()));
+    double curveMax = 0.0;
+    for (const Vec2& q : samples) curveMax = std::max(curveMax, polylineDistance(q, points));
+    SCOPED_TRACE(name);
+    // Every input point's distance to its nearest point of the curve: brute force is at most
+    // half a sample spacing above.
+    EXPECT_NEAR(fit.rmsError, rms, 0.5 * kBruteSpacing);
+    EXPECT_NEAR(fit.maxPointError, pointMax, 0.5 * kBruteSpacing);
+    // The curve's distance to the polyline: the fit samples every 0.1 tolerance (0.05 of
+    // tolerance short at most), brute force every kBruteSpacing (half of it short at most).
+    EXPECT_LE(fit.maxCurveError, curveMax + 0.5 * kBruteSpacing);
+    EXPECT_GE(fit.maxCurveError, curveMax - 0.05 * options.tolerance);
+    EXPECT_DOUBLE_EQ(fit.maxError, std::max(fit.maxPointError, fit.maxCurveError));
+    EXPECT_DOUBLE_EQ(fit.pieces[0].maxError, fit.maxError);
+    if (name == "12-point circle") {
+      // The sagitta of a 30 degree chord: r (1 - cos 15 deg).
+      EXPECT_NEAR(fit.maxCurveError, 60.0 * (1.0 - std::cos(kPi / 12.0)), 0.05);
+    }
+  }
+}
+
+// A curve through every input point that bulges between two of them is caught by its
+// distance to the polyline; a point on the far side of a thin hairpin is measured to its own
+// side, not from a foot search started on the other one.
+TEST(ReportedErrors, ABulgeAndTheFarSideOfAHairpin) {
+  // A half circle of radius 60 from (0, 0) to (0, 120); the input is its chord.
+  const AngleBasisCurve half(CurveModel::Clothoid, Vec2(0, 0), 0.0, {60.0 * kPi},
+                             {1.0 / 60.0, 1.0 / 60.0});
+  const std::vector<Vec2> chord = {{0, 0}, {0, 120}};
+  for (double d : fitting::detail::pointDistances(half, chord)) EXPECT_NEAR(d, 0.0, 1e-9);
+  const auto bulge = fitting::detail::curveToPolylineDistance(half, chord, 0.1);
+  EXPECT_LE(bulge.distance, 60.0);
+  EXPECT_GE(bulge.distance, 60.0 - 0.5 * bulge.spacing);
+  // A hairpin: 300 px right along y = 0, a half turn of radius 2.5, 300 px back along y = 5.
+  const AngleBasisCurve hairpin(CurveModel::Arcs, Vec2(0, 0), 0.0, {300.0, 2.5 * kPi, 300.0},
+                                {0.0, 0.4, 0.0});
+  // Points 1 px outside the lower side, in reverse order: the first foot search starts at the
+  // curve's start, 300 px away (the distances before the global search: 148 px for the first).
+  std::vector<Vec2> below;
+  for (int i = 0; i <= 30; ++i) below.emplace_back(i == 30 ? -1.0 : 10.0 * (30 - i), -1.0);
+  const std::vector<double> d = fitting::detail::pointDistances(hairpin, below);
+  // The distance to the line y = 0 (x within [0, 300]) or, for x = -1, to the start point.
+  for (std::size_t i = 0; i < below.size(); ++i)
+    EXPECT_NEAR(d[i], below[i].x() < 0.0 ? std::sqrt(2.0) : 1.0, 1e-9) << i;
 }
 
 TEST(Options, ValidateNamesTheField) {
