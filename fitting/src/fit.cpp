@@ -178,8 +178,11 @@ std::vector<Vec2> runMeans(const std::vector<Vec2>& raw, int count, double* run)
   return out;
 }
 
-// Chords from a corner to the ends of a window shorter than the stroke's own, relative to it.
-constexpr double kStraightLegs = 0.9;
+// Chords from a corner to the ends of a window shorter than the stroke's own, relative to it:
+// the noise of a leg's two ends shortens it by a few sigma (at most ~20% of a 15 sigma window:
+// a noisy 300 x 5 rectangle, sigma 0.2 px, keeps its 4 corners), while a polyline whose length
+// is noise has chords well under half its arc (100000 points with 0.3 px of noise: under 0.5).
+constexpr double kStraightLegs = 0.7;
 
 // The curve is sampled every kCurveSampleSpacing tolerances for its distance to the input
 // polyline: the reported maximum is then within 0.05 tolerance of the supremum.
@@ -397,7 +400,7 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
   // the finest the noise allows (15 sigma, and half the tolerance: a detail below it hardly
   // changes the fit's error), finest first; a corner found with a wider window is kept where
   // no corner found before lies within that window (the same corner, seen wider). Below the
-  // stroke's own window a corner must also have straight legs (chords of at least 0.9 of the
+  // stroke's own window a corner must also have straight legs (chords of at least 0.7 of the
   // window): where the noise exceeds the point spacing, short windows see the zigzag of the
   // noise, whose polyline is much longer than its chords.
   auto findCorners = [&](const std::vector<Vec2>& pts, bool isClosed) {

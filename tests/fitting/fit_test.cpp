@@ -404,6 +404,32 @@ std::vector<Vec2> rectangle(double w, double h, const Vec2& at, double angle,
   return out;
 }
 
+// The Hausdorff distance between fitted pieces and a closed polygon `outline`, by samples: the
+// fit every 0.1 px against the outline's segments (short of the true one-sided distance by
+// <= 0.05 px), the outline every 0.5 px against the fit's samples (short by <= 0.25 px, long by
+// <= 0.05 px); returned with those bounds added, so it is not below the true distance.
+double hausdorffToOutline(const std::vector<CurveRecord>& pieces,
+                          const std::vector<Vec2>& outline) {
+  constexpr double kFitSpacing = 0.1, kOutlineSpacing = 0.5;
+  std::vector<Vec2> fitted;
+  double fitToOutline = 0.0;
+  for (const CurveRecord& piece : pieces)
+    for (const Vec2& q : samplesEvery(piece.curve, kFitSpacing)) {
+      fitToOutline = std::max(fitToOutline, polylineDistance(q, outline));
+      fitted.push_back(q);
+    }
+  double outlineToFit = 0.0;
+  for (std::size_t k = 0; k + 1 < outline.size(); ++k) {
+    const double side = (outline[k + 1] - outline[k]).norm();
+    const int parts = static_cast<int>(std::ceil(side / kOutlineSpacing));
+    for (int i = 0; i < parts; ++i)
+      outlineToFit = std::max(
+          outlineToFit,
+          nearestSample(outline[k] + (outline[k + 1] - outline[k]) * (double(i) / parts), fitted));
+  }
+  return std::max(fitToOutline + 0.5 * kFitSpacing, outlineToFit + 0.5 * kOutlineSpacing);
+}
+
 // The thin shapes: a 300 x 5 rectangle, a 300 x 2 one and the first turned by 30
 // degrees, as 4 vertices (an SVG <rect> or <polygon>) and with a point every px. Each is fitted
 // along its outline: 4 pieces joined at 4 right-angle corners, within the tolerance of the
@@ -413,10 +439,6 @@ TEST(ThinShapes, FittedAlongTheOutlineWithFourCorners) {
     double w, h, angle;
   };
   const std::vector<Shape> shapes = {{300, 5, 0.0}, {300, 2, 0.0}, {300, 5, kPi / 6.0}};
-  // The Hausdorff distance by samples: the fit every 0.1 px against the outline's segments
-  // (short of the true one-sided distance by <= 0.05 px), the outline every 0.5 px against the
-  // fit's samples (short by <= 0.25 px, long by <= 0.05 px).
-  constexpr double kFitSpacing = 0.1, kOutlineSpacing = 0.5;
   for (const Shape& shape : shapes)
     for (const double density : {0.0, 1.0})
       for (CurveModel model : {CurveModel::Clothoid, CurveModel::Arcs, CurveModel::Polyline}) {
@@ -431,32 +453,34 @@ TEST(ThinShapes, FittedAlongTheOutlineWithFourCorners) {
                                  std::string(curveModelName(model));
         ASSERT_EQ(fit.pieces.size(), 4u) << what;
         EXPECT_EQ(fit.status, FitStatus::Ok) << what;
-        std::vector<Vec2> fitted;
-        double fitToOutline = 0.0;
         for (const CurveRecord& piece : fit.pieces) {
           ASSERT_TRUE(piece.joinedTo.has_value()) << what;  // the first joins the last
           EXPECT_NEAR(std::abs(*piece.cornerAngle), kPi / 2.0, kCornerAngleTol) << what;
-          for (const Vec2& q : samplesEvery(piece.curve, kFitSpacing)) {
-            fitToOutline = std::max(fitToOutline, polylineDistance(q, outline));
-            fitted.push_back(q);
-          }
         }
-        double outlineToFit = 0.0;
-        for (std::size_t k = 0; k + 1 < outline.size(); ++k) {
-          const double side = (outline[k + 1] - outline[k]).norm();
-          const int parts = static_cast<int>(std::ceil(side / kOutlineSpacing));
-          for (int i = 0; i < parts; ++i)
-            outlineToFit = std::max(
-                outlineToFit,
-                nearestSample(outline[k] + (outline[k + 1] - outline[k]) * (double(i) / parts),
-                              fitted));
-        }
-        const double hausdorff =
-            std::max(fitToOutline + 0.5 * kFitSpacing, outlineToFit + 0.5 * kOutlineSpacing);
+        const double hausdorff = hausdorffToOutline(fit.pieces, outline);
         EXPECT_LE(hausdorff, options.tolerance) << what;
         EXPECT_LE(fit.maxError, options.tolerance) << what;
         EXPECT_LE(fit.rmsError, options.tolerance) << what;
       }
+}
+
+// The same 300 x 5 rectangle drawn with a point every px and 0.2 px of noise (sigma): the
+// finest corner window is then 15 sigma = 3 px, under the short side; 4 pieces joined at 4
+// corners, and the fit within the tolerance of the exact outline. (The corner angles are not
+// checked: a short side of 5 noisy points does not fix the tangents at its ends, which come
+// out tens of degrees off while the curve stays within the tolerance.)
+TEST(ThinShapes, ANoisyThinRectangleKeepsItsFourCorners) {
+  std::mt19937 rng(27);
+  for (int draw = 0; draw < 3; ++draw) {
+    const std::vector<Vec2> outline = rectangle(300, 5, {100, 300}, 0.0);
+    std::vector<Vec2> points = test::addNoise(rectangle(300, 5, {100, 300}, 0.0, 1.0), 0.2, rng);
+    points.pop_back();  // the stroke ends next to its start: closed
+    const StrokeFit fit = fitStroke(points, FitOptions{}, true);
+    ASSERT_EQ(fit.pieces.size(), 4u) << draw;
+    for (const CurveRecord& piece : fit.pieces) EXPECT_TRUE(piece.joinedTo.has_value());
+    EXPECT_LE(hausdorffToOutline(fit.pieces, outline), FitOptions{}.tolerance) << draw;
+    EXPECT_LE(fit.rmsError, FitOptions{}.tolerance) << draw;
+  }
 }
 
 // The reported RMS and max against brute force, on single-piece fits: a noisy spline, a
