@@ -132,5 +132,128 @@ TEST(Trajectory, ErrorsNameTheFileAndPath) {
             std::string::npos);
 }
 
+constexpr const char* kDrawing = R"({
+  "scene": {"pixels_per_meter": 1000, "width": 200, "height": 100, "page_color": "#fafaf0",
+            "rods": [{"name": "stem", "order": 3,
+                      "paint": {"fill": "#00ff00", "fill_opacity": 0.25, "fill_rule": "evenodd",
+                                "stroke": "#112233", "stroke_opacity": 0.5, "stroke_width": 3.5,
+                                "cap": "round", "join": "bevel", "miter_limit": 7,
+                                "opacity": 0.75}}],
+            "shapes": [{"id": "leaf", "order": 1, "paint": {"fill": "#ff0000", "stroke": null},
+                        "paths": [{"points": [[0, 0], [0.01, 0], [0.01, 0.01]], "closed": true}],
+                        "attachment": {"rod": "stem", "s": 0.05, "anchor": [0, 0.05],
+                                       "angle": 1.5}},
+                       {"id": "label", "order": 2,
+                        "text": {"text": "Hi", "position": [0.1, 0.02], "angle": 0.25,
+                                 "font_size": 12, "font_family": "serif", "bold": true,
+                                 "italic": true, "anchor": "middle"}}]},
+  "frames": [{"t": 0, "rods": [{"name": "stem", "points": [[0, 0], [0, 0.1]]}]}]
+})";
+
+TEST(Trajectory, ShapesPaintsAndOrdersRoundTrip) {
+  const auto doc = JsonView::parseString(kDrawing, "drawing.json");
+  const Trajectory tr = io::parseTrajectory(doc.root(), ".");
+  ASSERT_EQ(tr.scene.shapes.size(), 2u);
+  EXPECT_EQ(tr.scene.pageColor, "#fafaf0");
+  const RodStyle& stem = tr.scene.rods[0];
+  ASSERT_TRUE(stem.paint && stem.order);
+  EXPECT_EQ(*stem.order, 3);
+  EXPECT_EQ(stem.paint->fill, "#00ff00");
+  EXPECT_EQ(stem.paint->fillOpacity, 0.25);
+  EXPECT_TRUE(stem.paint->evenOdd);
+  EXPECT_EQ(stem.paint->stroke, "#112233");
+  EXPECT_EQ(stem.paint->strokeOpacity, 0.5);
+  EXPECT_EQ(stem.paint->strokeWidth, 3.5);
+  EXPECT_EQ(stem.paint->cap, LineCap::Round);
+  EXPECT_EQ(stem.paint->join, LineJoin::Bevel);
+  EXPECT_EQ(stem.paint->miterLimit, 7.0);
+  EXPECT_EQ(stem.paint->opacity, 0.75);
+  const Shape& leaf = tr.scene.shapes[0];
+  EXPECT_EQ(leaf.paint.fill, "#ff0000");
+  EXPECT_FALSE(leaf.paint.stroke);
+  ASSERT_EQ(leaf.paths.size(), 1u);
+  EXPECT_TRUE(leaf.paths[0].closed);
+  ASSERT_TRUE(leaf.attachment);
+  EXPECT_EQ(leaf.attachment->rod, "stem");
+  EXPECT_EQ(leaf.attachment->s, 0.05);
+  EXPECT_EQ(leaf.attachment->angle, 1.5);
+  const Shape& label = tr.scene.shapes[1];
+  ASSERT_TRUE(label.text);
+  EXPECT_EQ(label.text->anchor, "middle");
+  EXPECT_TRUE(label.text->bold && label.text->italic);
+
+  // Written and read again: the same values.
+  const nlohmann::json written = io::trajectoryToJson(tr, SimulationRecord{});
+  const Trajectory again = io::parseTrajectory(JsonView(written, "again.json"), ".");
+  ASSERT_EQ(again.scene.shapes.size(), 2u);
+  EXPECT_EQ(again.scene.pageColor, tr.scene.pageColor);
+  const Paint& p = *again.scene.rods[0].paint;
+  EXPECT_EQ(p.fill, stem.paint->fill);
+  EXPECT_EQ(p.fillOpacity, stem.paint->fillOpacity);
+  EXPECT_EQ(p.evenOdd, stem.paint->evenOdd);
+  EXPECT_EQ(p.stroke, stem.paint->stroke);
+  EXPECT_EQ(p.strokeOpacity, stem.paint->strokeOpacity);
+  EXPECT_EQ(p.strokeWidth, stem.paint->strokeWidth);
+  EXPECT_EQ(p.cap, stem.paint->cap);
+  EXPECT_EQ(p.join, stem.paint->join);
+  EXPECT_EQ(p.miterLimit, stem.paint->miterLimit);
+  EXPECT_EQ(p.opacity, stem.paint->opacity);
+  EXPECT_EQ(again.scene.rods[0].order, stem.order);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Shape& a = tr.scene.shapes[i];
+    const Shape& b = again.scene.shapes[i];
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.order, b.order);
+    EXPECT_EQ(a.paint.fill, b.paint.fill);
+    EXPECT_EQ(a.paint.stroke, b.paint.stroke);
+    ASSERT_EQ(a.paths.size(), b.paths.size());
+    for (std::size_t k = 0; k < a.paths.size(); ++k) {
+      EXPECT_EQ(a.paths[k].points, b.paths[k].points);
+      EXPECT_EQ(a.paths[k].closed, b.paths[k].closed);
+    }
+    ASSERT_EQ(a.text.has_value(), b.text.has_value());
+    if (a.text) {
+      EXPECT_EQ(a.text->text, b.text->text);
+      EXPECT_EQ(a.text->position, b.text->position);
+      EXPECT_EQ(a.text->angle, b.text->angle);
+      EXPECT_EQ(a.text->fontSize, b.text->fontSize);
+      EXPECT_EQ(a.text->fontFamily, b.text->fontFamily);
+      EXPECT_EQ(a.text->anchor, b.text->anchor);
+    }
+    ASSERT_EQ(a.attachment.has_value(), b.attachment.has_value());
+    if (a.attachment) {
+      EXPECT_EQ(a.attachment->rod, b.attachment->rod);
+      EXPECT_EQ(a.attachment->s, b.attachment->s);
+      EXPECT_EQ(a.attachment->anchor, b.attachment->anchor);
+      EXPECT_EQ(a.attachment->angle, b.attachment->angle);
+    }
+  }
+}
+
+TEST(Trajectory, ShapeErrorsNameThePath) {
+  std::string text = kDrawing;
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return errorOf(t);
+  };
+  EXPECT_NE(replaced("\"rod\": \"stem\", \"s\"", "\"rod\": \"root\", \"s\"")
+                .find("$.scene.shapes[0].attachment.rod: no rod named \"root\""),
+            std::string::npos);
+  EXPECT_NE(replaced("\"evenodd\"", "\"odd\"").find("$.scene.rods[0].paint.fill_rule"),
+            std::string::npos);
+  EXPECT_NE(replaced("\"fill_opacity\": 0.25", "\"fill_opacity\": 2")
+                .find("$.scene.rods[0].paint.fill_opacity"),
+            std::string::npos);
+  EXPECT_NE(replaced("\"join\": \"bevel\"", "\"joins\": \"bevel\"").find("joins"),
+            std::string::npos);
+  EXPECT_NE(replaced("\"anchor\": \"middle\"", "\"anchor\": \"left\"")
+                .find("$.scene.shapes[1].text.anchor"),
+            std::string::npos);
+  EXPECT_NE(replaced("\"page_color\": \"#fafaf0\"", "\"page_color\": \"white\"")
+                .find("$.scene.page_color"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sc
