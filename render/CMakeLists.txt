@@ -1,9 +1,10 @@
-# Rendering: Cairo 2D and OSMesa OpenGL off-screen renderers, PNG/SVG/PDF frames, charts,
+# Rendering: Cairo 2D (text with Pango) and OSMesa OpenGL off-screen renderers, PNG/SVG/PDF frames, charts,
 # pictures of fits, video through the ffmpeg command.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(osmesa REQUIRED IMPORTED_TARGET osmesa)  # only OSMesa, never libGL
 pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(pangocairo REQUIRED IMPORTED_TARGET pangocairo)  # text of drawings
 
 superclothoid_library(render
   SOURCES
@@ -17,4 +18,4 @@ superclothoid_library(render
     src/chart.cpp
     src/plot_fits.cpp
   DEPS superclothoid::geometry Threads::Threads
-  PRIVATE_DEPS PkgConfig::cairo PkgConfig::osmesa PkgConfig::libpng)
+  PRIVATE_DEPS PkgConfig::cairo PkgConfig::pangocairo PkgConfig::osmesa PkgConfig::libpng)

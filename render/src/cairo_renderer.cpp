@@ -1,6 +1,7 @@
 // The Cairo back end: every rod is one anti-aliased stroke of its exact Bezier path (round
-// caps and joins); a tapered rod is a filled outline whose half-width varies linearly with
-// arc length from root to tip, closed by round caps.
+// caps and joins, or its paint's); a tapered rod is a filled outline whose half-width varies
+// linearly with arc length from root to tip, closed by round caps. Shapes are Cairo fills
+// (nonzero or even-odd) and strokes of their polylines; text is laid out by Pango.
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
@@ -8,6 +9,7 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <pango/pangocairo.h>
 
 #include "cairo_util.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -65,9 +67,156 @@ void fillTapered(cairo_t* cr, const RodDrawing& rod) {
   cairo_fill(cr);
 }
 
+cairo_line_cap_t cairoCap(LineCap cap) {
+  return cap == LineCap::Round    ? CAIRO_LINE_CAP_ROUND
+         : cap == LineCap::Square ? CAIRO_LINE_CAP_SQUARE
+                                  : CAIRO_LINE_CAP_BUTT;
+}
+cairo_line_join_t cairoJoin(LineJoin join) {
+  return join == LineJoin::Round   ? CAIRO_LINE_JOIN_ROUND
+         : join == LineJoin::Bevel ? CAIRO_LINE_JOIN_BEVEL
+                                   : CAIRO_LINE_JOIN_MITER;
+}
+void setStroke(cairo_t* cr, double width, LineCap cap, LineJoin join, double miterLimit) {
+  cairo_set_line_width(cr, width);
+  cairo_set_line_cap(cr, cairoCap(cap));
+  cairo_set_line_join(cr, cairoJoin(join));
+  cairo_set_miter_limit(cr, miterLimit);
+}
+
+void drawRod(cairo_t* cr, const RodDrawing& rod) {
+  if (rod.path.empty()) return;
+  if (rod.fill) {
+    appendPath(cr, rod.path);
+    cairo_close_path(cr);
+    cairo_set_fill_rule(cr, rod.evenOdd ? CAIRO_FILL_RULE_EVEN_ODD : CAIRO_FILL_RULE_WINDING);
+    setColor(cr, *rod.fill);
+    cairo_fill(cr);
+  }
+  if (!rod.stroked) return;
+  setColor(cr, rod.color);
+  if (std::abs(rod.tipWidth - rod.rootWidth) > 1e-9) {
+    fillTapered(cr, rod);
+  } else {
+    appendPath(cr, rod.path);
+    if (rod.closed) cairo_close_path(cr);
+    setStroke(cr, rod.rootWidth, rod.cap, rod.join, rod.miterLimit);
+    cairo_stroke(cr);
+  }
+}
+
+void drawPath(cairo_t* cr, const PathDrawing& path) {
+  cairo_new_path(cr);
+  for (const PathDrawing::Subpath& sp : path.subpaths) {
+    if (sp.points.empty()) continue;
+    cairo_move_to(cr, sp.points[0].x(), sp.points[0].y());
+    for (std::size_t k = 1; k < sp.points.size(); ++k)
+      cairo_line_to(cr, sp.points[k].x(), sp.points[k].y());
+    if (sp.closed) cairo_close_path(cr);
+  }
+  if (path.fill) {
+    cairo_set_fill_rule(cr, path.evenOdd ? CAIRO_FILL_RULE_EVEN_ODD : CAIRO_FILL_RULE_WINDING);
+    setColor(cr, *path.fill);
+    cairo_fill_preserve(cr);
+  }
+  if (path.stroke) {
+    setStroke(cr, path.strokeWidth, path.cap, path.join, path.miterLimit);
+    setColor(cr, *path.stroke);
+    cairo_stroke_preserve(cr);
+  }
+  cairo_new_path(cr);
+}
+
+// The Pango layout of a text on `cr` (its current transformation), and where the layout's
+// top left goes relative to the anchor on the baseline.
+PangoLayout* textLayout(cairo_t* cr, const TextDrawing& t, Vec2& topLeft) {
+  PangoLayout* layout = pango_cairo_create_layout(cr);
+  cairo_font_options_t* fo = cairo_font_options_create();
+  cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+  cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+  pango_cairo_context_set_font_options(pango_layout_get_context(layout), fo);
+  cairo_font_options_destroy(fo);
+  pango_layout_context_changed(layout);
+  PangoFontDescription* desc = pango_font_description_new();
+  pango_font_description_set_family(desc, t.fontFamily.c_str());
+  pango_font_description_set_weight(desc, t.bold ? PANGO_WEIGHT_BOLD : PANGO_WEIGHT_NORMAL);
+  pango_font_description_set_style(desc, t.italic ? PANGO_STYLE_ITALIC : PANGO_STYLE_NORMAL);
+  pango_font_description_set_absolute_size(desc, t.fontSize * PANGO_SCALE);
+  pango_layout_set_font_description(layout, desc);
+  pango_font_description_free(desc);
+  // Pango warns on invalid UTF-8; such bytes are replaced first (libraries never print).
+  gchar* valid = g_utf8_make_valid(t.text.c_str(), static_cast<gssize>(t.text.size()));
+  pango_layout_set_text(layout, valid, -1);
+  g_free(valid);
+  PangoRectangle logical;
+  pango_layout_get_extents(layout, nullptr, &logical);
+  const double width = static_cast<double>(logical.width) / PANGO_SCALE;
+  const double shift = t.anchor == "middle" ? 0.5 * width : t.anchor == "end" ? width : 0.0;
+  topLeft = {-shift, -static_cast<double>(pango_layout_get_baseline(layout)) / PANGO_SCALE};
+  return layout;
+}
+
 }  // namespace
 
 namespace detail {
+
+void drawText(cairo_t* cr, const TextDrawing& text) {
+  if (text.text.empty()) return;
+  cairo_save(cr);
+  cairo_translate(cr, text.position.x(), text.position.y());
+  cairo_rotate(cr, -text.angle);  // counter-clockwise as seen, y down
+  Vec2 topLeft;
+  PangoLayout* layout = textLayout(cr, text, topLeft);
+  cairo_move_to(cr, topLeft.x(), topLeft.y());
+  setColor(cr, text.color);
+  pango_cairo_show_layout(cr, layout);
+  g_object_unref(layout);
+  cairo_restore(cr);
+}
+
+Image rasterizeText(const TextDrawing& text, int canvasWidth, int canvasHeight, int& x0, int& y0) {
+  x0 = y0 = 0;
+  if (text.text.empty()) return Image(0, 0);
+  // Measured on a scratch context with the same font options (hint metrics off: the
+  // layout does not depend on the surface).
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* measure = cairo_create(scratch);
+  Vec2 topLeft;
+  PangoLayout* layout = textLayout(measure, text, topLeft);
+  PangoRectangle ink;
+  pango_layout_get_pixel_extents(layout, &ink, nullptr);
+  g_object_unref(layout);
+  cairo_destroy(measure);
+  cairo_surface_destroy(scratch);
+  const double c = std::cos(-text.angle), s = std::sin(-text.angle);
+  double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+  for (int corner = 0; corner < 4; ++corner) {
+    const double x = topLeft.x() + ink.x + (corner & 1 ? ink.width : 0);
+    const double y = topLeft.y() + ink.y + (corner & 2 ? ink.height : 0);
+    const double px = text.position.x() + c * x - s * y, py = text.position.y() + s * x + c * y;
+    minX = std::min(minX, px);
+    maxX = std::max(maxX, px);
+    minY = std::min(minY, py);
+    maxY = std::max(maxY, py);
+  }
+  constexpr int kMargin = 2;  // px around the ink box: antialiasing and rounding of extents
+  const int ax = std::max(0, static_cast<int>(std::floor(minX)) - kMargin);
+  const int ay = std::max(0, static_cast<int>(std::floor(minY)) - kMargin);
+  const int bx = std::min(canvasWidth, static_cast<int>(std::ceil(maxX)) + kMargin);
+  const int by = std::min(canvasHeight, static_cast<int>(std::ceil(maxY)) + kMargin);
+  if (bx <= ax || by <= ay) return Image(0, 0);
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, bx - ax, by - ay);
+  cairo_t* cr = cairo_create(surface);
+  cairo_translate(cr, -ax, -ay);
+  drawText(cr, text);
+  cairo_destroy(cr);
+  Image image = surfaceToImage(surface);
+  cairo_surface_destroy(surface);
+  x0 = ax;
+  y0 = ay;
+  return image;
+}
 
 cairo_surface_t* imageToSurface(const Image& image) {
   cairo_surface_t* surface =
@@ -146,19 +295,19 @@ void drawFrame(cairo_t* cr, const FrameDrawing& d, cairo_surface_t* cached) {
     setColor(cr, d.polygonColors[i]);
     cairo_fill(cr);
   }
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  for (const RodDrawing& rod : d.rods) {
-    if (rod.path.empty()) continue;
-    setColor(cr, rod.color);
-    if (std::abs(rod.tipWidth - rod.rootWidth) > 1e-9) {
-      fillTapered(cr, rod);
-    } else {
-      appendPath(cr, rod.path);
-      cairo_set_line_width(cr, rod.rootWidth);
-      cairo_stroke(cr);
+  if (d.items.empty()) {
+    for (const RodDrawing& rod : d.rods) drawRod(cr, rod);
+  } else {
+    for (const DrawItem& item : d.items) {
+      switch (item.kind) {
+        case DrawItem::Kind::Rod: drawRod(cr, d.rods.at(item.index)); break;
+        case DrawItem::Kind::Path: drawPath(cr, d.paths.at(item.index)); break;
+        case DrawItem::Kind::Text: drawText(cr, d.texts.at(item.index)); break;
+      }
     }
   }
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const Segment& s : d.segments) {
     setColor(cr, s.color);
     cairo_set_line_width(cr, s.width);

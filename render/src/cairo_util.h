@@ -21,6 +21,15 @@ void drawFrame(cairo_t* cr, const FrameDrawing& drawing, cairo_surface_t* pictur
 void writePngBgrx(const std::filesystem::path& file, const unsigned char* data, int stride,
                   int width, int height, int compression);
 
+// One line of text on a Cairo context, with Pango (pangocairo): the font at its size in px,
+// hinting off so that the advance widths scale (the same on every surface and in the GL
+// back end's textures), the anchor on the baseline, rotated about it.
+void drawText(cairo_t* cr, const TextDrawing& text);
+// The text rasterised alone (straight RGBA) into the pixel box [x0, x0 + width) x
+// [y0, y0 + height) of the canvas that holds its ink (clipped to the canvas); an empty image
+// when no ink is on the canvas. For the GL back end, which draws it as a textured quad.
+Image rasterizeText(const TextDrawing& text, int canvasWidth, int canvasHeight, int& x0, int& y0);
+
 enum class PictureFormat { Png, Svg, Pdf };
 // Draws a width x height picture with `draw` on a Cairo surface of `format` and writes it to
 // `file` through a temporary file and a rename, so a failure leaves no partial file. Throws

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "superclothoid/geometry/angles.h"
 #include "superclothoid/geometry/bezier.h"
@@ -59,6 +61,52 @@ std::vector<double> discreteCurvature(const std::vector<Vec2>& p) {
     k.back() = k[p.size() - 2];
   }
   return k;
+}
+
+// A colour of a paint with its alpha: opacity (the paint's colours are checked when read).
+Rgba paintColor(const std::string& hex, double alpha) {
+  Rgba c = parseColor(hex).value_or(Rgba{});
+  c.a *= std::clamp(alpha, 0.0, 1.0);
+  return c;
+}
+
+const RodState* findRod(const TrajectoryFrame& frame, const std::string& name) {
+  for (const RodState& r : frame.rods)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+const RodStyle* findStyleByName(const TrajectoryScene& scene, const std::string& name) {
+  for (const RodStyle& s : scene.rods)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// The rod's point (world metres) and tangent angle at abscissa s: from the exact curve when
+// the frame has it, else interpolated between the samples (uniform in arc length over the
+// rod's length, or over the polyline's when the length is unknown), the angle between the
+// central-difference tangents of the two neighbouring samples.
+std::pair<Vec2, double> rodFrameAt(const RodState& rod, const RodStyle* style, double s) {
+  if (rod.curve) {
+    const double t = std::clamp(s, 0.0, rod.curve->length());
+    return {rod.curve->position(t), rod.curve->angle(t)};
+  }
+  const std::vector<Vec2>& p = rod.points;
+  const std::size_t K = p.size();
+  if (K < 2) return {K ? p[0] : Vec2(0.0, 0.0), 0.0};
+  double L = style && style->length > 0.0 ? style->length : 0.0;
+  if (L <= 0.0)
+    for (std::size_t i = 1; i < K; ++i) L += (p[i] - p[i - 1]).norm();
+  const double u = L > 0.0 ? std::clamp(s / L, 0.0, 1.0) * static_cast<double>(K - 1) : 0.0;
+  const std::size_t k = std::min(static_cast<std::size_t>(u), K - 2);
+  const double f = u - static_cast<double>(k);
+  auto tangentAngle = [&](std::size_t i) {
+    const Vec2 d = p[std::min(i + 1, K - 1)] - p[i > 0 ? i - 1 : 0];
+    return std::atan2(d.y(), d.x());
+  };
+  const double a0 = tangentAngle(k);
+  const double a1 = a0 + wrapAngle(tangentAngle(k + 1) - a0);
+  return {p[k] + f * (p[k + 1] - p[k]), a0 + f * (a1 - a0)};
 }
 
 }  // namespace
@@ -133,6 +181,13 @@ CanvasMapping canvasMapping(const Trajectory& trajectory, const RenderOptions& o
           box.extend(p);
           first = false;
         }
+    for (const Shape& sh : scene.shapes)  // as drawn (attached shapes move with their rods)
+      for (const ShapePath& path : sh.paths)
+        for (const Vec2& p : path.points) {
+          if (first) box.min = box.max = p;
+          box.extend(p);
+          first = false;
+        }
     const double mg = options.margin;
     w0 = std::max(16.0, std::ceil(box.width() * m.scale + 2.0 * mg));
     h0 = std::max(16.0, std::ceil(box.height() * m.scale + 2.0 * mg));
@@ -164,9 +219,10 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
   d.width = mapping.width;
   d.height = mapping.height;
   const std::uint32_t bg = options.backgroundColor;
-  d.background = styleColor(style, "background_color",
-                            {((bg >> 16) & 255) / 255.0, ((bg >> 8) & 255) / 255.0,
-                             (bg & 255) / 255.0, ((bg >> 24) & 255) / 255.0});
+  Rgba page{((bg >> 16) & 255) / 255.0, ((bg >> 8) & 255) / 255.0, (bg & 255) / 255.0,
+            ((bg >> 24) & 255) / 255.0};
+  if (scene.pageColor) page = parseColor(*scene.pageColor).value_or(page);
+  d.background = styleColor(style, "background_color", page);
   if (picture) {
     d.picture = std::move(picture);
     d.pictureMin = mapping.sceneMin;
@@ -227,6 +283,25 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     if (rs && rs->color) r.color = parseColor(*rs->color).value_or(r.color);
     r.rootWidth = rs && rs->width ? *rs->width : defaultWidth;
     r.rootWidth *= scale / scene.pixelsPerMeter;  // widths follow a --width/--height zoom
+    if (rs && rs->paint) {
+      // A rod of a drawing: its paint's stroke (colour, opacity, width, caps, joins) and, when
+      // it is a loop, its fill.
+      const Paint& paint = *rs->paint;
+      r.stroked = paint.hasStroke();
+      if (paint.stroke) r.color = paintColor(*paint.stroke, paint.strokeOpacity * paint.opacity);
+      r.rootWidth = paint.strokeWidth * scale / scene.pixelsPerMeter;
+      r.cap = paint.cap;
+      r.join = paint.join;
+      r.miterLimit = paint.miterLimit;
+      constexpr double kLoopGap = 1e-9;  // m: a rod whose ends meet closer is a loop
+      const Vec2 first = rod.curve ? rod.curve->position(0.0) : rod.points.front();
+      const Vec2 last = rod.curve ? rod.curve->position(rod.curve->length()) : rod.points.back();
+      r.closed = (first - last).norm() <= kLoopGap;
+      if (r.closed && paint.hasFill()) {
+        r.fill = paintColor(*paint.fill, paint.fillOpacity * paint.opacity);
+        r.evenOdd = paint.evenOdd;
+      }
+    }
     r.tipWidth = r.rootWidth;
     if (options.taper && rs && rs->tipWidth)
       r.tipWidth = *rs->tipWidth * scale / scene.pixelsPerMeter;
@@ -307,6 +382,88 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
   }
   d.rods.insert(d.rods.begin(), std::make_move_iterator(ghosts.begin()),
                 std::make_move_iterator(ghosts.end()));
+
+  // Shapes: static ones where they are, attached ones moved rigidly with their rod's frame
+  // at their abscissa (trajectory.h, Shape; docs/DESIGN.md, 10).
+  const double zoom = scale / scene.pixelsPerMeter;
+  std::vector<std::pair<std::size_t, DrawItem>> shapeItems;  // (index into scene.shapes, item)
+  for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
+    const Shape& shape = scene.shapes[i];
+    Vec2 anchor(0.0, 0.0), moved(0.0, 0.0);
+    double turn = 0.0;
+    if (shape.attachment) {
+      const Shape::Attachment& a = *shape.attachment;
+      if (const RodState* rod = findRod(frame, a.rod)) {
+        const auto [point, angle] = rodFrameAt(*rod, findStyleByName(scene, a.rod), a.s);
+        anchor = a.anchor;
+        moved = point;
+        turn = angle - a.angle;
+      }
+    }
+    const double c = std::cos(turn), sn = std::sin(turn);
+    auto place = [&](const Vec2& w) {
+      const Vec2 q = w - anchor;
+      return mapping.toPixels(moved + Vec2(c * q.x() - sn * q.y(), sn * q.x() + c * q.y()));
+    };
+    const Paint& paint = shape.paint;
+    if (!shape.paths.empty() && (paint.hasFill() || paint.hasStroke())) {
+      PathDrawing pd;
+      for (const ShapePath& path : shape.paths) {
+        PathDrawing::Subpath sp;
+        sp.closed = path.closed;
+        sp.points.reserve(path.points.size());
+        for (const Vec2& w : path.points) sp.points.push_back(place(w));
+        pd.subpaths.push_back(std::move(sp));
+      }
+      if (paint.hasFill()) pd.fill = paintColor(*paint.fill, paint.fillOpacity * paint.opacity);
+      pd.evenOdd = paint.evenOdd;
+      if (paint.hasStroke())
+        pd.stroke = paintColor(*paint.stroke, paint.strokeOpacity * paint.opacity);
+      pd.strokeWidth = paint.strokeWidth * zoom;
+      pd.cap = paint.cap;
+      pd.join = paint.join;
+      pd.miterLimit = paint.miterLimit;
+      shapeItems.push_back({i, {DrawItem::Kind::Path, d.paths.size()}});
+      d.paths.push_back(std::move(pd));
+    }
+    if (shape.text && !shape.text->text.empty() && paint.hasFill()) {
+      const ShapeText& t = *shape.text;
+      TextDrawing td;
+      td.text = t.text;
+      td.position = place(t.position);
+      td.angle = t.angle + turn;
+      td.fontSize = t.fontSize * zoom;
+      td.fontFamily = t.fontFamily;
+      td.bold = t.bold;
+      td.italic = t.italic;
+      td.anchor = t.anchor;
+      td.color = paintColor(*paint.fill, paint.fillOpacity * paint.opacity);
+      shapeItems.push_back({i, {DrawItem::Kind::Text, d.texts.size()}});
+      d.texts.push_back(std::move(td));
+    }
+  }
+
+  // The z order: ghosts first; then shapes and rods with an order by increasing order (a tie
+  // keeps shapes before rods, each in file order); then rods without an order, in file order.
+  for (std::size_t g = 0; g < ghosts.size(); ++g) d.items.push_back({DrawItem::Kind::Rod, g});
+  struct Keyed {
+    bool unordered;
+    long long order;
+    std::size_t sequence;
+    DrawItem item;
+  };
+  std::vector<Keyed> keyed;
+  for (const auto& [shapeIndex, item] : shapeItems)
+    keyed.push_back({false, scene.shapes[shapeIndex].order, keyed.size(), item});
+  for (std::size_t i = 0; i < frame.rods.size(); ++i) {
+    const RodStyle* rs = findStyle(scene, frame.rods[i], i);
+    keyed.push_back({!(rs && rs->order), rs && rs->order ? *rs->order : 0, keyed.size(),
+                     {DrawItem::Kind::Rod, ghosts.size() + i}});
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return std::tie(a.unordered, a.order, a.sequence) < std::tie(b.unordered, b.order, b.sequence);
+  });
+  for (const Keyed& k : keyed) d.items.push_back(k.item);
   return d;
 }
 

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "superclothoid/geometry/bezier.h"
+#include "superclothoid/geometry/paint.h"
 #include "superclothoid/geometry/types.h"
 #include "superclothoid/render/image.h"
 #include "superclothoid/render/render_options.h"
@@ -25,12 +27,57 @@ struct Rgba {
 std::optional<Rgba> parseColor(const std::string& text);
 
 // One rod in canvas pixels: a smooth path of cubic Beziers (consecutive), widths in px.
+// Without a paint (geometry/paint.h) it is stroked with round caps and joins; a rod of a
+// drawing takes its caps, joins, opacity and fill (closed rods only) from its paint.
 struct RodDrawing {
   std::vector<CubicBezier> path;
-  Rgba color;
+  Rgba color;  // of the stroke, its alpha the paint's stroke-opacity x opacity
   double rootWidth = 4.0;
   double tipWidth = 4.0;  // == rootWidth without taper
   bool ghost = false;     // drawn faded and thin (rest shape overlay)
+  bool stroked = true;    // false: a paint without a stroke (only the fill is drawn)
+  bool closed = false;    // a loop: the path ends where it starts, joined there, no caps
+  LineCap cap = LineCap::Round;
+  LineJoin join = LineJoin::Round;
+  double miterLimit = 4.0;
+  std::optional<Rgba> fill;  // closed rods of a drawing with a fill
+  bool evenOdd = false;
+};
+
+// A shape of a drawing in canvas pixels: polylines filled and/or stroked (SVG painting:
+// the fill first, then the stroke; each with its own opacity x the element's opacity).
+struct PathDrawing {
+  struct Subpath {
+    std::vector<Vec2> points;
+    bool closed = false;
+  };
+  std::vector<Subpath> subpaths;
+  std::optional<Rgba> fill;  // alpha: fill-opacity x opacity
+  bool evenOdd = false;
+  std::optional<Rgba> stroke;  // alpha: stroke-opacity x opacity
+  double strokeWidth = 1.0;    // px
+  LineCap cap = LineCap::Butt;
+  LineJoin join = LineJoin::Miter;
+  double miterLimit = 4.0;
+};
+
+// A line of text in canvas pixels, filled with `color` (Pango through pangocairo).
+struct TextDrawing {
+  std::string text;
+  Vec2 position;       // baseline anchor, px
+  double angle = 0.0;  // rad, the baseline's direction counter-clockwise as seen (y down)
+  double fontSize = 16.0;  // px
+  std::string fontFamily = "sans-serif";
+  bool bold = false, italic = false;
+  std::string anchor = "start";  // "start" | "middle" | "end": where `position` is on the line
+  Rgba color;
+};
+
+// One entry of a drawing's z order.
+struct DrawItem {
+  enum class Kind { Rod, Path, Text };
+  Kind kind = Kind::Rod;
+  std::size_t index = 0;  // into rods, paths or texts
 };
 
 struct Disc {
@@ -45,7 +92,8 @@ struct Segment {
 };
 
 // Everything of one frame, in canvas pixels, in drawing order: background colour, picture,
-// ground and obstacles (filled polygons), rods, overlay segments and discs.
+// ground and obstacles (filled polygons), then rods, shapes and texts in the order of
+// `items` (every rod in order when `items` is empty), then overlay segments and discs.
 struct FrameDrawing {
   int width = 0;
   int height = 0;
@@ -55,6 +103,9 @@ struct FrameDrawing {
   std::vector<std::vector<Vec2>> polygons;  // ground, half-planes (clipped to the canvas)
   std::vector<Rgba> polygonColors;
   std::vector<RodDrawing> rods;
+  std::vector<PathDrawing> paths;
+  std::vector<TextDrawing> texts;
+  std::vector<DrawItem> items;    // z order (docs/DESIGN.md, 10)
   std::vector<Segment> segments;  // segment obstacles, comb hairs
   std::vector<Disc> discs;        // circle obstacles, nodes, contacts
 };
