@@ -133,11 +133,14 @@ std::optional<Rgba> parseColor(const std::string& text) {
   return c;
 }
 
-std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& p) {
+std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& p, bool closed) {
   std::vector<CubicBezier> out;
   const std::size_t n = p.size();
   if (n < 2) return out;
+  const bool periodic = closed && n >= 4 && (p.front() - p.back()).norm() <= 1e-9;
   auto at = [&](long i) -> Vec2 {
+    if (periodic && i < 0) return p[n - 2];
+    if (periodic && i >= static_cast<long>(n)) return p[1];
     if (i < 0) return 2.0 * p[0] - p[1];
     if (i >= static_cast<long>(n)) return 2.0 * p[n - 1] - p[n - 2];
     return p[static_cast<std::size_t>(i)];
@@ -270,7 +273,10 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     std::vector<Vec2> px;
     px.reserve(rod.points.size());
     for (const Vec2& p : rod.points) px.push_back(mapping.toPixels(p));
-    return catmullRomBeziers(px);
+    // A loop (first sample == last) is smooth across its closure.
+    constexpr double kLoopGap = 1e-9;  // m
+    return catmullRomBeziers(
+        px, !px.empty() && (rod.points.front() - rod.points.back()).norm() <= kLoopGap);
   };
 
   std::vector<RodDrawing> ghosts;
@@ -293,10 +299,12 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
       r.cap = paint.cap;
       r.join = paint.join;
       r.miterLimit = paint.miterLimit;
-      constexpr double kLoopGap = 1e-9;  // m: a rod whose ends meet closer is a loop
-      const Vec2 first = rod.curve ? rod.curve->position(0.0) : rod.points.front();
-      const Vec2 last = rod.curve ? rod.curve->position(rod.curve->length()) : rod.points.back();
-      r.closed = (first - last).norm() <= kLoopGap;
+      constexpr double kLoopGap = 1e-9;  // m: a rod whose ends meet closer is a loop (as above)
+      if (rod.curve || !rod.points.empty()) {
+        const Vec2 first = rod.curve ? rod.curve->position(0.0) : rod.points.front();
+        const Vec2 last = rod.curve ? rod.curve->position(rod.curve->length()) : rod.points.back();
+        r.closed = (first - last).norm() <= kLoopGap;
+      }
       if (r.closed && paint.hasFill()) {
         r.fill = paintColor(*paint.fill, paint.fillOpacity * paint.opacity);
         r.evenOdd = paint.evenOdd;
@@ -457,7 +465,9 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     keyed.push_back({false, scene.shapes[shapeIndex].order, keyed.size(), item});
   for (std::size_t i = 0; i < frame.rods.size(); ++i) {
     const RodStyle* rs = findStyle(scene, frame.rods[i], i);
-    keyed.push_back({!(rs && rs->order), rs && rs->order ? *rs->order : 0, keyed.size(),
+    keyed.push_back({!(rs && rs->order),
+                     rs && rs->order ? *rs->order : 0,
+                     keyed.size(),
                      {DrawItem::Kind::Rod, ghosts.size() + i}});
   }
   std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {

@@ -192,8 +192,8 @@ class Batch {
   // miter: and the miter's tip while 1 / cos(turn / 2) <= miterLimit, SVG 1.1, 11.4), below it
   // the thin wedges closed on both sides; caps at the ends of an open polyline. h: the
   // half-width at each point.
-  void stroke(std::vector<Vec2> p, std::vector<double> h, bool closed, LineCap cap,
-              LineJoin join, double miterLimit, const Rgba& col) {
+  void stroke(std::vector<Vec2> p, std::vector<double> h, bool closed, LineCap cap, LineJoin join,
+              double miterLimit, const Rgba& col) {
     // Drop repeated points (no direction), and for a closed polyline the closing repeat.
     std::vector<Vec2> q;
     std::vector<double> hq;
@@ -573,8 +573,8 @@ Image GlRenderer::render(const FrameDrawing& d) {
     if (!m.textTexture) gl.glGenTextures(1, &m.textTexture);
     m.upload(m.textTexture, image);
     // Pixel-aligned: every texel centre on a pixel centre, so the linear filter copies.
-    m.texturedQuad(m.textTexture, Vec2(x0, y0), Vec2(x0 + image.width, y0 + image.height),
-                   d.width, d.height);
+    m.texturedQuad(m.textTexture, Vec2(x0, y0), Vec2(x0 + image.width, y0 + image.height), d.width,
+                   d.height);
   };
   if (d.items.empty()) {
     for (const RodDrawing& rod : d.rods) drawRod(rod);

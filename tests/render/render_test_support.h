@@ -84,6 +84,19 @@ inline bool background(const Image& img, int x, int y) {
   return p[0] == 255 && p[1] == 255 && p[2] == 255;
 }
 
+// Intersection over union of the inked pixels (threshold 64) of two pictures of one size:
+// the cross-backend agreement metric.
+inline double inkIoU(const Image& a, const Image& b) {
+  int both = 0, either = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const bool ia = inked(a, x, y, 64), ib = inked(b, x, y, 64);
+      both += ia && ib;
+      either += ia || ib;
+    }
+  return either ? static_cast<double>(both) / either : 1.0;
+}
+
 inline std::filesystem::path freshDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sc_render_" + name + "_" + std::to_string(::getpid()));

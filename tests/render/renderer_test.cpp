@@ -89,17 +89,6 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"GlClothoidSamples", RenderBackend::Gl, false, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
-double inkIoU(const Image& a, const Image& b) {
-  int both = 0, either = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x) {
-      const bool ia = test::inked(a, x, y, 64), ib = test::inked(b, x, y, 64);
-      both += ia && ib;
-      either += ia || ib;
-    }
-  return either ? static_cast<double>(both) / either : 1.0;
-}
-
 TEST(Backends, CairoAndGlAgreeOnTheSameFrame) {
   // Several rods, a taper, a circle obstacle, the ground and overlays.
   Trajectory tr = test::singleFrame({knownCircle(), knownClothoid()}, 320, 240, 6.0, true);
@@ -113,7 +102,7 @@ TEST(Backends, CairoAndGlAgreeOnTheSameFrame) {
   const Image cairo = CairoRenderer().render(drawing);
   const Image gl = GlRenderer().render(drawing);
   constexpr double kMinIoU = 0.9;  // the figure; measured 0.987 (rims of AA differ)
-  const double iou = inkIoU(cairo, gl);
+  const double iou = test::inkIoU(cairo, gl);
   RecordProperty("ink_iou", std::to_string(iou));
   EXPECT_GE(iou, kMinIoU);
 }

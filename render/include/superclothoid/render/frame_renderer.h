@@ -64,8 +64,8 @@ struct PathDrawing {
 // A line of text in canvas pixels, filled with `color` (Pango through pangocairo).
 struct TextDrawing {
   std::string text;
-  Vec2 position;       // baseline anchor, px
-  double angle = 0.0;  // rad, the baseline's direction counter-clockwise as seen (y down)
+  Vec2 position;           // baseline anchor, px
+  double angle = 0.0;      // rad, the baseline's direction counter-clockwise as seen (y down)
   double fontSize = 16.0;  // px
   std::string fontFamily = "sans-serif";
   bool bold = false, italic = false;
@@ -132,8 +132,9 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
                                std::shared_ptr<const Image> picture);
 
 // A smooth curve through samples uniform in arc length: uniform Catmull-Rom -> cubic Beziers
-// (C1, through every sample; the ends use reflected neighbours).
-std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& points);
+// (C1, through every sample; the ends use reflected neighbours, or, when `closed` and the
+// last sample repeats the first, the samples across the closure: C1 there too).
+std::vector<CubicBezier> catmullRomBeziers(const std::vector<Vec2>& points, bool closed = false);
 // A polyline within `tolerance` px of the Bezier path (both ends and every joint included).
 std::vector<Vec2> flattenBeziers(const std::vector<CubicBezier>& path, double tolerance);
 
