@@ -93,12 +93,22 @@ std::string InverseStaticsOptions::validate() const {
 }
 
 StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity) {
+  return analyzeStability(rod, gravity, {}, {});
+}
+
+StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity,
+                                 const std::vector<PointLoad>& loads,
+                                 const std::vector<double>& loadArmWork) {
   const std::vector<Eigen::Index> unknowns = staticUnknowns(rod);
   const double EI = rod.material().bendingStiffness;
   const double rhoS = rod.material().massPerLength;
-  // T = K / EI over the unknowns (the rigid chain's root spring included), S over the same.
+  // T = K / EI over the unknowns (the rigid chain's root spring included), S over the same;
+  // held loads enter S divided by rhoS, so that the threshold stays one on EI / rhoS.
   const Eigen::MatrixXd T = restrict(rod.stiffness(), unknowns) / EI;
-  const Eigen::MatrixXd S = restrict(gravityHessianWithAngle(rod, gravity), unknowns);
+  Eigen::MatrixXd SFull = gravityHessianWithAngle(rod, gravity);
+  for (std::size_t k = 0; k < loads.size() && k < loadArmWork.size(); ++k)
+    SFull += pointLoadHessianWithAngle(rod, loads[k].s, loads[k].force, loadArmWork[k]) / rhoS;
+  const Eigen::MatrixXd S = restrict(SFull, unknowns);
 
   StabilityReport report;
   report.ratio = EI / rhoS;
@@ -129,7 +139,7 @@ InverseStaticsResult applyInverseStatics(Rod& rod, const Vec2& gravity,
                                          const InverseStaticsOptions& options) {
   if (const std::string why = options.validate(); !why.empty()) throw std::invalid_argument(why);
   InverseStaticsResult result;
-  result.stability = analyzeStability(rod, gravity);
+  result.stability = analyzeStability(rod, gravity, options.loads, options.loadArmWork);
   result.originalStiffness = result.stiffness = rod.material().bendingStiffness;
 
   // Start from rest at the drawn shape.

@@ -1,6 +1,7 @@
 // Gravity force, Hessian pieces T and S (docs/DESIGN.md, Inverse statics), equilibrium solve.
 #include "superclothoid/physics/statics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -74,6 +75,30 @@ Eigen::MatrixXd gravityHessianWithAngle(const Rod& rod, const Vec2& gravity) {
     S.noalias() += (w * (L - s) * gt) * (G1 * G1.transpose());
   });
   return S;
+}
+
+Eigen::MatrixXd pointLoadHessianWithAngle(const Rod& rod, double sF, const Vec2& F,
+                                          double armWork) {
+  const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
+  sF = std::clamp(sF, 0.0, rod.length());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + 1, m + 1);
+  Eigen::VectorXd G1(m + 1);
+  // The integrand stops at sF: a cell that straddles it is integrated as if cut there
+  // (its Gauss points beyond sF are dropped), which is what the threshold needs, not more.
+  walk(rod, [&](double s, double w, double theta, const Eigen::VectorXd& G) {
+    if (s > sF) return;
+    G1.head(m) = G;
+    G1[m] = 1.0;
+    const double ft = F.x() * std::cos(theta) + F.y() * std::sin(theta);
+    H.noalias() += (w * ft) * (G1 * G1.transpose());
+  });
+  if (armWork != 0.0) {
+    for (Eigen::Index j = 0; j < m; ++j)
+      G1[j] = rod.curve().basisIntegral(static_cast<std::size_t>(j), sF);
+    G1[m] = 1.0;
+    H.noalias() += armWork * (G1 * G1.transpose());
+  }
+  return H;
 }
 
 Eigen::MatrixXd gravityHessianS(const Rod& rod, const Vec2& gravity) {

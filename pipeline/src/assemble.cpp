@@ -51,6 +51,19 @@ Material defaultMaterial() {
   return m;
 }
 
+// The default material of a stroke drawn `width` px wide on a page `pageHeight` px tall: the
+// light stem above at the reference width (0.5% of the page's height: 4 px on an 800 px
+// page), scaled like a solid round section of one material, EI ~ w^4 and rhoS ~ w^2, so that
+// a drawing's thick trunk is stiff and its thin twigs sway. The ratio is kept in [1/4, 8].
+Material defaultMaterial(std::optional<double> width, double pageHeight) {
+  Material m = defaultMaterial();
+  if (!width || !(pageHeight > 0.0)) return m;
+  const double ratio = std::clamp(*width / (0.005 * pageHeight), 0.25, 8.0);
+  m.bendingStiffness *= std::pow(ratio, 4);
+  m.massPerLength *= ratio * ratio;
+  return m;
+}
+
 // Where a drawing's page is placed in the world (docs/DESIGN.md, 2): the page is
 // kDefaultWorldHeight metres tall unless the scene or --world-height says otherwise, so a
 // drawing behaves the same whatever unit or page size it was saved with. Half a metre is a
@@ -218,7 +231,7 @@ class StrokeRodBuilder {
       rod.model = *model;
       rod.curve = chain[p];
       rod.elements = chain[p].elementCount();
-      if (!given.material) rod.material = defaultMaterial();
+      if (!given.material) rod.material = defaultMaterial(stroke.width, sketch_.height);
       if (!given.rest) rod.rest = loop ? RestShape::AsDrawn : RestShape::InverseStatics;
       if (!given.color && stroke.color) rod.color = *stroke.color;
       if (!given.width && stroke.width) rod.width = *stroke.width;
@@ -322,18 +335,23 @@ void assemblyStatics(SceneDef& scene, const std::vector<Join>& joins,
     InverseStaticsOptions options = statics;
     double mass = probe.mass();
     Vec2 moment = mass * probe.centerOfMass();
-    auto load = [&](double s, double mSub, const Vec2& comSub) {
+    // A held subtree turns with the rod's tangent where it is held (the glue is rigid): its
+    // arm enters the stability. An attached shape's moment is a dead torque in the
+    // simulation (a PointForce), so it enters as such.
+    auto load = [&](double s, double mSub, const Vec2& comSub, bool turns) {
       const Vec2 at = curve.position(s);
-      options.loads.push_back({s, mSub * g, cross(comSub - at, mSub * g)});
+      const Vec2 f = mSub * g;
+      options.loads.push_back({s, f, cross(comSub - at, f)});
+      options.loadArmWork.push_back(turns ? f.dot(comSub - at) : 0.0);
     };
     for (const Join* j : children[r]) {
       const double mc = subtreeMass[j->child];
-      if (mc > 0.0) load(j->s, mc, subtreeMoment[j->child] / mc);
+      if (mc > 0.0) load(j->s, mc, subtreeMoment[j->child] / mc, true);
       mass += mc;
       moment += subtreeMoment[j->child];
     }
     for (const Weight* w : carried[r]) {
-      if (w->mass > 0.0) load(w->s, w->mass, w->com);
+      if (w->mass > 0.0) load(w->s, w->mass, w->com, false);
       mass += w->mass;
       moment += w->mass * w->com;
     }

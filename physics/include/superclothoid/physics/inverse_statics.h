@@ -39,6 +39,10 @@ struct StabilityReport {
 // coordinates. Throws std::invalid_argument when the base position or angle is free without
 // a spring (the equilibrium problem, the paper's eq. 22, is posed for clamped rods).
 StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity);
+// The same with constant loads held by the rod (InverseStaticsOptions::loadArmWork).
+StabilityReport analyzeStability(const Rod& rod, const Vec2& gravity,
+                                 const std::vector<PointLoad>& loads,
+                                 const std::vector<double>& loadArmWork);
 
 struct InverseStaticsOptions {
   // When the rod is not stable, raise EI to safety x threshold x rhoS (> 1).
@@ -49,6 +53,11 @@ struct InverseStaticsOptions {
   // the tip: its weight and the moment of its weight). They enter the equilibrium, not the
   // stability analysis (which is for gravity alone).
   std::vector<PointLoad> loads;
+  // The loads in the stability analysis too, so that a rod holding others is judged with
+  // what it holds (the assembly's threshold; statics.h, pointLoadHessianWithAngle): one
+  // entry per `loads` entry, F . arm (J) of the rigid body hung there (0 for a dead force and
+  // torque). Empty: the analysis is for gravity alone.
+  std::vector<double> loadArmWork;
   std::string validate() const;  // empty when valid
 };
 

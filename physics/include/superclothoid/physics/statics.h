@@ -23,6 +23,12 @@ Eigen::VectorXd gravityForce(const Rod& rod, const Vec2& gravity);
 Eigen::MatrixXd gravityHessianS(const Rod& rod, const Vec2& gravity);
 // The same over (c, theta0): (m+1) x (m+1), G_theta0 = 1.
 Eigen::MatrixXd gravityHessianWithAngle(const Rod& rod, const Vec2& gravity);
+// The Hessian over the same coordinates of the potential of a force F held at abscissa sF: a
+// dead force, -F . r(sF), whose Hessian is the integral over [0, sF] of (F . t) G G^T; plus,
+// when F is the weight of a rigid body hung at sF that turns with the tangent there (its
+// centre of mass `arm` away from r(sF)), -F . R(theta(sF) - theta_d) arm, whose Hessian at
+// the drawn shape is (F . arm) G(sF) G(sF)^T (`armWork` = F . arm, J; 0 for a dead torque).
+Eigen::MatrixXd pointLoadHessianWithAngle(const Rod& rod, double sF, const Vec2& F, double armWork);
 
 struct StaticsOptions {
   int maxIterations = 100;
