@@ -9,3 +9,12 @@ target_compile_definitions(pipeline_tests PRIVATE
 add_dependencies(pipeline_tests superclothoid)
 # Whole drawings (docs/DESIGN.md 9.2): roles, connectivity, the assembly standing as drawn.
 superclothoid_test(drawing_tests SOURCES drawing_test.cpp LIBS superclothoid::pipeline)
+target_compile_definitions(drawing_tests PRIVATE SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Frame 1 of every bundled drawing against librsvg's picture of it (rsvg-convert).
+superclothoid_test(drawing_pictures_tests SOURCES drawing_pictures_test.cpp
+  LIBS superclothoid::render TIMEOUT 600)
+target_include_directories(drawing_pictures_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/apps)
+target_compile_definitions(drawing_pictures_tests PRIVATE
+  SUPERCLOTHOID_BINARY="$<TARGET_FILE:superclothoid>"
+  SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(drawing_pictures_tests superclothoid)

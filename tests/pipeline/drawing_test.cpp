@@ -276,5 +276,92 @@ TEST(DrawingAssembly, UnknownPartIdsAndBadRolesAreRefusedByName) {
   EXPECT_TRUE(attempt(R"({"leaf": {"role": "static"}})").empty());
 }
 
+// The same drawing saved with a mm page and with a px page (Inkscape's two usual units): the
+// same world, the same rods, the same motion. 1e-9 relative: the two files differ only by
+// the rounding of the unit conversion (96 / 25.4), which the fit and the simulation carry.
+TEST(DrawingAssembly, MillimetreAndPixelPagesGiveTheSameAnimation) {
+  const double k = 96.0 / 25.4;  // px per mm
+  auto page = [&](bool mm) {
+    auto num = [&](double v) {  // every digit of a double: the files differ by rounding only
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", mm ? v : v * k);
+      return std::string(text);
+    };
+    const std::string size = mm ? "width=\"100mm\" height=\"140mm\" viewBox=\"0 0 100 140\""
+                                : "width=\"" + num(100) + "\" height=\"" + num(140) +
+                                      "\" viewBox=\"0 0 " + num(100) + " " + num(140) + "\"";
+    return "<svg xmlns=\"http://www.w3.org/2000/svg\" " + size +
+           "><path id=\"stem\" style=\"fill:none;stroke:#2e7d32;stroke-width:" + num(1.5) +
+           "\" d=\"M " + num(50) + " " + num(140) + " C " + num(48) + " " + num(100) + " " +
+           num(56) + " " + num(70) + " " + num(50) + " " + num(40) + "\"/><circle id=\"head\" " +
+           "style=\"fill:#f9a825\" cx=\"" + num(50) + "\" cy=\"" + num(33) + "\" r=\"" + num(7) +
+           "\"/></svg>";
+  };
+  SceneDef mm = assembleSvg("unit_mm", page(true), /*gust=*/true);
+  SceneDef px = assembleSvg("unit_px", page(false), /*gust=*/true);
+  mm.duration = px.duration = 1.0;
+  ASSERT_EQ(mm.rods.size(), px.rods.size());
+  EXPECT_NEAR(mm.pixelsPerMeter, px.pixelsPerMeter, 1e-9 * px.pixelsPerMeter);
+  const SimulationRecord a = simulateScene(mm), b = simulateScene(px);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  double worst = 0.0;
+  const double L = mm.rods[0].curve->length();
+  for (std::size_t f = 0; f < a.frames.size(); ++f)
+    for (std::size_t r = 0; r < a.frames[f].rods.size(); ++r)
+      for (std::size_t i = 0; i < a.frames[f].rods[r].points.size(); ++i)
+        worst =
+            std::max(worst, (a.frames[f].rods[r].points[i] - b.frames[f].rods[r].points[i]).norm());
+  EXPECT_LE(worst, 1e-9 * L);
+  // ... and it moves (the gust), so the comparison is not of two still pictures.
+  EXPECT_GT((a.frames.back().rods[0].points.back() - a.frames.front().rods[0].points.back()).norm(),
+            1e-3 * L);
+}
+
+// Hidden layers are neither drawn nor simulated; text is drawn, static.
+TEST(DrawingAssembly, HiddenLayersAreLeftOutAndTextIsStatic) {
+  const std::string text = R"(<svg xmlns="http://www.w3.org/2000/svg"
+      xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="400" height="400">
+    <g inkscape:groupmode="layer" inkscape:label="Guides" style="display:none">
+      <path id="guide" style="fill:none;stroke:#ff0000" d="M 10 10 L 390 390"/></g>
+    <g inkscape:groupmode="layer" inkscape:label="Drawing">
+      <path id="stalk" style="fill:none;stroke:#000000;stroke-width:3" d="M 200 400 L 200 250"/>
+      <text id="title" x="20" y="40" style="font-size:24px;fill:#333333">Hello</text></g></svg>)";
+  std::vector<std::string> notes;
+  const SceneDef scene = assembleSvg("hidden", text, /*gust=*/false, &notes);
+  ASSERT_EQ(scene.rods.size(), 1u);
+  EXPECT_EQ(scene.rods[0].name, "stalk");
+  ASSERT_EQ(scene.render.shapes.size(), 1u);
+  ASSERT_TRUE(scene.render.shapes[0].text.has_value());
+  EXPECT_EQ(scene.render.shapes[0].text->text, "Hello");
+  EXPECT_FALSE(scene.render.shapes[0].attachment.has_value());
+  bool said = false;
+  for (const std::string& n : notes) said = said || n.find("guide") != std::string::npos;
+  EXPECT_TRUE(said) << "the notes say the hidden guide was left out";
+}
+
+// Every bundled drawing stands as drawn without a gust: each point moves <= 1e-6 of its rod's
+// length in 3 s (the issue's bound), with the default materials, roles and joints.
+class BundledDrawing : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BundledDrawing, StandsStillWithoutAGust) {
+  AnimateOptions options;
+  options.input = fs::path(SUPERCLOTHOID_SOURCE_DIR) / "samples" / "drawings" / GetParam();
+  options.gust = false;
+  std::vector<std::string> notes;
+  std::vector<StageReport> stages;
+  SceneDef scene = assembleScene(options, notes, stages);
+  scene.duration = 3.0;
+  ASSERT_FALSE(scene.rods.empty());
+  const SimulationRecord run = simulateScene(scene);
+  for (std::size_t r = 0; r < scene.rods.size(); ++r)
+    EXPECT_LE(largestMotion(scene, run, r), 1e-6) << scene.rods[r].name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, BundledDrawing,
+                         ::testing::Values("flower.svg", "tree.svg", "cat.svg", "face.svg"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param.substr(0, info.param.find('.'));
+                         });
+
 }  // namespace
 }  // namespace sc
