@@ -339,6 +339,41 @@ TEST(DrawingAssembly, HiddenLayersAreLeftOutAndTextIsStatic) {
   EXPECT_TRUE(said) << "the notes say the hidden guide was left out";
 }
 
+// --strict on a bare SVG names the element and its line, not a JSON path the user never
+// wrote; without it, the note says in words what was done.
+TEST(DrawingAssembly, StrictNamesTheSvgElement) {
+  // A hair-thin (0.5 px) tall stalk: the default material scaled to that width (EI ~ w^4)
+  // cannot hold it upright.
+  const std::string text = svg(
+      R"(<path id="stalk" style="fill:none;stroke:#000000;stroke-width:0.5" d="M 200 400 C 210 300 190 200 230 60"/>)");
+  const fs::path dir = tempDir("strict_svg");
+  std::ofstream(dir / "stalk.svg") << text;
+  AnimateOptions options;
+  options.input = dir / "stalk.svg";
+  options.strict = true;
+  std::vector<std::string> notes;
+  std::vector<StageReport> stages;
+  try {
+    assembleScene(options, notes, stages);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("stalk.svg: path 'stalk' (line 1): would fall over as drawn"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("$."), std::string::npos) << what;
+  }
+  options.strict = false;
+  notes.clear();
+  assembleScene(options, notes, stages);
+  bool said = false;
+  for (const std::string& n : notes)
+    said = said ||
+           (n.find("path 'stalk' (line 1) would fall over as drawn: made ") == 0 &&
+            n.find("x stiffer so that it stands (--strict refuses instead)") != std::string::npos);
+  EXPECT_TRUE(said);
+}
+
 // Every bundled drawing stands as drawn without a gust: each point moves <= 1e-6 of its rod's
 // length in 3 s (the issue's bound), with the default materials, roles and joints.
 class BundledDrawing : public ::testing::TestWithParam<std::string> {};
