@@ -1,6 +1,7 @@
 #pragma once
 // JSON pieces shared by the scene and trajectory files (both carry obstacles).
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,10 @@ bool isColour(const std::string& colour);
 // "nonzero" | "evenodd", "stroke": "#rrggbb" | null, "stroke_opacity", "stroke_width" (px),
 // "cap", "join", "miter_limit", "opacity"}; every key optional (Paint's defaults).
 Paint parsePaint(const JsonView& view);
+// "#rrggbb" or null (none); a number in [0, 1]; a z order within +-1e9.
+std::optional<std::string> optionalColour(const JsonView& view);
+double unitNumber(const JsonView& view);
+int orderOf(const JsonView& view);
 nlohmann::json paintToJson(const Paint& paint);
 // Shape (geometry/shape.h): {"id", "order", "paths": [{"points": [[x, y], ...], "closed"}],
 // "text": {"text", "position", "angle", "font_size", "font_family", "bold", "italic",

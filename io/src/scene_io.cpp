@@ -344,7 +344,7 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
     given.width = true;
   }
   if (const auto p = v.find("paint")) rod.paint = detail::parsePaint(*p);
-  if (const auto o = v.find("order")) rod.order = static_cast<int>(o->integer());
+  if (const auto o = v.find("order")) rod.order = detail::orderOf(*o);
   return given;
 }
 
@@ -673,130 +673,154 @@ nlohmann::json obstacleToJson(const Obstacle& o) {
   return j;
 }
 
-namespace {
-std::optional<std::string> paintColour(const JsonView& v) {
-  if (v.raw().is_null() || (v.isString() && v.string() == "none")) return std::nullopt;
-  const std::string c = v.string();
-  if (!isColour(c)) v.fail("expected a colour \"#rrggbb\" or null, got \"" + c + "\"");
+std::string colourOf(const JsonView& v) {
+  std::string c = v.string();
+  if (!isColour(c)) v.fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
   return c;
 }
-double unitInterval(const JsonView& v) {
+
+double unitNumber(const JsonView& v) {
   const double x = v.number();
-  if (!(x >= 0.0 && x <= 1.0)) v.fail("expected a number in [0, 1]");
+  if (x < 0.0 || x > 1.0) v.fail("expected a number in [0, 1], got " + std::to_string(x));
   return x;
 }
-}  // namespace
 
+// A colour or null (none).
+std::optional<std::string> optionalColour(const JsonView& v) {
+  if (v.raw().is_null()) return std::nullopt;
+  return colourOf(v);
+}
+
+// {"fill": "#rrggbb"|null, "fill_opacity", "fill_rule": "evenodd"|"nonzero", "stroke",
+//  "stroke_opacity", "stroke_width" (px), "cap", "join", "miter_limit", "opacity"}: every
+// key optional, defaults of geometry::Paint (SVG's, except that an absent fill is none).
 Paint parsePaint(const JsonView& v) {
+  v.requireObject();
   v.requireKeys({"fill", "fill_opacity", "fill_rule", "stroke", "stroke_opacity", "stroke_width",
                  "cap", "join", "miter_limit", "opacity"});
   Paint p;
-  p.fill.reset();
-  p.stroke.reset();
-  if (const auto f = v.find("fill")) p.fill = paintColour(*f);
-  if (const auto f = v.find("fill_opacity")) p.fillOpacity = unitInterval(*f);
-  if (const auto f = v.find("fill_rule")) {
+  if (auto f = v.find("fill")) p.fill = optionalColour(*f);
+  if (auto f = v.find("fill_opacity")) p.fillOpacity = unitNumber(*f);
+  if (auto f = v.find("fill_rule")) {
     const std::string rule = f->string();
-    if (rule != "nonzero" && rule != "evenodd") f->fail("expected \"nonzero\" or \"evenodd\"");
+    if (rule != "evenodd" && rule != "nonzero")
+      f->fail("expected \"evenodd\" or \"nonzero\", got \"" + rule + "\"");
     p.evenOdd = rule == "evenodd";
   }
-  if (const auto f = v.find("stroke")) p.stroke = paintColour(*f);
-  if (const auto f = v.find("stroke_opacity")) p.strokeOpacity = unitInterval(*f);
-  if (const auto f = v.find("stroke_width")) p.strokeWidth = f->nonNegativeNumber();
-  if (const auto f = v.find("cap")) {
+  if (auto f = v.find("stroke")) p.stroke = optionalColour(*f);
+  if (auto f = v.find("stroke_opacity")) p.strokeOpacity = unitNumber(*f);
+  if (auto f = v.find("stroke_width")) p.strokeWidth = f->nonNegativeNumber();
+  if (auto f = v.find("cap")) {
     const auto cap = parseLineCap(f->string());
-    if (!cap) f->fail("expected \"butt\", \"round\" or \"square\"");
+    if (!cap) f->fail("expected \"butt\", \"round\" or \"square\", got \"" + f->string() + "\"");
     p.cap = *cap;
   }
-  if (const auto f = v.find("join")) {
+  if (auto f = v.find("join")) {
     const auto join = parseLineJoin(f->string());
-    if (!join) f->fail("expected \"miter\", \"round\" or \"bevel\"");
+    if (!join) f->fail("expected \"miter\", \"round\" or \"bevel\", got \"" + f->string() + "\"");
     p.join = *join;
   }
-  if (const auto f = v.find("miter_limit")) p.miterLimit = f->positiveNumber();
-  if (const auto f = v.find("opacity")) p.opacity = unitInterval(*f);
+  if (auto f = v.find("miter_limit")) {
+    p.miterLimit = f->number();
+    if (p.miterLimit < 1.0) f->fail("expected a number >= 1, got " + std::to_string(p.miterLimit));
+  }
+  if (auto f = v.find("opacity")) p.opacity = unitNumber(*f);
   return p;
 }
 
 nlohmann::json paintToJson(const Paint& p) {
-  nlohmann::json j = {{"fill", p.fill ? nlohmann::json(*p.fill) : nlohmann::json()},
-                      {"stroke", p.stroke ? nlohmann::json(*p.stroke) : nlohmann::json()},
-                      {"stroke_width", p.strokeWidth},
-                      {"cap", lineCapName(p.cap)},
-                      {"join", lineJoinName(p.join)}};
-  if (p.fillOpacity != 1.0) j["fill_opacity"] = p.fillOpacity;
-  if (p.evenOdd) j["fill_rule"] = "evenodd";
-  if (p.strokeOpacity != 1.0) j["stroke_opacity"] = p.strokeOpacity;
-  if (p.miterLimit != 4.0) j["miter_limit"] = p.miterLimit;
-  if (p.opacity != 1.0) j["opacity"] = p.opacity;
-  return j;
+  using json = nlohmann::json;
+  return {{"fill", p.fill ? json(*p.fill) : json(nullptr)},
+          {"fill_opacity", p.fillOpacity},
+          {"fill_rule", p.evenOdd ? "evenodd" : "nonzero"},
+          {"stroke", p.stroke ? json(*p.stroke) : json(nullptr)},
+          {"stroke_opacity", p.strokeOpacity},
+          {"stroke_width", p.strokeWidth},
+          {"cap", lineCapName(p.cap)},
+          {"join", lineJoinName(p.join)},
+          {"miter_limit", p.miterLimit},
+          {"opacity", p.opacity}};
 }
 
+int orderOf(const JsonView& v) {
+  const long long o = v.integer();
+  if (o < -1000000000LL || o > 1000000000LL) v.fail("expected an order within +-1e9");
+  return static_cast<int>(o);
+}
+
+// {"id", "order", "paint", "paths": [{"points", "closed"}], "text": {...},
+//  "attachment": {"rod", "s", "anchor", "angle"}} (json_parts.h).
 Shape parseShape(const JsonView& v) {
-  v.requireKeys({"id", "order", "paths", "text", "paint", "attachment"});
-  Shape shape;
-  shape.id = v.string("id", "");
-  if (const auto o = v.find("order")) shape.order = static_cast<int>(o->integer());
-  if (const auto paths = v.find("paths"))
-    for (const JsonView& path : paths->elements()) {
-      path.requireKeys({"points", "closed"});
-      shape.paths.push_back({path.at("points").points(), path.boolean("closed", false)});
+  v.requireObject();
+  v.requireKeys({"id", "order", "paint", "paths", "text", "attachment"});
+  Shape sh;
+  sh.id = v.string("id", "");
+  if (auto o = v.find("order")) sh.order = orderOf(*o);
+  if (auto p = v.find("paint")) sh.paint = parsePaint(*p);
+  if (auto paths = v.find("paths"))
+    for (const JsonView& pv : paths->elements()) {
+      pv.requireObject();
+      pv.requireKeys({"points", "closed"});
+      ShapePath path;
+      const JsonView points = pv.at("points");
+      path.points = points.points();
+      if (path.points.size() < 2) points.fail("expected at least 2 points");
+      path.closed = pv.boolean("closed", false);
+      sh.paths.push_back(std::move(path));
     }
-  if (const auto t = v.find("text")) {
+  if (auto t = v.find("text")) {
+    t->requireObject();
     t->requireKeys(
         {"text", "position", "angle", "font_size", "font_family", "bold", "italic", "anchor"});
     ShapeText text;
     text.text = t->at("text").string();
     text.position = t->at("position").vec2();
     text.angle = t->number("angle", 0.0);
-    if (const auto f = t->find("font_size")) text.fontSize = f->positiveNumber();
+    if (auto f = t->find("font_size")) text.fontSize = f->positiveNumber();
     text.fontFamily = t->string("font_family", text.fontFamily);
     text.bold = t->boolean("bold", false);
     text.italic = t->boolean("italic", false);
-    text.anchor = t->string("anchor", "start");
-    if (text.anchor != "start" && text.anchor != "middle" && text.anchor != "end")
-      t->at("anchor").fail("expected \"start\", \"middle\" or \"end\"");
-    shape.text = text;
+    if (auto a = t->find("anchor")) {
+      text.anchor = a->string();
+      if (text.anchor != "start" && text.anchor != "middle" && text.anchor != "end")
+        a->fail("expected \"start\", \"middle\" or \"end\", got \"" + text.anchor + "\"");
+    }
+    sh.text = std::move(text);
   }
-  if (shape.paths.empty() && !shape.text) v.fail("a shape needs \"paths\" or \"text\"");
-  if (const auto p = v.find("paint")) shape.paint = parsePaint(*p);
-  if (const auto a = v.find("attachment")) {
+  if (auto a = v.find("attachment")) {
+    a->requireObject();
     a->requireKeys({"rod", "s", "anchor", "angle"});
-    shape.attachment = Shape::Attachment{a->at("rod").string(), a->at("s").nonNegativeNumber(),
-                                         a->at("anchor").vec2(), a->at("angle").number()};
+    Shape::Attachment at;
+    at.rod = a->at("rod").string();
+    at.s = a->at("s").nonNegativeNumber();
+    at.anchor = a->at("anchor").vec2();
+    at.angle = a->at("angle").number();
+    sh.attachment = at;
   }
-  return shape;
+  if (sh.paths.empty() && !sh.text) v.fail("a shape needs \"paths\" or \"text\"");
+  return sh;
 }
 
-nlohmann::json shapeToJson(const Shape& shape) {
-  nlohmann::json j = {{"id", shape.id}, {"order", shape.order}};
-  if (!shape.paths.empty()) {
-    nlohmann::json paths = nlohmann::json::array();
-    for (const ShapePath& path : shape.paths) {
-      nlohmann::json points = nlohmann::json::array();
-      for (const Vec2& p : path.points) points.push_back({p.x(), p.y()});
-      nlohmann::json pj = {{"points", std::move(points)}};
-      if (path.closed) pj["closed"] = true;
-      paths.push_back(std::move(pj));
-    }
-    j["paths"] = std::move(paths);
+nlohmann::json shapeToJson(const Shape& sh) {
+  using json = nlohmann::json;
+  auto vec = [](const Vec2& p) { return json{p.x(), p.y()}; };
+  json j = {{"id", sh.id}, {"order", sh.order}, {"paint", paintToJson(sh.paint)}};
+  json paths = json::array();
+  for (const ShapePath& p : sh.paths) {
+    json points = json::array();
+    for (const Vec2& q : p.points) points.push_back(vec(q));
+    paths.push_back({{"points", std::move(points)}, {"closed", p.closed}});
   }
-  if (shape.text) {
-    const ShapeText& t = *shape.text;
-    j["text"] = {{"text", t.text},
-                 {"position", {t.position.x(), t.position.y()}},
-                 {"angle", t.angle},
-                 {"font_size", t.fontSize},
-                 {"font_family", t.fontFamily},
-                 {"bold", t.bold},
-                 {"italic", t.italic},
-                 {"anchor", t.anchor}};
+  j["paths"] = std::move(paths);
+  if (sh.text) {
+    const ShapeText& t = *sh.text;
+    j["text"] = {{"text", t.text},          {"position", vec(t.position)}, {"angle", t.angle},
+                 {"font_size", t.fontSize}, {"font_family", t.fontFamily}, {"bold", t.bold},
+                 {"italic", t.italic},      {"anchor", t.anchor}};
   }
-  j["paint"] = paintToJson(shape.paint);
-  if (shape.attachment) {
-    const Shape::Attachment& a = *shape.attachment;
-    j["attachment"] = {
-        {"rod", a.rod}, {"s", a.s}, {"anchor", {a.anchor.x(), a.anchor.y()}}, {"angle", a.angle}};
+  if (sh.attachment) {
+    const Shape::Attachment& a = *sh.attachment;
+    j["attachment"] = {{"rod", a.rod}, {"s", a.s}, {"anchor", vec(a.anchor)}, {"angle", a.angle}};
   }
   return j;
 }

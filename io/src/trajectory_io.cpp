@@ -16,133 +16,16 @@ using json = nlohmann::json;
 
 json vec(const Vec2& v) { return {v.x(), v.y()}; }
 
-std::string colourOf(const JsonView& v) {
-  std::string c = v.string();
-  if (!detail::isColour(c)) v.fail("expected a colour \"#rrggbb\", got \"" + c + "\"");
-  return c;
-}
-
-double unitNumber(const JsonView& v) {
-  const double x = v.number();
-  if (x < 0.0 || x > 1.0) v.fail("expected a number in [0, 1], got " + std::to_string(x));
-  return x;
-}
-
-// A colour or null (none).
-std::optional<std::string> optionalColour(const JsonView& v) {
-  if (v.raw().is_null()) return std::nullopt;
-  return colourOf(v);
-}
-
-// {"fill": "#rrggbb"|null, "fill_opacity", "fill_rule": "evenodd"|"nonzero", "stroke",
-//  "stroke_opacity", "stroke_width" (px), "cap", "join", "miter_limit", "opacity"}: every
-// key optional, defaults of geometry::Paint (SVG's, except that an absent fill is none).
-Paint parsePaint(const JsonView& v) {
-  v.requireObject();
-  v.requireKeys({"fill", "fill_opacity", "fill_rule", "stroke", "stroke_opacity", "stroke_width",
-                 "cap", "join", "miter_limit", "opacity"});
-  Paint p;
-  if (auto f = v.find("fill")) p.fill = optionalColour(*f);
-  if (auto f = v.find("fill_opacity")) p.fillOpacity = unitNumber(*f);
-  if (auto f = v.find("fill_rule")) {
-    const std::string rule = f->string();
-    if (rule != "evenodd" && rule != "nonzero")
-      f->fail("expected \"evenodd\" or \"nonzero\", got \"" + rule + "\"");
-    p.evenOdd = rule == "evenodd";
-  }
-  if (auto f = v.find("stroke")) p.stroke = optionalColour(*f);
-  if (auto f = v.find("stroke_opacity")) p.strokeOpacity = unitNumber(*f);
-  if (auto f = v.find("stroke_width")) p.strokeWidth = f->nonNegativeNumber();
-  if (auto f = v.find("cap")) {
-    const auto cap = parseLineCap(f->string());
-    if (!cap) f->fail("expected \"butt\", \"round\" or \"square\", got \"" + f->string() + "\"");
-    p.cap = *cap;
-  }
-  if (auto f = v.find("join")) {
-    const auto join = parseLineJoin(f->string());
-    if (!join) f->fail("expected \"miter\", \"round\" or \"bevel\", got \"" + f->string() + "\"");
-    p.join = *join;
-  }
-  if (auto f = v.find("miter_limit")) {
-    p.miterLimit = f->number();
-    if (p.miterLimit < 1.0) f->fail("expected a number >= 1, got " + std::to_string(p.miterLimit));
-  }
-  if (auto f = v.find("opacity")) p.opacity = unitNumber(*f);
-  return p;
-}
-
-json paintToJson(const Paint& p) {
-  return {{"fill", p.fill ? json(*p.fill) : json(nullptr)},
-          {"fill_opacity", p.fillOpacity},
-          {"fill_rule", p.evenOdd ? "evenodd" : "nonzero"},
-          {"stroke", p.stroke ? json(*p.stroke) : json(nullptr)},
-          {"stroke_opacity", p.strokeOpacity},
-          {"stroke_width", p.strokeWidth},
-          {"cap", lineCapName(p.cap)},
-          {"join", lineJoinName(p.join)},
-          {"miter_limit", p.miterLimit},
-          {"opacity", p.opacity}};
-}
-
-int orderOf(const JsonView& v) {
-  const long long o = v.integer();
-  if (o < -1000000000LL || o > 1000000000LL) v.fail("expected an order within +-1e9");
-  return static_cast<int>(o);
-}
-
-// {"id", "order", "paint", "paths": [{"points", "closed"}], "text": {...},
-//  "attachment": {"rod", "s", "anchor", "angle"}}; the attachment's rod must be one of
+// A shape of the trajectory's scene (io/src/json_parts.h), its attachment's rod one of
 // `rods` (the scene's).
 Shape parseShape(const JsonView& v, const std::vector<RodStyle>& rods) {
-  v.requireObject();
-  v.requireKeys({"id", "order", "paint", "paths", "text", "attachment"});
-  Shape sh;
-  sh.id = v.string("id", "");
-  if (auto o = v.find("order")) sh.order = orderOf(*o);
-  if (auto p = v.find("paint")) sh.paint = parsePaint(*p);
-  if (auto paths = v.find("paths"))
-    for (const JsonView& pv : paths->elements()) {
-      pv.requireObject();
-      pv.requireKeys({"points", "closed"});
-      ShapePath path;
-      const JsonView points = pv.at("points");
-      path.points = points.points();
-      if (path.points.size() < 2) points.fail("expected at least 2 points");
-      path.closed = pv.boolean("closed", false);
-      sh.paths.push_back(std::move(path));
-    }
-  if (auto t = v.find("text")) {
-    t->requireObject();
-    t->requireKeys(
-        {"text", "position", "angle", "font_size", "font_family", "bold", "italic", "anchor"});
-    ShapeText text;
-    text.text = t->at("text").string();
-    text.position = t->at("position").vec2();
-    text.angle = t->number("angle", 0.0);
-    if (auto f = t->find("font_size")) text.fontSize = f->positiveNumber();
-    text.fontFamily = t->string("font_family", text.fontFamily);
-    text.bold = t->boolean("bold", false);
-    text.italic = t->boolean("italic", false);
-    if (auto a = t->find("anchor")) {
-      text.anchor = a->string();
-      if (text.anchor != "start" && text.anchor != "middle" && text.anchor != "end")
-        a->fail("expected \"start\", \"middle\" or \"end\", got \"" + text.anchor + "\"");
-    }
-    sh.text = std::move(text);
-  }
-  if (auto a = v.find("attachment")) {
-    a->requireObject();
-    a->requireKeys({"rod", "s", "anchor", "angle"});
-    Shape::Attachment at;
-    const JsonView rod = a->at("rod");
-    at.rod = rod.string();
-    if (std::none_of(rods.begin(), rods.end(), [&](const RodStyle& r) { return r.name == at.rod; }))
-      rod.fail("no rod named \"" + at.rod + "\" in $.scene.rods");
-    at.s = a->at("s").nonNegativeNumber();
-    at.anchor = a->at("anchor").vec2();
-    at.angle = a->at("angle").number();
-    sh.attachment = at;
-  }
+  Shape sh = detail::parseShape(v);
+  if (sh.attachment && std::none_of(rods.begin(), rods.end(), [&](const RodStyle& r) {
+        return r.name == sh.attachment->rod;
+      }))
+    v.at("attachment")
+        .at("rod")
+        .fail("no rod named \"" + sh.attachment->rod + "\" in $.scene.rods");
   return sh;
 }
 
@@ -161,8 +44,8 @@ RodStyle parseRodStyle(const JsonView& view) {
   if (auto w = view.find("width")) r.width = w->positiveNumber();
   if (auto w = view.find("tip_width")) r.tipWidth = w->nonNegativeNumber();
   if (auto rc = view.find("rest_curve")) r.restCurve = parseCurve(*rc);
-  if (auto p = view.find("paint")) r.paint = parsePaint(*p);
-  if (auto o = view.find("order")) r.order = orderOf(*o);
+  if (auto p = view.find("paint")) r.paint = detail::parsePaint(*p);
+  if (auto o = view.find("order")) r.order = detail::orderOf(*o);
   return r;
 }
 
@@ -212,7 +95,7 @@ Trajectory parseTrajectory(const JsonView& root, const std::filesystem::path& ba
     for (const JsonView& r : rods->elements()) s.rods.push_back(parseRodStyle(r));
   if (auto shapes = scene.find("shapes"))
     for (const JsonView& sh : shapes->elements()) s.shapes.push_back(parseShape(sh, s.rods));
-  if (auto pc = scene.find("page_color")) s.pageColor = optionalColour(*pc);
+  if (auto pc = scene.find("page_color")) s.pageColor = detail::optionalColour(*pc);
   if (auto render = scene.find("render")) {
     render->requireObject();
     if (auto bg = render->find("background")) {
@@ -276,7 +159,7 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
     j["width"] = r.width ? json(*r.width) : json(nullptr);
     if (r.tipWidth) j["tip_width"] = *r.tipWidth;
     if (r.restCurve) j["rest_curve"] = toJson(*r.restCurve);
-    if (r.paint) j["paint"] = paintToJson(*r.paint);
+    if (r.paint) j["paint"] = detail::paintToJson(*r.paint);
     if (r.order) j["order"] = *r.order;
     rods.push_back(std::move(j));
   }
@@ -291,25 +174,7 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
   if (!s.shapes.empty()) {
     json shapes = json::array();
     for (const Shape& sh : s.shapes) {
-      json j = {{"id", sh.id}, {"order", sh.order}, {"paint", paintToJson(sh.paint)}};
-      json paths = json::array();
-      for (const ShapePath& p : sh.paths) {
-        json points = json::array();
-        for (const Vec2& q : p.points) points.push_back(vec(q));
-        paths.push_back({{"points", std::move(points)}, {"closed", p.closed}});
-      }
-      j["paths"] = std::move(paths);
-      if (sh.text) {
-        const ShapeText& t = *sh.text;
-        j["text"] = {{"text", t.text},          {"position", vec(t.position)}, {"angle", t.angle},
-                     {"font_size", t.fontSize}, {"font_family", t.fontFamily}, {"bold", t.bold},
-                     {"italic", t.italic},      {"anchor", t.anchor}};
-      }
-      if (sh.attachment) {
-        const Shape::Attachment& a = *sh.attachment;
-        j["attachment"] = {
-            {"rod", a.rod}, {"s", a.s}, {"anchor", vec(a.anchor)}, {"angle", a.angle}};
-      }
+      json j = detail::shapeToJson(sh);
       shapes.push_back(std::move(j));
     }
     scene["shapes"] = std::move(shapes);
