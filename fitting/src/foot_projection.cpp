@@ -231,6 +231,19 @@ double segmentDistanceSquared(const Vec2& p, const Vec2& a, const Vec2& b) {
   const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
   return (a + t * d - p).squaredNorm();
 }
+// Moves q along element `el` of `curve` from its abscissa q.u to u (exact: the element's
+// tangent integral; a straight step for polylines).
+void advanceAlong(const AngleBasisCurve& curve, const ClothoidElement& el, CurvePoint& q,
+                  double u) {
+  if (curve.model() == CurveModel::Polyline) {
+    q.r = el.start + u * q.t;
+  } else {
+    Moments m;
+    integrateTangent<false>(el, q.u, u, q.t, m);
+    q.r += m.t0;
+  }
+  q.u = u;
+}
 
 // The curve points at local abscissae u = length (k + frac) / counts[e], k = 0 .. counts[e] - 1,
 // of every element e, by one sweep of the tangent along each element (no Fresnel evaluation).
@@ -242,14 +255,7 @@ std::vector<CurvePoint> sweepPoints(const AngleBasisCurve& curve,
     CurvePoint q{e, 0.0, el.start, el.tangent(0.0)};
     for (std::size_t k = 0; k < counts[e]; ++k) {
       const double u = el.length * (static_cast<double>(k) + frac) / static_cast<double>(counts[e]);
-      if (curve.model() == CurveModel::Polyline) {
-        q.r = el.start + u * q.t;
-      } else {
-        Moments m;
-        integrateTangent<false>(el, q.u, u, q.t, m);
-        q.r += m.t0;
-      }
-      q.u = u;
+      advanceAlong(curve, el, q, u);
       out.push_back(q);
     }
   }
@@ -359,14 +365,7 @@ CurveToPolyline curveToPolylineDistance(const AngleBasisCurve& curve,
       out.distance = std::max(out.distance, d);
       const double u = q.u + std::max(out.spacing, out.distance - d);
       if (!(u < el.length)) break;
-      if (curve.model() == CurveModel::Polyline) {
-        q.r = el.start + u * q.t;
-      } else {
-        Moments m;
-        integrateTangent<false>(el, q.u, u, q.t, m);
-        q.r += m.t0;
-      }
-      q.u = u;
+      advanceAlong(curve, el, q, u);
     }
   }
   out.distance = std::max(out.distance, distance(curve.nodePositions().back()));
