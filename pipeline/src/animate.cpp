@@ -83,6 +83,15 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
       state.name = run.rods.at(i).name;
       state.points = r.points;
       state.q = r.q;
+      // The exact curve, so that the renderer places attached shapes and draws the rod from
+      // it rather than from the samples (when the built rod is the defined curve).
+      if (i < scene.rods.size() && scene.rods[i].curve &&
+          scene.rods[i].curve->generalizedCount() == r.q.size()) {
+        AngleBasisCurve c = *scene.rods[i].curve;
+        c.setGeneralizedCoordinates(
+            Eigen::Map<const Eigen::VectorXd>(r.q.data(), static_cast<Eigen::Index>(r.q.size())));
+        state.curve = std::move(c);
+      }
       state.kinetic = r.kinetic;
       state.elastic = r.elastic;
       state.gravity = r.gravity;

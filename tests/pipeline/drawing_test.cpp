@@ -13,6 +13,7 @@
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/physics/scene.h"
 #include "superclothoid/pipeline/animate.h"
+#include "superclothoid/render/frame_renderer.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -337,6 +338,41 @@ TEST(DrawingAssembly, HiddenLayersAreLeftOutAndTextIsStatic) {
   bool said = false;
   for (const std::string& n : notes) said = said || n.find("guide") != std::string::npos;
   EXPECT_TRUE(said) << "the notes say the hidden guide was left out";
+}
+
+// Attached shapes stay on their rods: in every frame of a gust, the renderer draws each
+// attached shape's first point where the rigid motion of the rod's exact frame at the
+// attachment's abscissa puts it (computed here from the recorded coordinates), to 1e-9 m.
+TEST(DrawingAssembly, AttachedShapesStayOnTheirRods) {
+  SceneDef scene = assembleSvg("attached", kFlower, /*gust=*/true);
+  scene.duration = 1.5;
+  const SimulationRecord run = simulateScene(scene);
+  const render::Trajectory tr = trajectoryOf(scene, run, {});
+  ASSERT_FALSE(tr.scene.shapes.empty());
+  const render::RenderOptions options;
+  const render::CanvasMapping mapping = render::canvasMapping(tr, options);
+  double worst = 0.0, moved = 0.0;
+  for (std::size_t f = 0; f < run.frames.size(); ++f) {
+    const render::FrameDrawing d =
+        render::buildFrameDrawing(tr, tr.frames[f], mapping, options, nullptr);
+    ASSERT_EQ(d.paths.size(), tr.scene.shapes.size());
+    for (std::size_t k = 0; k < tr.scene.shapes.size(); ++k) {
+      const Shape& shape = tr.scene.shapes[k];
+      ASSERT_TRUE(shape.attachment.has_value()) << shape.id;
+      const std::size_t r = *scene.rodIndex(shape.attachment->rod);
+      const AngleBasisCurve c = curveAt(scene, run, f, r);
+      const double turn = c.angle(shape.attachment->s) - shape.attachment->angle;
+      const Vec2 arm = shape.paths[0].points[0] - shape.attachment->anchor;
+      const Vec2 expected = c.position(shape.attachment->s) +
+                            Vec2(std::cos(turn) * arm.x() - std::sin(turn) * arm.y(),
+                                 std::sin(turn) * arm.x() + std::cos(turn) * arm.y());
+      const Vec2 drawn = d.paths[k].subpaths.at(0).points.at(0);
+      worst = std::max(worst, (drawn - mapping.toPixels(expected)).norm() / mapping.scale);
+      moved = std::max(moved, (expected - shape.paths[0].points[0]).norm());
+    }
+  }
+  EXPECT_LE(worst, 1e-9);  // the anchor error, m
+  EXPECT_GT(moved, 1e-3);  // the head does move with the stem (m)
 }
 
 // --strict on a bare SVG names the element and its line, not a JSON path the user never
