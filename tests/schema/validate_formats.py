@@ -35,7 +35,8 @@ MAX_REPORTED_PER_FILE = 5  # a trajectory repeats one mistake in every frame
 REPRODUCE_TOL = 1e-12
 # Short runs: the formats are under test here, not the motion.
 SHORT_ANIMATE = ("--no-video", "-q", "--duration", "0.1", "--fps", "10")
-ANIMATE_SAMPLES = ("cat/cat.svg", "sketches/strokes.json", "ball/scene.json", "ball/slippery.json",
+ANIMATE_SAMPLES = ("cat/cat.svg", "drawings/flower.svg", "drawings/tree.svg", "drawings/face.svg",
+                   "sketches/strokes.json", "ball/scene.json", "ball/slippery.json",
                    "cantilever/scene.json", "cat/scene.json", "flowers/scene.json",
                    "grass/scene.json", "hair_on_table/scene.json", "pendulum/scene.json",
                    "rope/scene.json", "slope/scene.json", "statuette/scene.json")
