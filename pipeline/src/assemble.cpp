@@ -541,6 +541,13 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
       const auto parent = rodsOf.find(e.parent);
       if (parent == rodsOf.end()) {
         reason = "its holder " + describe(e.parent) + " was not fitted: clamped where drawn";
+      } else if (scene.rods[made.rods.front()].model == RodModel::RigidChain ||
+                 scene.rods[made.rods.front()].rest != RestShape::InverseStatics) {
+        // As at corners: a rigid chain's root spring has no explicit glued rest, and a rod
+        // with a given rest is not solved with its parent; held where it was drawn.
+        reason = "starts on " + describe(e.parent) +
+                 " but is clamped where drawn (a rigid chain or a rod with a given rest is not "
+                 "glued to its holder)";
       } else {
         // Joined where its root lies on the parent: the drawing is snapped onto the parent
         // (a shift within the touch tolerance) so that the glue holds at t = 0.
