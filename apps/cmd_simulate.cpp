@@ -25,6 +25,7 @@ struct SimulateOptions {
   std::optional<double> duration;
   std::optional<double> dt;
   std::optional<double> fps;
+  std::string integrator;  // "" = the scene's
   std::size_t samples = 32;
   bool quiet = false;
 };
@@ -34,6 +35,7 @@ int runSimulate(const SimulateOptions& options) {
   if (options.duration) scene.duration = *options.duration;
   if (options.dt) scene.dt = *options.dt;
   if (options.fps) scene.fps = *options.fps;
+  if (!options.integrator.empty()) scene.integrator = *parseIntegrator(options.integrator);
   TrajectoryOptions trajectoryOptions;
   trajectoryOptions.samples = options.samples;
   const SimulationRecord record = simulateScene(scene, trajectoryOptions);
@@ -63,6 +65,10 @@ const CommandRegistration kSimulate{
           ->check(CLI::PositiveNumber);
       sub.add_option("--fps", options->fps, "Override the output frame rate (frames/s)")
           ->check(CLI::PositiveNumber);
+      sub.add_option("--integrator", options->integrator,
+                     "Override the scene's integrator: implicit-midpoint (the default) or "
+                     "semi-implicit")
+          ->check(CLI::IsMember({"implicit-midpoint", "midpoint", "semi-implicit"}));
       sub.add_option("--samples,-k", options->samples, "Points per rod per frame")
           ->capture_default_str()
           ->check(CLI::Range(2, 100000));

@@ -261,16 +261,30 @@ void readSettings(const JsonView& root, SceneDef& scene,
                   std::initializer_list<std::string_view> extraKeys,
                   InverseStaticsOptions statics) {
   std::vector<std::string_view> known = {
-      "$schema",          "gravity",     "duration",  "dt",      "adaptive",       "fps",
-      "pixels_per_meter", "width",       "height",    "ground",  "render",         "rods",
-      "forces",           "constraints", "obstacles", "contact", "inverse_statics"};
+      "$schema",    "gravity",          "duration",    "dt",        "adaptive", "fps",
+      "integrator", "pixels_per_meter", "width",       "height",    "ground",   "render",
+      "rods",       "forces",           "constraints", "obstacles", "contact",  "inverse_statics"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   root.requireKeys(known);
   scene.source = root.source();
   if (const auto g = root.find("gravity")) scene.gravity = g->vec2();
   scene.duration = optionalPositive(root, "duration", scene.duration);
   scene.dt = optionalPositive(root, "dt", scene.dt);
-  scene.adaptive = root.boolean("adaptive", scene.adaptive);
+  // "adaptive": true | false | {"tolerance": fraction of each rod's length} (on).
+  if (const auto a = root.find("adaptive"); a && a->isObject()) {
+    a->requireKeys({"tolerance"});
+    scene.adaptive = true;
+    scene.tolerance = optionalPositive(*a, "tolerance", scene.tolerance);
+  } else {
+    scene.adaptive = root.boolean("adaptive", scene.adaptive);
+  }
+  if (const auto in = root.find("integrator")) {
+    const auto integrator = physics::parseIntegrator(in->string());
+    if (!integrator)
+      in->fail("unknown integrator '" + in->string() +
+               "' (expected \"implicit-midpoint\" or \"semi-implicit\")");
+    scene.integrator = *integrator;
+  }
   scene.fps = optionalPositive(root, "fps", scene.fps);
   scene.pixelsPerMeter = optionalPositive(root, "pixels_per_meter", scene.pixelsPerMeter);
   scene.width = optionalNonNegative(root, "width", scene.width);
@@ -477,7 +491,10 @@ json sceneToJson(const SceneDef& scene) {
   json out = {{"gravity", vec(scene.gravity)},
               {"duration", scene.duration},
               {"dt", scene.dt},
-              {"adaptive", scene.adaptive},
+              {"adaptive", scene.adaptive && scene.tolerance != StepOptions{}.tolerance
+                               ? json{{"tolerance", scene.tolerance}}
+                               : json(scene.adaptive)},
+              {"integrator", std::string(physics::integratorName(scene.integrator))},
               {"fps", scene.fps},
               {"pixels_per_meter", scene.pixelsPerMeter},
               {"width", scene.width},

@@ -378,6 +378,10 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       }
   }
   st.contacts = static_cast<int>(contacts.size());
+  for (const Contact& c : contacts) {
+    steps[c.rod].touching = true;
+    if (c.otherRod) steps[*c.otherRod].touching = true;
+  }
 
   Eigen::VectorXd v = v0;
   if (!contacts.empty()) {

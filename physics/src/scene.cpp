@@ -167,6 +167,8 @@ World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   }
   world.options().maxStep = scene.dt;
   world.options().adaptive = scene.adaptive;
+  world.options().integrator = scene.integrator;
+  world.options().tolerance = scene.tolerance;
   for (PointForce f : scene.pointForces) {
     f.s = std::min(f.s, world.rod(f.rod).length());
     world.addPointForce(f);

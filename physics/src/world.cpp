@@ -1,6 +1,6 @@
 // Semi-implicit Euler for several rods with an adaptive step (docs/DESIGN.md, Time stepping;
 // the scheme of Bertails-Descoubes 2012, section 3.4: stiffness, internal damping and air drag
-// implicit, the rest explicit).
+// implicit, the rest explicit), and the driver of the implicit midpoint rule (integrator.cpp).
 #include "superclothoid/physics/world.h"
 
 #include <algorithm>
@@ -19,17 +19,18 @@ std::size_t World::addRod(Rod rod) {
   return rods_.size() - 1;
 }
 
-RodDynamics World::evaluate(std::size_t i) const {
+RodDynamics World::evaluate(std::size_t i) const { return evaluateAt(rods_.at(i), i, time_); }
+
+// M, f and the energies of `r` (rod i of the world, possibly at a trial state) at time t.
+RodDynamics World::evaluateAt(const Rod& r, std::size_t i, double t) const {
   RodDynamics dyn;
-  const Rod& r = rods_.at(i);
   std::vector<PointLoad> loads;
   Vec2 dist(0, 0);
   for (const PointForce& pf : pointForces_)
-    if (pf.rod == i && time_ >= pf.from && time_ < pf.to)
-      loads.push_back({pf.s, pf.force, pf.torque});
+    if (pf.rod == i && t >= pf.from && t < pf.to) loads.push_back({pf.s, pf.force, pf.torque});
   for (const DistributedForce& df : distributed_)
-    if (df.rod == i && time_ >= df.from && time_ < df.to) dist += df.forcePerLength;
-  r.evaluate(gravity_, dist, loads, time_, dyn);
+    if (df.rod == i && t >= df.from && t < df.to) dist += df.forcePerLength;
+  r.evaluate(gravity_, dist, loads, t, dyn);
   return dyn;
 }
 
@@ -88,6 +89,20 @@ void World::update(std::size_t i, const RodStep& step, double h) {
   Eigen::VectorXd q = step.prescribedNext;
   Eigen::VectorXd v = step.prescribedVelocityNext;
   const Eigen::VectorXd& q0 = r.coordinates();
+  const Eigen::VectorXd& v0 = r.velocities();
+  if (step.midpoint) {
+    // q+ = q + h w, v+ = 2 w - v; prescribed velocities exact at t + h.
+    for (std::size_t k = r.coordinateCount(); k < r.size(); ++k)
+      if (r.isPrescribed(k)) v[static_cast<Eigen::Index>(k)] = r.prescribedVelocity(k, time_ + h);
+    for (std::size_t a = 0; a < step.free.size(); ++a) {
+      const int k = step.free[a];
+      const double w = step.velocity[static_cast<Eigen::Index>(a)];
+      q[k] = q0[k] + h * w;
+      v[k] = 2.0 * w - v0[k];
+    }
+    r.setState(q, v);
+    return;
+  }
   for (std::size_t a = 0; a < step.free.size(); ++a) {
     const int k = step.free[a];
     v[k] = step.velocity[static_cast<Eigen::Index>(a)];
@@ -149,9 +164,96 @@ bool World::attempt(double h, bool checkChange, std::string* why) {
   return true;
 }
 
+// One attempt with the configured integrator; an implicit midpoint step that meets a contact
+// is redone with the semi-implicit scheme (docs/DESIGN.md, Time stepping).
+bool World::step(double h, bool check, std::string* why) {
+  lastWasFallback_ = false;
+  errorRatio_ = 0.0;
+  if (options_.integrator == Integrator::SemiImplicit) return attempt(h, check, why);
+  if (history_.size() != rods_.size()) history_.assign(rods_.size(), History{});
+  std::vector<History> start(rods_.size());
+  for (std::size_t i = 0; i < rods_.size(); ++i)
+    start[i] = {true, time_, rods_[i].coordinates(), rods_[i].velocities()};
+  bool touching = false;
+  bool ok = attemptMidpoint(h, check, why, &touching);
+  if (touching) {
+    centres_.clear();  // contact forces move the centres of mass: start again after it
+    ++stats_.semiImplicitFallbacks;
+    lastWasFallback_ = true;
+    errorRatio_ = 0.0;
+    ok = attempt(h, check, why);
+  }
+  if (ok) history_ = std::move(start);
+  return ok;
+}
+
+bool World::attemptMidpoint(double h, bool checkError, std::string* why, bool* touching) {
+  std::vector<RodStep> steps(rods_.size());
+  for (std::size_t i = 0; i < rods_.size(); ++i)
+    if (!midpointStep(i, h, steps[i], why)) return false;
+  for (const auto& hook : hooks_) {
+    std::string reason;
+    if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
+      if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
+      return false;
+    }
+  }
+  for (const RodStep& s : steps)
+    if (s.touching) {
+      *touching = true;
+      return false;
+    }
+  for (std::size_t i = 0; i < rods_.size(); ++i) {
+    const RodStep& s = steps[i];
+    const Rod& r = rods_[i];
+    if (!s.velocity.allFinite()) {
+      if (why) *why = "rod '" + r.name() + "': the velocities are not finite";
+      return false;
+    }
+    if (!checkError) continue;
+    // The local error estimate (Milne's device): the distance between the step's positions
+    // and those of the cubic Hermite extrapolation of the last two states (q + h v on the
+    // first step), as the mass-weighted RMS distance of the rod's points (m) relative to L.
+    const Eigen::VectorXd& q = r.coordinates();
+    const Eigen::VectorXd& v = r.velocities();
+    Eigen::VectorXd predicted = q + h * v;
+    const History& past = history_[i];
+    if (past.valid && time_ - past.t > 0.0) {
+      const double H = time_ - past.t;
+      const double x = 1.0 + h / H;
+      const double x2 = x * x, x3 = x2 * x;
+      predicted = (2 * x3 - 3 * x2 + 1) * past.q + (x3 - 2 * x2 + x) * H * past.v +
+                  (-2 * x3 + 3 * x2) * q + (x3 - x2) * H * v;
+    }
+    Eigen::VectorXd diff = Eigen::VectorXd::Zero(q.size());
+    for (std::size_t a = 0; a < s.free.size(); ++a) {
+      const int k = s.free[a];
+      diff[k] = q[k] + h * s.velocity[static_cast<Eigen::Index>(a)] - predicted[k];
+    }
+    const double error = std::sqrt(std::max(0.0, diff.dot(s.dynamics.mass * diff)) / r.mass());
+    const double ratio = error / (options_.tolerance * r.length());
+    errorRatio_ = std::max(errorRatio_, std::isfinite(ratio) ? ratio : 1e300);
+  }
+  if (checkError && errorRatio_ > 1.0) {
+    std::ostringstream os;
+    os << "local error " << errorRatio_ << " x the tolerance";
+    if (why) *why = os.str();
+    return false;
+  }
+  if (centres_.size() != rods_.size()) centres_.assign(rods_.size(), Centre{});
+  for (std::size_t i = 0; i < rods_.size(); ++i) {
+    // A hook that changed the velocities (a constraint) also moved the centre of mass.
+    const bool constrained = steps[i].velocity != steps[i].freeVelocity;
+    if (!constrained && !centres_[i].valid) correctCentre(i, 0.0, false);  // starts carrying
+    update(i, steps[i], h);
+    correctCentre(i, h, constrained);
+  }
+  return true;
+}
+
 bool World::tryStep(double h, std::string* why) {
   if (!(h > 0.0)) throw std::invalid_argument("step size must be > 0");
-  const bool ok = attempt(h, false, why);
+  const bool ok = step(h, false, why);
   if (ok) {
     time_ += h;
     ++stats_.steps;
@@ -173,12 +275,21 @@ void World::advanceTo(double tEnd) {
     }
     const bool canRetry = options_.adaptive && h > options_.minStep;
     std::string why;
-    const bool ok = attempt(h, canRetry, &why);
+    const bool ok = step(h, canRetry, &why);
+    const bool midpoint = options_.integrator == Integrator::Midpoint && !lastWasFallback_;
     if (ok) {
       time_ = landing ? tEnd : time_ + h;
       ++stats_.steps;
       stats_.minStep = stats_.steps == 1 ? h : std::min(stats_.minStep, h);
       stats_.maxStep = std::max(stats_.maxStep, h);
+      if (options_.adaptive && midpoint) {
+        // Local error ~ h^3: the usual controller with a safety factor of 0.9, growth at most
+        // 2x per step; a landing step (shortened) only ever shrinks the step.
+        const double f = std::min(2.0, 0.9 * std::cbrt(1.0 / std::max(errorRatio_, 1e-6)));
+        currentStep_ =
+            landing ? std::min(currentStep_, currentStep_ * f) : std::min(options_.maxStep, h * f);
+        continue;
+      }
       if (options_.adaptive && ++successStreak_ >= options_.growAfter &&
           currentStep_ < options_.maxStep) {
         currentStep_ = std::min(2.0 * currentStep_, options_.maxStep);
@@ -194,7 +305,10 @@ void World::advanceTo(double tEnd) {
     }
     ++stats_.retries;
     successStreak_ = 0;
-    currentStep_ = std::max(0.5 * h, 0.5 * options_.minStep);
+    if (midpoint && errorRatio_ > 1.0 && std::isfinite(errorRatio_))
+      currentStep_ =
+          std::max(h * std::max(0.2, 0.9 * std::cbrt(1.0 / errorRatio_)), 0.5 * options_.minStep);
+    else currentStep_ = std::max(0.5 * h, 0.5 * options_.minStep);
   }
   stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
 }

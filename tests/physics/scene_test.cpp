@@ -136,8 +136,13 @@ TEST(Scene, UnknownKeysAreErrorsWithTheNearestKnownKey) {
   expectError("\"damping\": 0.01", "\"dampnig\": 0.01",
               "$.rods[0].material: unknown key \"dampnig\"; did you mean \"damping\"?");
   // A key nothing resembles is still named, with the list of known keys.
-  expectError("\"fps\": 20", "\"fps\": 20, \"integrator\": \"x\"",
-              "$: unknown key \"integrator\" (known: ");
+  expectError("\"fps\": 20", "\"fps\": 20, \"wibble\": \"x\"",
+              "$: unknown key \"wibble\" (known: ");
+  // The integrator is named, with the names it accepts.
+  expectError("\"fps\": 20", "\"fps\": 20, \"integrator\": \"rk4\"",
+              "$.integrator: unknown integrator 'rk4' (expected \"implicit-midpoint\" or");
+  expectError("\"fps\": 20", "\"fps\": 20, \"adaptive\": {\"tolerance\": -1}",
+              "$.adaptive.tolerance");
   expectError("\"friction\": 0.3}", "\"friction\": 0.3, \"bounce\": 1}",
               "$.ground: unknown key \"bounce\"");
   // A loop has no abscissa: an "s" there is refused, not ignored.
@@ -145,6 +150,26 @@ TEST(Scene, UnknownKeysAreErrorsWithTheNearestKnownKey) {
       "\"forces\": [",
       "\"constraints\": [{\"type\": \"loop\", \"rod\": \"stem\", \"s\": 0.1}], \"forces\": [",
       "$.constraints[0]: unknown key \"s\"");
+}
+
+TEST(Scene, IntegratorAndAdaptiveToleranceAreReadAndWritten) {
+  const auto plain = JsonView::parseString(kScene, "plain.json");
+  const SceneDef defaults = io::parseScene(plain.root());
+  EXPECT_EQ(defaults.integrator, Integrator::Midpoint);  // the scene's default
+  EXPECT_EQ(defaults.tolerance, StepOptions{}.tolerance);
+  std::string text = kScene;
+  const std::string fps = "\"fps\": 20";
+  text.replace(text.find(fps), fps.size(),
+               fps + ", \"integrator\": \"semi-implicit\", \"adaptive\": {\"tolerance\": 1e-4}");
+  const auto doc = JsonView::parseString(text, "given.json");
+  const SceneDef given = io::parseScene(doc.root());
+  EXPECT_EQ(given.integrator, Integrator::SemiImplicit);
+  EXPECT_TRUE(given.adaptive);
+  EXPECT_EQ(given.tolerance, 1e-4);
+  const auto back = JsonView::parseString(io::sceneToJson(given).dump(), "back.json");
+  const SceneDef again = io::parseScene(back.root());
+  EXPECT_EQ(again.integrator, Integrator::SemiImplicit);
+  EXPECT_EQ(again.tolerance, 1e-4);
 }
 
 TEST(Scene, GroundAsANumberOrAnObjectIsTheSameGround) {

@@ -98,6 +98,11 @@ struct SceneDef {
   double duration = 2.0;     // s
   double dt = 0.001;         // s, nominal step
   bool adaptive = true;
+  // The time integrator (docs/DESIGN.md, Time stepping): the implicit midpoint rule by
+  // default, the paper's semi-implicit Euler on request ("integrator" in the scene file).
+  Integrator integrator = Integrator::Midpoint;
+  // Adaptive implicit midpoint: accepted local error per step, a fraction of each rod's length.
+  double tolerance = StepOptions{}.tolerance;
   double fps = 30.0;                                            // output frames per second
   double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;  // how frames map metres to pixels
   double width = 0.0, height = 0.0;                             // canvas px (0 = unknown)

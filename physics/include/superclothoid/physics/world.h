@@ -17,7 +17,9 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -46,9 +48,28 @@ struct DistributedForce {
   double to = 1e300;
 };
 
+// The time integrator (docs/DESIGN.md, Time stepping).
+enum class Integrator {
+  SemiImplicit,  // the paper's semi-implicit Euler (section 3.4): first order, damps
+  Midpoint,      // implicit midpoint rule (integrator.cpp): second order, no numerical damping
+};
+// "semi-implicit", "implicit-midpoint".
+std::string_view integratorName(Integrator integrator);
+// Accepts the names above and "midpoint".
+std::optional<Integrator> parseIntegrator(std::string_view name);
+
 struct StepOptions {
   double maxStep = 0.01;  // s: the nominal step h (the scene's dt)
   bool adaptive = true;   // halve / grow h; otherwise every step uses maxStep
+  Integrator integrator = Integrator::SemiImplicit;
+  // Implicit midpoint, adaptive: the accepted local error of a step (the largest distance
+  // between a rod point of the step and of its error estimate), as a fraction of the rod's
+  // length (docs/DESIGN.md, Time stepping).
+  double tolerance = 1e-5;
+  // Implicit midpoint: Newton stops when the positions of the step change by less than
+  // newtonTolerance x L; after maxNewtonIterations it fails (the adaptive driver retries).
+  double newtonTolerance = 1e-10;
+  int maxNewtonIterations = 30;
   double minStep = 1e-8;  // s: below this a failing step is an error
   // Accept a step when ||v+ - v||_M <= maxRelativeChange ||v||_M + sqrt(m) (floor + |g| h).
   double maxRelativeChange = 0.5;
@@ -67,6 +88,13 @@ struct RodStep {
   Eigen::VectorXd prescribedNext;          // n: values of prescribed q at t+h (others unused)
   Eigen::VectorXd prescribedVelocityNext;  // n: their velocities at t+h
   RodDynamics dynamics;                    // M, f, energies at the start of the step
+  // Implicit midpoint: `velocity` is the mean velocity w = (q+ - q) / h of the step (what the
+  // hooks constrain, as for the semi-implicit v+) and the end velocity is v+ = 2 w - v; A is
+  // Newton's matrix for w, b = A w.
+  bool midpoint = false;
+  // Set by a hook that found a contact on this rod: the implicit midpoint step is then redone
+  // with the semi-implicit scheme (contacts are inelastic; docs/DESIGN.md, Time stepping).
+  bool touching = false;
 };
 
 class World;
@@ -86,6 +114,10 @@ struct WorldStats {
   double minStep = 0.0;     // s, smallest accepted step
   double maxStep = 0.0;     // s, largest accepted step
   double cpuSeconds = 0.0;  // CPU time spent stepping
+  // Implicit midpoint: Newton iterations over all accepted and rejected attempts, and steps
+  // redone with the semi-implicit scheme because a rod was in contact.
+  long long newtonIterations = 0;
+  long long semiImplicitFallbacks = 0;
 };
 
 class World {
@@ -130,7 +162,30 @@ class World {
   RodDynamics evaluate(std::size_t i) const;
 
  private:
+  bool step(double h, bool check, std::string* why);
   bool attempt(double h, bool checkChange, std::string* why);
+  bool attemptMidpoint(double h, bool checkError, std::string* why, bool* touching);
+  // Implicit midpoint for rod i (integrator.cpp): the unconstrained step as a RodStep.
+  bool midpointStep(std::size_t i, double h, RodStep& step, std::string* why);
+  RodDynamics evaluateAt(const Rod& rod, std::size_t i, double t) const;
+
+  // Per rod, the state at the start of the previous accepted step (the error estimate's
+  // history; empty before the first step).
+  struct History {
+    bool valid = false;
+    double t = 0.0;
+    Eigen::VectorXd q, v;
+  };
+  std::vector<History> history_;
+  // Implicit midpoint on a rod free to translate: its centre of mass, carried exactly
+  // (m r'' = the external force, integrated by the same midpoint rule), to which the step's
+  // translation is corrected (integrator.cpp, correctCentre).
+  struct Centre {
+    bool valid = false;
+    Vec2 position{0.0, 0.0}, velocity{0.0, 0.0};
+  };
+  std::vector<Centre> centres_;
+  void correctCentre(std::size_t i, double h, bool constrained);
 
   Vec2 gravity_;
   double time_ = 0.0;
@@ -142,6 +197,8 @@ class World {
   WorldStats stats_;
   double currentStep_ = 0.0;
   int successStreak_ = 0;
+  double errorRatio_ = 0.0;       // last midpoint attempt: local error / tolerance
+  bool lastWasFallback_ = false;  // last attempt was redone semi-implicitly (contact)
 };
 
 }  // namespace sc::physics
