@@ -464,6 +464,58 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
 
   for (std::size_t i = 0; i < steps.size(); ++i)
     if (off[i + 1] > off[i]) steps[i].velocity = v.segment(off[i], off[i + 1] - off[i]);
+
+  // 6. Implicit midpoint: v holds the steps' mean velocities w (positions q+ = q + h w, as
+  // SHAKE does); the end velocities v+ = 2 w - v are then projected onto the constraints at
+  // q+, H(q+) v+ = -H_P v+_P (as RATTLE does), else a velocity that violates them flips sign
+  // every step instead of being removed, and the next step starts off the manifold.
+  if (nb > 0 && !steps.empty() && steps.front().midpoint) {
+    Eigen::VectorXd vEnd(nv);
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      for (std::size_t a = 0; a < steps[i].free.size(); ++a) {
+        const Eigen::Index k = off[i] + static_cast<Eigen::Index>(a);
+        vEnd[k] = 2.0 * v[k] - rods[i].velocities()[steps[i].free[a]];
+      }
+    std::vector<AngleBasisCurve> ends;
+    ends.reserve(rods.size());
+    for (std::size_t i = 0; i < rods.size(); ++i)
+      ends.push_back(curveAt(rods[i], predictedCoordinates(rods[i], steps[i], v, off[i], h)));
+    std::vector<const AngleBasisCurve*> ec(rods.size());
+    for (std::size_t i = 0; i < rods.size(); ++i) ec[i] = &ends[i];
+    std::vector<ConstraintRow> endRows;
+    for (const BilateralConstraint& c : constraints_) evaluateConstraint(c, ec, true, endRows);
+    auto prescribedPart = [&](const Eigen::RowVectorXd& grad, std::size_t rod) {
+      double sum = 0.0;
+      const Rod& r = rods[rod];
+      for (std::size_t k = r.coordinateCount(); k < r.size(); ++k)
+        if (r.isPrescribed(k))
+          sum += grad[static_cast<Eigen::Index>(k)] * r.prescribedVelocity(k, t + h);
+      return sum;
+    };
+    Eigen::MatrixXd Gend = Eigen::MatrixXd::Zero(nb, nv);
+    Eigen::VectorXd target(nb);
+    for (Eigen::Index k = 0; k < nb; ++k) {
+      const ConstraintRow& row = endRows[kept[static_cast<std::size_t>(k)]];
+      scatterRow(row.gradA, steps[row.rodA], off[row.rodA], Gend.row(k));
+      double presc = prescribedPart(row.gradA, row.rodA);
+      if (row.rodB) {
+        scatterRow(row.gradB, steps[*row.rodB], off[*row.rodB], Gend.row(k));
+        presc += prescribedPart(row.gradB, *row.rodB);
+      }
+      target[k] = -presc;
+    }
+    const Eigen::MatrixXd Yend = solveBlocks(steps, off, Gend.transpose());
+    Eigen::MatrixXd Send = Gend * Yend;
+    Send.diagonal().array() += 1e-12 * (Send.trace() / static_cast<double>(nb) + 1e-300);
+    const Eigen::LLT<Eigen::MatrixXd> endFactor(Send);
+    if (endFactor.info() != Eigen::Success) {
+      if (why) *why = "the constraint system at the end of the step is singular";
+      return false;
+    }
+    vEnd += Yend * endFactor.solve(target - Gend * vEnd);
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      steps[i].endVelocity = vEnd.segment(off[i], off[i + 1] - off[i]);
+  }
   stats_.record(st);
   if (external_) external_->record(st);
   return true;

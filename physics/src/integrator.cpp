@@ -49,7 +49,8 @@ struct Residual {
 
 }  // namespace
 
-bool World::midpointStep(std::size_t i, double h, RodStep& step, std::string* why) {
+bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse, RodStep& step,
+                         std::string* why) {
   const Rod& r = rods_.at(i);
   const Material& mat = r.material();
   const auto n = static_cast<Eigen::Index>(r.size());
@@ -106,6 +107,7 @@ bool World::midpointStep(std::size_t i, double h, RodStep& step, std::string* wh
         mat.internalDamping * (K * wf) + (mat.airDrag / mat.massPerLength) * (M * wf);
     if (freeAngle) damping[ia] += mat.angleDamping * wf[ia];
     out.value = M * (vPlus - v) - h * (out.dynamics.force - K * d - damping);
+    if (impulse.size() == n) out.value -= impulse;
   };
 
   Residual res;

@@ -98,7 +98,9 @@ void World::update(std::size_t i, const RodStep& step, double h) {
       const int k = step.free[a];
       const double w = step.velocity[static_cast<Eigen::Index>(a)];
       q[k] = q0[k] + h * w;
-      v[k] = 2.0 * w - v0[k];
+      v[k] = step.endVelocity.size() == static_cast<Eigen::Index>(step.free.size())
+                 ? step.endVelocity[static_cast<Eigen::Index>(a)]
+                 : 2.0 * w - v0[k];
     }
     r.setState(q, v);
     return;
@@ -188,21 +190,47 @@ bool World::step(double h, bool check, std::string* why) {
 }
 
 bool World::attemptMidpoint(double h, bool checkError, std::string* why, bool* touching) {
+  // The hooks' constraint impulse enters the midpoint equation: the step is solved again
+  // with the impulse of the previous pass held fixed (the velocity-product and mass terms
+  // then see the constrained motion; without it a spinning looped ring loses energy at first
+  // order), until the hooks change the mean velocity by less than newtonTolerance x L / h.
   std::vector<RodStep> steps(rods_.size());
-  for (std::size_t i = 0; i < rods_.size(); ++i)
-    if (!midpointStep(i, h, steps[i], why)) return false;
-  for (const auto& hook : hooks_) {
-    std::string reason;
-    if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
-      if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
-      return false;
+  std::vector<Eigen::VectorXd> impulses(rods_.size());
+  constexpr int kConstraintPasses = 4;
+  for (int pass = 0; pass < kConstraintPasses; ++pass) {
+    for (std::size_t i = 0; i < rods_.size(); ++i) {
+      steps[i].touching = false;
+      steps[i].endVelocity.resize(0);
+      if (!midpointStep(i, h, impulses[i], steps[i], why)) return false;
     }
+    for (const auto& hook : hooks_) {
+      std::string reason;
+      if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
+        if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
+        return false;
+      }
+    }
+    for (const RodStep& s : steps)
+      if (s.touching) {
+        *touching = true;
+        return false;
+      }
+    double worst = 0.0;
+    for (std::size_t i = 0; i < rods_.size(); ++i) {
+      const RodStep& s = steps[i];
+      const Eigen::VectorXd dw = s.velocity - s.freeVelocity;
+      if (!dw.allFinite()) break;
+      const double change = h * std::sqrt(std::max(0.0, dw.dot(s.A * dw)) / rods_[i].mass());
+      worst = std::max(worst, change / (options_.newtonTolerance * rods_[i].length()));
+      // The impulse of this pass in momentum units: 2 A (w' - w_free) (A is half the
+      // midpoint equation's matrix).
+      if (impulses[i].size() == 0) impulses[i] = Eigen::VectorXd::Zero(rods_[i].size());
+      const Eigen::VectorXd di = 2.0 * (s.A * dw);
+      for (std::size_t a = 0; a < s.free.size(); ++a)
+        impulses[i][s.free[a]] += di[static_cast<Eigen::Index>(a)];
+    }
+    if (worst <= 1.0) break;
   }
-  for (const RodStep& s : steps)
-    if (s.touching) {
-      *touching = true;
-      return false;
-    }
   for (std::size_t i = 0; i < rods_.size(); ++i) {
     const RodStep& s = steps[i];
     const Rod& r = rods_[i];

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/statics.h"
 #include "superclothoid/physics/world.h"
 #include "test_rods.h"
@@ -200,6 +201,43 @@ TEST(Midpoint, FreeSpinningRingKeepsItsEnergyAndItsCentre) {
               1e3 * centre);
   EXPECT_LT(energy, kEnergyTol);
   EXPECT_LT(centre, kCentreTol);
+}
+
+TEST(Midpoint, ClosedLoopUnderConstraintsKeepsItsEnergy) {
+  // The same ring closed by G2 loop constraints (constraints.h) and spinning: the constraint
+  // solver acts on the mean velocity (SHAKE), its impulse is fed back into the midpoint
+  // equation, and the end velocity is projected (RATTLE). Over 2 s at 1/30 s the energy stays
+  // within 2% (measured 0.95%; 0.0027% at 1/100 s; the semi-implicit scheme loses 50%) and the
+  // seam is closed to 1e-9 L.
+  constexpr double kEnergyTol = 0.02;
+  constexpr double kClosureTol = 1e-9;
+  const double R = 0.1, omega = 10.0;
+  const std::size_t N = 8;
+  const double L = 2.0 * std::numbers::pi * R;
+  const AngleBasisCurve shape(CurveModel::Clothoid, Vec2(0, 0), 0.0, std::vector<double>(N, L / N),
+                              std::vector<double>(N + 1, 1.0 / R));
+  Rod rod("ring", RodModel::SuperClothoid, shape, Material{1e-3, 0.01, 0.0, 0.0, 0.0},
+          test::freeEnd());
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(rod.size());
+  v[rod.angleIndex()] = omega;
+  v[rod.xIndex()] = omega * R;
+  rod.setState(rod.coordinates(), v);
+  World w = worldWith(std::move(rod), Integrator::Midpoint, 1.0 / 30.0, false, 0.0);
+  auto hook = std::make_shared<ConstraintContactHook>();
+  for (const BilateralConstraint& c : loopConstraints(0, w.rod(0).curve(), 2))
+    hook->addConstraint(c);
+  hook->validate(w);
+  w.addHook(hook);
+  const double e0 = totalEnergy(w);
+  double energy = 0.0, seam = 0.0;
+  for (int k = 1; k <= 60; ++k) {
+    w.advanceTo(k / 30.0);
+    energy = std::max(energy, std::abs(totalEnergy(w) / e0 - 1.0));
+    seam = std::max(seam, (w.rod(0).position(L) - w.rod(0).position(0.0)).norm());
+  }
+  std::printf("looped ring, 1/30 s, 2 s: energy %.4f%%, seam %.1e L\n", 100 * energy, seam / L);
+  EXPECT_LT(energy, kEnergyTol);
+  EXPECT_LT(seam, kClosureTol * L);
 }
 
 TEST(Midpoint, AdaptiveStepFollowsTheStiffCantilever) {

@@ -78,7 +78,9 @@ TEST(Constraints, BadDefinitionsAreRejected) {
 
 // The ball of the paper, hung by one point of its seam and set spinning and swinging under
 // gravity: the G2 loop must stay closed throughout.
-TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
+class LoopUnderIntegrator : public ::testing::TestWithParam<Integrator> {};
+
+TEST_P(LoopUnderIntegrator, LoopStaysClosedThroughLargeMotion) {
   const double R = 0.1;
   World world(Vec2(0.0, -9.81));
   Material mat;
@@ -98,6 +100,7 @@ TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
   world.addHook(hook);
   world.options().adaptive = false;
   world.options().maxStep = 1e-3;
+  world.options().integrator = GetParam();
   // |r(L) - r(0)| <= 1e-6 L and angle/curvature seams <= 1e-6 through the large motion.
   const double kClosureTol = 1e-6;
   double worstGap = 0.0, worstAngle = 0.0, worstCurvature = 0.0, travelled = 0.0;
@@ -122,6 +125,12 @@ TEST(Constraints, LoopStaysClosedThroughLargeMotion) {
   std::printf("loop: |r(L)-r(0)|/L %.2e, angle seam %.2e, curvature seam*R %.2e, turned %.1f rad\n",
               worstGap / L, worstAngle, worstCurvature * R, travelled);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothIntegrators, LoopUnderIntegrator,
+                         ::testing::Values(Integrator::SemiImplicit, Integrator::Midpoint),
+                         [](const ::testing::TestParamInfo<Integrator>& info) {
+                           return info.param == Integrator::Midpoint ? "Midpoint" : "SemiImplicit";
+                         });
 
 }  // namespace
 }  // namespace sc

@@ -17,12 +17,22 @@ constexpr double kG = 9.81;
 // Closed-form distances and accelerations within 2%.
 constexpr double kClosedFormTol = 0.02;
 
+// Every test runs with both integrators (the implicit midpoint redoes a step in contact with
+// the semi-implicit scheme: docs/DESIGN.md, Time stepping); the fixture sets this one.
+Integrator gIntegrator = Integrator::SemiImplicit;
+
+class Friction : public ::testing::TestWithParam<Integrator> {
+ protected:
+  void SetUp() override { gIntegrator = GetParam(); }
+};
+
 struct ContactWorld {
   World world{Vec2(0.0, -kG)};
   std::shared_ptr<ConstraintContactHook> hook = std::make_shared<ConstraintContactHook>();
   explicit ContactWorld(double h = 1e-3) {
     world.options().adaptive = false;  // contact impulses are velocity jumps by design
     world.options().maxStep = h;
+    world.options().integrator = gIntegrator;
   }
   void install() {
     hook->validate(world);
@@ -40,7 +50,7 @@ Material rodMaterial() {
 
 // A straight rod lying on the ground, launched along it at v0 = 2 m/s with mu = 0.3, stops
 // after v0^2 / (2 mu g).
-TEST(Friction, SlidingRodStopsAtClosedFormDistance) {
+TEST_P(Friction, SlidingRodStopsAtClosedFormDistance) {
   const double v0 = 2.0, mu = 0.3, L = 1.0;
   ContactWorld s;
   Rod rod("rod", RodModel::SuperClothoid,
@@ -89,7 +99,7 @@ InclineRun slideOnIncline(double alphaDeg, double mu, double duration) {
   return run;
 }
 
-TEST(Friction, RodSticksOnInclineBelowFrictionAngle) {
+TEST_P(Friction, RodSticksOnInclineBelowFrictionAngle) {
   // tan 20 deg = 0.364 < mu = 0.5: static friction holds; it moves <= 1e-4 L in 2 s.
   const double L = 0.5;
   const InclineRun run = slideOnIncline(20.0, 0.5, 2.0);
@@ -98,7 +108,7 @@ TEST(Friction, RodSticksOnInclineBelowFrictionAngle) {
   std::printf("incline stick: moved %.2e m over 2 s\n", run.displacement);
 }
 
-TEST(Friction, RodSlidesOnInclineWithCoulombAcceleration) {
+TEST_P(Friction, RodSlidesOnInclineWithCoulombAcceleration) {
   // tan 30 deg = 0.577 > mu = 0.3: slides with a = g (sin a - mu cos a).
   const double alpha = 30.0 * std::numbers::pi / 180.0, mu = 0.3;
   const double expected = kG * (std::sin(alpha) - mu * std::cos(alpha));
@@ -110,7 +120,7 @@ TEST(Friction, RodSlidesOnInclineWithCoulombAcceleration) {
 }
 
 // No penetration deeper than 1e-3 L anywhere along a dropped rod or ball.
-TEST(Friction, DroppedRodAndBallDoNotPenetrate) {
+TEST_P(Friction, DroppedRodAndBallDoNotPenetrate) {
   const double kPenetrationTol = 1e-3;  // x L
   {
     ContactWorld s;
@@ -200,7 +210,7 @@ BallRun ballOnIncline(double mu, double duration) {
   return run;
 }
 
-TEST(Friction, BallRollsWithLargeFriction) {
+TEST_P(Friction, BallRollsWithLargeFriction) {
   // A thin ring rolling without slipping: a = g sin(alpha) / 2 (I = m R^2), travel = R turn.
   const double alpha = 20.0 * std::numbers::pi / 180.0;
   const BallRun run = ballOnIncline(1.0, 0.6);
@@ -216,7 +226,7 @@ TEST(Friction, BallRollsWithLargeFriction) {
       run.acceleration, expected, run.travel, run.rolled, run.slip, run.speed);
 }
 
-TEST(Friction, BallSlidesWithoutTurningWithoutFriction) {
+TEST_P(Friction, BallSlidesWithoutTurningWithoutFriction) {
   const double alpha = 20.0 * std::numbers::pi / 180.0;
   const BallRun run = ballOnIncline(0.0, 0.6);
   const double expected = kG * std::sin(alpha);
@@ -229,7 +239,7 @@ TEST(Friction, BallSlidesWithoutTurningWithoutFriction) {
 
 // Rod-rod contact: a short rod dropped across a stiff cantilever comes to rest on it (their
 // distance stays >= 2 radius up to 1e-3 L) and friction holds it there.
-TEST(Friction, RodRestsOnAnotherRod) {
+TEST_P(Friction, RodRestsOnAnotherRod) {
   const double radius = 0.005, L = 0.3;
   ContactWorld s;
   Material stiff = rodMaterial();
@@ -261,6 +271,12 @@ TEST(Friction, RodRestsOnAnotherRod) {
   std::printf("rod on rod: closest %.5f m (2 radius %.3f), height %.5f, max contacts %d\n", closest,
               2 * radius, height, s.hook->stats().maxContacts);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothIntegrators, Friction,
+                         ::testing::Values(Integrator::SemiImplicit, Integrator::Midpoint),
+                         [](const ::testing::TestParamInfo<Integrator>& info) {
+                           return info.param == Integrator::Midpoint ? "Midpoint" : "SemiImplicit";
+                         });
 
 }  // namespace
 }  // namespace sc

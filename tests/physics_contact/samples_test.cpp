@@ -44,9 +44,12 @@ TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
   EXPECT_GE(deepest, -1e-3 * maxLength);
   EXPECT_LE(constraintViolation(world, hook->constraints()), 1e-6 * maxLength);
   EXPECT_EQ(sink.unconverged, 0);
-  std::printf("%s: %lld solves, max contacts %d, fallbacks %lld, deepest %.1e L, CPU %.2f s\n",
-              GetParam().file, sink.solves, sink.maxContacts, sink.fallbacks, -deepest / maxLength,
-              world.stats().cpuSeconds);
+  std::printf(
+      "%s (%s): %lld solves, max contacts %d, fallbacks %lld, deepest %.1e L, %lld of %lld steps "
+      "semi-implicit (contact), CPU %.2f s\n",
+      GetParam().file, std::string(integratorName(world.options().integrator)).c_str(), sink.solves,
+      sink.maxContacts, sink.fallbacks, -deepest / maxLength, world.stats().semiImplicitFallbacks,
+      world.stats().steps, world.stats().cpuSeconds);
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, ContactSample,

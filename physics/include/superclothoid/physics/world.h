@@ -92,6 +92,9 @@ struct RodStep {
   // hooks constrain, as for the semi-implicit v+) and the end velocity is v+ = 2 w - v; A is
   // Newton's matrix for w, b = A w.
   bool midpoint = false;
+  // Implicit midpoint: the end velocity over the free coordinates when a hook sets it (the
+  // constraint solver projects it onto the constraints); empty: v+ = 2 w - v.
+  Eigen::VectorXd endVelocity;
   // Set by a hook that found a contact on this rod: the implicit midpoint step is then redone
   // with the semi-implicit scheme (contacts are inelastic; docs/DESIGN.md, Time stepping).
   bool touching = false;
@@ -166,7 +169,10 @@ class World {
   bool attempt(double h, bool checkChange, std::string* why);
   bool attemptMidpoint(double h, bool checkError, std::string* why, bool* touching);
   // Implicit midpoint for rod i (integrator.cpp): the unconstrained step as a RodStep.
-  bool midpointStep(std::size_t i, double h, RodStep& step, std::string* why);
+  // `impulse` (n, N s): a generalized impulse held fixed in the midpoint equation (the
+  // constraint impulse of the previous pass, attemptMidpoint).
+  bool midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse, RodStep& step,
+                    std::string* why);
   RodDynamics evaluateAt(const Rod& rod, std::size_t i, double t) const;
 
   // Per rod, the state at the start of the previous accepted step (the error estimate's
