@@ -19,6 +19,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <Eigen/LU>
+
 #include "superclothoid/physics/world.h"
 
 namespace sc::physics {
@@ -157,6 +159,67 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     }
     if (iterations >= 3 && change > 0.9 * previous) break;  // not contracting
     previous = change;
+  }
+  if (!converged) {
+    // The simplified Newton stalled (fast rotation: the velocity-product Jacobian it leaves
+    // out is ~h |thetadot| of A): Newton with a forward-difference Jacobian of the residual
+    // over the free mean velocities (nf + 1 evaluations), halving the step while |R| grows.
+    w = v;
+    for (Eigen::Index k = m; k < n; ++k)
+      if (r.isPrescribed(static_cast<std::size_t>(k))) w[k] = (step.prescribedNext[k] - q[k]) / h;
+    auto freePart = [&](const Residual& x) {
+      Eigen::VectorXd out(nf);
+      for (Eigen::Index a = 0; a < nf; ++a) out[a] = x.value[step.free[a]];
+      return out;
+    };
+    residual(w, res);
+    Eigen::VectorXd R = freePart(res);
+    Eigen::MatrixXd Jf(nf, nf);
+    Residual probe;
+    for (int it = 0; it < options_.maxNewtonIterations && !converged; ++it, ++iterations) {
+      if (!R.allFinite()) break;
+      for (Eigen::Index a = 0; a < nf; ++a) {
+        const int k = step.free[a];
+        const double delta = 1e-7 * std::max(1.0, std::abs(w[k]));
+        Eigen::VectorXd wp = w;
+        wp[k] += delta;
+        residual(wp, probe);
+        Jf.col(a) = (freePart(probe) - R) / delta;
+      }
+      const Eigen::VectorXd dw = Jf.partialPivLu().solve(-R);
+      if (!dw.allFinite()) break;
+      double lambda = 1.0;
+      Eigen::VectorXd wTrial = w;
+      for (int halving = 0; halving < 12; ++halving, lambda *= 0.5) {
+        wTrial = w;
+        for (Eigen::Index a = 0; a < nf; ++a) wTrial[step.free[a]] += lambda * dw[a];
+        residual(wTrial, probe);
+        if (freePart(probe).norm() < R.norm() || halving == 11) break;
+      }
+      Eigen::VectorXd dwFull = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index a = 0; a < nf; ++a) dwFull[step.free[a]] = lambda * dw[a];
+      const double change =
+          h * std::sqrt(std::max(0.0, dwFull.dot(res.dynamics.mass * dwFull)) / r.mass());
+      w = wTrial;
+      res = probe;
+      R = freePart(res);
+      if (change <= tolerance) converged = true;
+    }
+    if (converged) {
+      // Newton's matrix at the solution for the hooks (A, its factor).
+      const Eigen::MatrixXd Afull =
+          (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * res.dynamics.mass +
+          (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
+      for (Eigen::Index a = 0; a < nf; ++a)
+        for (Eigen::Index c = 0; c < nf; ++c) A(a, c) = Afull(step.free[a], step.free[c]);
+      if (freeAngle) {
+        const auto it = std::find(step.free.begin(), step.free.end(), static_cast<int>(ia));
+        const auto a = static_cast<Eigen::Index>(it - step.free.begin());
+        A(a, a) += 0.5 * h * mat.angleDamping;
+      }
+      step.factor.compute(A);
+      if (step.factor.info() != Eigen::Success) converged = false;
+    }
   }
   stats_.newtonIterations += iterations;
   if (!converged) {

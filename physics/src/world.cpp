@@ -178,6 +178,10 @@ bool World::step(double h, bool check, std::string* why) {
     start[i] = {true, time_, rods_[i].coordinates(), rods_[i].velocities()};
   bool touching = false;
   bool ok = attemptMidpoint(h, check, why, &touching);
+  // Fixed steps: a step whose midpoint equation Newton cannot solve (a whip-like unrolling at
+  // a coarse step) is taken with the semi-implicit scheme rather than ending the run; the
+  // adaptive driver instead retries it smaller.
+  if (!ok && !touching && !check && errorRatio_ <= 1.0) touching = true;
   if (touching) {
     centres_.clear();  // contact forces move the centres of mass: start again after it
     ++stats_.semiImplicitFallbacks;

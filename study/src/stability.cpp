@@ -92,6 +92,7 @@ StabilityResult runStability(const StabilityCase& setup) {
   }
   world.options().maxStep = setup.dt;
   world.options().adaptive = setup.adaptive;
+  world.options().integrator = setup.integrator;
 
   const double floor = 0.5 * setup.massPerLength * g * setup.length * setup.length;
   auto energy = [&] {

@@ -20,6 +20,47 @@ using namespace sc::physics;
 using namespace sc::study;
 namespace {
 
+// ----- stability under the implicit midpoint (issue 15) ----------------------------------
+
+// The runs of the study's stability maps (swing, unroll, flick; the three models; both
+// stiffnesses; fixed and adaptive steps up to 0.05 s) with the implicit midpoint: no NaN, no
+// failure and no energy growth beyond 1% (the study's energy ratio, E + 1/2 rhoS g L^2 over
+// its value at t = 0). Not yet met, hence left out: the unroll at fixed steps, where the
+// midpoint rule gains energy on the whip of the free end (up to 46x at 0.01 s for the stiff
+// rod; docs/DESIGN.md, Time stepping, open problems); its adaptive runs are in.
+TEST(StabilityRunner, MidpointNeverDivergesNorGainsEnergy) {
+  constexpr double kGrowthTol = 1.01;
+  double worst = 0.0;
+  for (StabilityMotion motion :
+       {StabilityMotion::Swing, StabilityMotion::Unroll, StabilityMotion::Flick})
+    for (RodModel model : {RodModel::SuperClothoid, RodModel::SuperCircle, RodModel::RigidChain})
+      for (bool adaptive : {false, true})
+        for (double dt : {1e-3, 1e-2, 5e-2})
+          for (double gravityNumber : {10.0, 0.1}) {
+            if (motion == StabilityMotion::Unroll && !adaptive) continue;
+            StabilityCase c;
+            c.motion = motion;
+            c.model = model;
+            c.adaptive = adaptive;
+            c.elements = 4;  // the study's
+            c.dt = dt;
+            c.gravityNumber = gravityNumber;
+            c.duration = 0.5;
+            c.cpuBudget = 1e9;  // a slow run is not a failure here
+            c.integrator = Integrator::Midpoint;
+            const StabilityResult r = runStability(c);
+            const std::string what =
+                std::string(stabilityMotionName(motion)) + " " + std::string(rodModelName(model)) +
+                " dt " + std::to_string(dt) + (adaptive ? " adaptive" : " fixed") + " g-number " +
+                std::to_string(gravityNumber) + ": " + r.message;
+            EXPECT_NE(r.outcome, StabilityClass::Diverged) << what;
+            EXPECT_TRUE(std::isfinite(r.maxEnergyRatio)) << what;
+            EXPECT_LE(r.maxEnergyRatio, kGrowthTol) << what;
+            worst = std::max(worst, r.maxEnergyRatio);
+          }
+  std::printf("implicit midpoint, 90 stability runs: largest energy ratio %.5f\n", worst);
+}
+
 // ----- swing ----------------------------------------------------------------------------
 
 // A small swing (rhoS g L^3 / EI = 0.1: static tip sag L / 80), where the linear

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "superclothoid/physics/rod.h"
+#include "superclothoid/physics/world.h"
 #include "superclothoid/study/common.h"
 
 namespace sc::study {
@@ -42,6 +43,7 @@ struct StabilityCase {
   double massPerLength = 0.02;  // kg/m
   double duration = 2.0;        // s
   double cpuBudget = 4.0;       // s of thread CPU before the run is called too slow
+  physics::Integrator integrator = physics::Integrator::SemiImplicit;
 };
 
 struct StabilityResult {
