@@ -68,7 +68,7 @@ struct StepOptions {
   double tolerance = 1e-5;
   // Implicit midpoint: Newton stops when the positions of the step change by less than
   // newtonTolerance x L; after maxNewtonIterations it fails (the adaptive driver retries).
-  double newtonTolerance = 1e-10;
+  double newtonTolerance = 1e-7;
   int maxNewtonIterations = 30;
   double minStep = 1e-8;  // s: below this a failing step is an error
   // Accept a step when ||v+ - v||_M <= maxRelativeChange ||v||_M + sqrt(m) (floor + |g| h).
