@@ -1,6 +1,7 @@
 #pragma once
 // Several rods stepped together with the semi-implicit Euler scheme of the super-clothoid
-// paper, section 3.4 (docs/DESIGN.md, Time stepping):
+// paper, section 3.4, or with the implicit midpoint rule (integrator.cpp; StepOptions::
+// integrator; docs/DESIGN.md, Time stepping). The semi-implicit step:
 //
 //   (M + h (mu K + nu/rhoS M + tau) + h^2 K) v+ = M v + h (f_explicit - K (q - q_rest))
 //   q+ = q + h v+
@@ -62,9 +63,10 @@ struct StepOptions {
   double maxStep = 0.01;  // s: the nominal step h (the scene's dt)
   bool adaptive = true;   // halve / grow h; otherwise every step uses maxStep
   Integrator integrator = Integrator::SemiImplicit;
-  // Implicit midpoint, adaptive: the accepted local error of a step (the largest distance
-  // between a rod point of the step and of its error estimate), as a fraction of the rod's
-  // length (docs/DESIGN.md, Time stepping).
+  // Implicit midpoint, adaptive: the accepted local error of a step (the mass-weighted RMS
+  // distance between the rod's points after the step and after its error estimate, a cubic
+  // Hermite extrapolation of the last two states), as a fraction of the rod's length
+  // (docs/DESIGN.md, Time stepping).
   double tolerance = 1e-5;
   // Implicit midpoint: Newton stops when the positions of the step change by less than
   // newtonTolerance x L; after maxNewtonIterations it fails (the adaptive driver retries).
