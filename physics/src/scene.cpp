@@ -167,6 +167,8 @@ World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   }
   world.options().maxStep = scene.dt;
   world.options().adaptive = scene.adaptive;
+  world.options().integrator = scene.integrator;
+  world.options().tolerance = scene.tolerance;
   for (PointForce f : scene.pointForces) {
     f.s = std::min(f.s, world.rod(f.rod).length());
     world.addPointForce(f);
@@ -209,6 +211,15 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
   }
   out.stats = world.stats();
   if (contact) out.contactStats = contact->stats();
+  if (out.stats.semiImplicitFallbacks > 0) {
+    // The trajectory's stats object has no field for it yet: say it in the notes.
+    std::ostringstream os;
+    os << "implicit midpoint: " << out.stats.semiImplicitFallbacks << " of " << out.stats.steps
+       << " steps taken with the semi-implicit scheme (contact, or a Newton failure at a fixed "
+          "step); "
+       << out.stats.newtonIterations << " Newton iterations";
+    out.notes.push_back(os.str());
+  }
   return out;
 }
 
