@@ -28,6 +28,7 @@ struct AnimateCommandOptions {
   bool noVideo = false;
   bool quiet = false;
   bool verbose = false;
+  std::string integrator;  // "" = the scene's
 };
 
 int runAnimateCommand(AnimateCommandOptions& o) {
@@ -35,6 +36,7 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   if (o.fps > 0) o.pipeline.fps = o.fps;
   o.pipeline.gust = !o.noGust;
   o.pipeline.video = !o.noVideo;
+  if (!o.integrator.empty()) o.pipeline.integrator = *parseIntegrator(o.integrator);
   ProgressBar bar("render", !o.quiet);
   const AnimateResult result = pipeline::runAnimate(
       o.pipeline,
@@ -115,6 +117,11 @@ const CommandRegistration kAnimate{
           ->check(CLI::PositiveNumber)
           ->group("Simulation");
       sub.add_flag("--verbose,-v", o->verbose, "Also print the exact numbers behind the notes");
+      sub.add_option("--integrator", o->integrator,
+                     "Override the scene's integrator: implicit-midpoint (the default) or "
+                     "semi-implicit")
+          ->check(CLI::IsMember({"implicit-midpoint", "midpoint", "semi-implicit"}))
+          ->group("Simulation");
       return [o] { return runAnimateCommand(*o); };
     }};
 

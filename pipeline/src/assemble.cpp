@@ -819,6 +819,7 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   }
   if (options.duration) scene.duration = *options.duration;
   if (options.fps) scene.fps = *options.fps;
+  if (options.integrator) scene.integrator = *options.integrator;
   return scene;
 }
 
