@@ -36,7 +36,7 @@ struct AnimateOptions {
   std::optional<double> duration;        // s (default: the scene's, 4 s for sketches)
   std::optional<double> fps;             // default: the scene's, 30 for sketches
   bool gust = true;                      // the default gust for bare sketches
-  double gustStrength = 0.6;             // x weight per length
+  double gustStrength = 0.3;             // x weight per length
   bool strict = false;                   // unstable material -> error instead of raising EI
   double safety = 1.5;                   // EI = safety x threshold when raised
   std::string backend = "cairo";         // "cairo" | "gl"
