@@ -118,6 +118,20 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
   bool converged = false;
   Eigen::MatrixXd A(nf, nf);
   Eigen::VectorXd rf(nf);
+  // The simplified Newton's matrix over the free coordinates at mass matrix M (the
+  // semi-implicit one at h / 2), factored into step.factor.
+  auto factorStepMatrix = [&](const Eigen::MatrixXd& M) {
+    const Eigen::MatrixXd Afull = (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * M +
+                                  (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
+    for (Eigen::Index a = 0; a < nf; ++a)
+      for (Eigen::Index c = 0; c < nf; ++c) A(a, c) = Afull(step.free[a], step.free[c]);
+    if (freeAngle) {
+      const auto it = std::find(step.free.begin(), step.free.end(), static_cast<int>(ia));
+      const auto a = static_cast<Eigen::Index>(it - step.free.begin());
+      A(a, a) += 0.5 * h * mat.angleDamping;
+    }
+    step.factor.compute(A);
+  };
   double previous = 0.0;
   int iterations = 0;
   for (; iterations < options_.maxNewtonIterations; ++iterations) {
@@ -127,18 +141,8 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
       if (why) *why = "rod '" + r.name() + "': the mass matrix or the forces are not finite";
       return false;
     }
-    const Eigen::MatrixXd Afull = (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * M +
-                                  (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
-    for (Eigen::Index a = 0; a < nf; ++a) {
-      rf[a] = res.value[step.free[a]];
-      for (Eigen::Index c = 0; c < nf; ++c) A(a, c) = Afull(step.free[a], step.free[c]);
-    }
-    if (freeAngle) {
-      const auto it = std::find(step.free.begin(), step.free.end(), static_cast<int>(ia));
-      const auto a = static_cast<Eigen::Index>(it - step.free.begin());
-      A(a, a) += 0.5 * h * mat.angleDamping;
-    }
-    step.factor.compute(A);
+    for (Eigen::Index a = 0; a < nf; ++a) rf[a] = res.value[step.free[a]];
+    factorStepMatrix(M);
     if (step.factor.info() != Eigen::Success) {
       if (why) *why = "rod '" + r.name() + "': the step matrix is not positive definite";
       return false;
@@ -207,17 +211,7 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     }
     if (converged) {
       // Newton's matrix at the solution for the hooks (A, its factor).
-      const Eigen::MatrixXd Afull =
-          (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * res.dynamics.mass +
-          (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
-      for (Eigen::Index a = 0; a < nf; ++a)
-        for (Eigen::Index c = 0; c < nf; ++c) A(a, c) = Afull(step.free[a], step.free[c]);
-      if (freeAngle) {
-        const auto it = std::find(step.free.begin(), step.free.end(), static_cast<int>(ia));
-        const auto a = static_cast<Eigen::Index>(it - step.free.begin());
-        A(a, a) += 0.5 * h * mat.angleDamping;
-      }
-      step.factor.compute(A);
+      factorStepMatrix(res.dynamics.mass);
       if (step.factor.info() != Eigen::Success) converged = false;
     }
   }
