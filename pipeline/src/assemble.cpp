@@ -430,8 +430,8 @@ std::pair<std::size_t, double> nearestOnRods(const SceneDef& scene,
 // rule). Returns the fit stage's summary.
 std::string assembleDrawing(const Sketch& sketch, const std::string& source, const JsonView& root,
                             double tolerance, const std::optional<ModelChoice>& choice,
-                            const AnimateOptions& options, SceneDef& scene,
-                            std::vector<std::string>& notes, std::vector<std::string>& details) {
+                            SceneDef& scene, std::vector<std::string>& notes,
+                            std::vector<std::string>& details) {
   const SketchFrame page{scene.pixelsPerMeter, scene.height};
   for (const std::string& h : sketch.hidden) notes.push_back("left out (hidden): " + h);
   auto describe = [&](std::size_t i) {
@@ -502,8 +502,10 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
   std::deque<nlohmann::json> merged;
   const auto defaults = root.find("defaults");
   if (defaults) defaults->requireObject();
+  std::map<std::size_t, JsonView> specs;  // built once per stroke
   auto specOf = [&](std::size_t i) -> JsonView {
     if (const auto e = rodEntry.find(i); e != rodEntry.end()) return e->second;
+    if (const auto e = specs.find(i); e != specs.end()) return e->second;
     nlohmann::json j = defaults ? defaults->raw() : nlohmann::json::object();
     std::string path = "$.defaults";
     if (const auto p = partOf.find(i); p != partOf.end()) {
@@ -511,7 +513,7 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
       path = p->second.path();
     }
     merged.push_back(std::move(j));
-    return JsonView(merged.back(), root.source(), path);
+    return specs.emplace(i, JsonView(merged.back(), root.source(), path)).first->second;
   };
   auto densityOf = [&](std::size_t i) {
     const JsonView spec = specOf(i);
@@ -696,7 +698,6 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
                              why + ")" + from);
       },
       notes, details);
-  (void)options;
   std::ostringstream os;
   os << builder.summary(scene.rods.size()) << ", " << scene.render.shapes.size() << " shapes";
   return os.str();
@@ -781,8 +782,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
       }
       scene.pixelsPerMeter = sketch->height / worldHeight;
     }
-    const std::string summary = assembleDrawing(*sketch, sketchSource, root, tolerance, choice,
-                                                options, scene, notes, details);
+    const std::string summary =
+        assembleDrawing(*sketch, sketchSource, root, tolerance, choice, scene, notes, details);
     stages.push_back({"fit", since(fitStart), summary});
     if (scene.rods.empty() && scene.render.shapes.empty())
       throw InputError(input.string(), "", "nothing to draw: no stroke could be fitted");

@@ -112,9 +112,7 @@ bool isDrawnGround(const SketchStroke& s, const Sketch& sketch) {
          b.max.y() - b.min.y() <= 0.05 * sketch.height && b.min.y() >= 0.5 * sketch.height;
 }
 
-std::string label(const SketchStroke& s) {
-  return "'" + (s.origin.element.empty() ? s.name : s.name) + "'";
-}
+std::string label(const SketchStroke& s) { return "'" + s.name + "'"; }
 
 }  // namespace
 
@@ -401,15 +399,22 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
   for (ClusterPlan& c : plan.clusters) {
     if (c.isStatic) continue;
     std::vector<std::pair<std::size_t, double>> near;  // (rod, distance), in held order
+    // A rod whose bounding box lies farther than the best distance so far (plus the widest
+    // touch tolerance) cannot be among the nearest: the exact distance is skipped for it.
+    Box clusterBox;
+    for (std::size_t m : c.strokes)
+      for (const Vec2& p : sketch.strokes[m].points) clusterBox.add(p);
+    double best = std::numeric_limits<double>::infinity();
     for (const std::size_t r : plan.rodOrder) {
       if (plan.strokes[r].role != Role::Rod) continue;
+      const double slack = std::max(kTouchPx, strokeWidthOf(sketch.strokes[r]));
+      if (std::isfinite(best) && !boxes[r].near(clusterBox, best + slack)) continue;
       double d = std::numeric_limits<double>::infinity();
       for (std::size_t m : c.strokes)
         d = std::min(d, elementDistance(sketch.strokes[r], sketch.strokes[m]));
       near.emplace_back(r, d);
+      best = std::min(best, d);
     }
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& [r, d] : near) best = std::min(best, d);
     for (const auto& [r, d] : near)  // equally near: within the touch tolerance of the best
       if (d <= best + std::max(kTouchPx, strokeWidthOf(sketch.strokes[r]))) c.carrier = r;
     if (!c.carrier) {
