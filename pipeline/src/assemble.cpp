@@ -455,7 +455,7 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
   if (parts) {
     parts->requireObject();
     for (auto it = parts->raw().begin(); it != parts->raw().end(); ++it) {
-      if (it.key() == "comment") continue;
+      if (it.key() == JsonView::kCommentKey) continue;
       const JsonView part = parts->at(it.key());
       part.requireObject();
       const bool isText =
