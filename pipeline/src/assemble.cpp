@@ -458,6 +458,11 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
       if (it.key() == JsonView::kCommentKey) continue;
       const JsonView part = parts->at(it.key());
       part.requireObject();
+      // A part's keys are checked here whatever its role: a typo on a shape that is never a
+      // rod would otherwise pass unread.
+      part.requireKeys({"role", "density", "name", "material", "rest", "left_end",
+                        "initial_velocity", "initial_angular_velocity", "color", "width", "paint",
+                        "order", "clamp", "model", "elements"});
       const bool isText =
           std::any_of(sketch.texts.begin(), sketch.texts.end(),
                       [&](const SketchText& t) { return t.origin.element == it.key(); });

@@ -274,6 +274,10 @@ TEST(DrawingAssembly, UnknownPartIdsAndBadRolesAreRefusedByName) {
   const std::string bad = attempt(R"({"leaf": {"role": "flaot"}})");
   EXPECT_NE(bad.find("$.parts.leaf.role"), std::string::npos) << bad;
   EXPECT_NE(bad.find("expected rod, attached, static, loop or hidden"), std::string::npos) << bad;
+  // A misspelt key on a shape (never read as a rod) is refused too, with the nearest key.
+  const std::string typo = attempt(R"({"leaf": {"densty": 0.5}})");
+  EXPECT_NE(typo.find("unknown key \"densty\"; did you mean \"density\"?"), std::string::npos)
+      << typo;
   EXPECT_TRUE(attempt(R"({"leaf": {"role": "static"}})").empty());
 }
 
