@@ -1,5 +1,6 @@
 // `superclothoid animate SKETCH|SCENE -o DIR`: the whole pipeline (fit -> rods -> inverse
 // statics -> simulate -> render -> video). Prints one line per stage on stdout.
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -7,6 +8,7 @@
 
 #include "command.h"
 #include "superclothoid/pipeline/animate.h"
+#include "support/checks.h"
 #include "support/progress.h"
 
 namespace sc::app {
@@ -37,6 +39,10 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   o.pipeline.gust = !o.noGust;
   o.pipeline.video = !o.noVideo;
   if (!o.integrator.empty()) o.pipeline.integrator = *parseIntegrator(o.integrator);
+  ProgressBar simulateBar("simulate", !o.quiet);
+  o.pipeline.simulateProgress = [&](double t, double duration) {
+    simulateBar.update(static_cast<int>(std::lround(1000.0 * t / duration)), 1000);
+  };
   ProgressBar bar("render", !o.quiet);
   const AnimateResult result = pipeline::runAnimate(
       o.pipeline,
@@ -45,7 +51,10 @@ int runAnimateCommand(AnimateCommandOptions& o) {
                   << std::setprecision(3) << std::setw(8) << stage.seconds << " s  "
                   << stage.summary << std::defaultfloat << std::endl;
       },
-      [&](int done, int total) { bar.update(done, total); });
+      [&](int done, int total) {
+        simulateBar.finish();
+        bar.update(done, total);
+      });
   for (const std::string& note : result.notes) std::cout << "note: " << note << "\n";
   if (o.verbose)
     for (const std::string& line : result.details) std::cout << "detail: " << line << "\n";
@@ -54,6 +63,14 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   std::cout << "total    " << std::fixed << std::setprecision(3) << std::setw(8) << total << " s  "
             << result.frames << " frames in " << o.pipeline.outputDir.string()
             << (result.video.empty() ? "" : ", video " + result.video.string()) << "\n";
+  if (!result.complete) {
+    simulateBar.finish();
+    std::cerr << "superclothoid animate: " << o.pipeline.input.string()
+              << ": the run is incomplete: " << result.stopped << " (the " << result.frames
+              << " frames it reached are in " << o.pipeline.outputDir.string()
+              << ", marked by INCOMPLETE)\n";
+    return kExitFailure;
+  }
   return kExitOk;
 }
 
@@ -68,36 +85,36 @@ const CommandRegistration kAnimate{
           ->required();
       sub.add_option("--tolerance", o->pipeline.tolerance, "Fit tolerance, px")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber)
+          ->check(positive())
           ->group("Fit");
       sub.add_option("--accuracy", o->pipeline.accuracy,
                      "Target RMS error / L: picks the cheapest model and element count that "
                      "meets it on the measured front (docs/results/RESULTS.md)")
-          ->check(CLI::PositiveNumber)
+          ->check(positive())
           ->group("Fit");
       sub.add_option("--duration", o->duration, "Simulated seconds (default: scene, 4)")
-          ->check(CLI::PositiveNumber)
+          ->check(numberIn(0.0, limits::kMaxDuration, true))
           ->group("Simulation");
       sub.add_option("--fps", o->fps, "Frames per second (default: scene, 30)")
-          ->check(CLI::PositiveNumber)
+          ->check(numberIn(0.0, limits::kMaxFrameRate, true))
           ->group("Simulation");
       sub.add_flag("--no-gust", o->noGust, "No default gust for bare sketches")
           ->group("Simulation");
       sub.add_option("--gust", o->pipeline.gustStrength, "Gust strength, x weight per length")
           ->capture_default_str()
-          ->check(CLI::NonNegativeNumber)
+          ->check(nonNegative())
           ->group("Simulation");
       sub.add_flag("--strict", o->pipeline.strict,
                    "Stop when a material cannot hold the drawing, instead of raising EI")
           ->group("Simulation");
       sub.add_option("--safety", o->pipeline.safety, "EI = safety x threshold when raised")
           ->capture_default_str()
-          ->check(CLI::Range(1.0001, 1000.0))
+          ->check(numberIn(1.0001, 1000.0))
           ->group("Simulation");
       sub.add_option("--samples", o->pipeline.samples,
                      "Points per rod per frame in trajectory.json")
           ->capture_default_str()
-          ->check(CLI::Range(2, 100000))
+          ->check(numberIn(2, 100000))
           ->group("Simulation");
       sub.add_option("--backend", o->pipeline.backend, "cairo or gl")
           ->capture_default_str()
@@ -105,16 +122,16 @@ const CommandRegistration kAnimate{
           ->group("Render");
       sub.add_option("--width", o->pipeline.width,
                      "Canvas width, px (default: a drawing's long side 1280 px)")
-          ->check(CLI::PositiveNumber)
+          ->check(numberIn(1, physics::RunLimits{}.imageSide))
           ->group("Render");
       sub.add_option("--height", o->pipeline.height, "Canvas height, px")
-          ->check(CLI::PositiveNumber)
+          ->check(numberIn(1, physics::RunLimits{}.imageSide))
           ->group("Render");
       sub.add_flag("--no-video", o->noVideo, "Frames only, no animation.mp4")->group("Render");
       sub.add_flag("--quiet,-q", o->quiet, "No progress bar")->group("Render");
       sub.add_option("--world-height", o->pipeline.worldHeight,
                      "Height of the drawing's page in the world, m (default 0.5)")
-          ->check(CLI::PositiveNumber)
+          ->check(numberIn(0.0, limits::kMaxCoordinate, true))
           ->group("Simulation");
       sub.add_flag("--verbose,-v", o->verbose, "Also print the exact numbers behind the notes");
       sub.add_option("--integrator", o->integrator,
@@ -122,6 +139,7 @@ const CommandRegistration kAnimate{
                      "semi-implicit")
           ->check(CLI::IsMember({"implicit-midpoint", "midpoint", "semi-implicit"}))
           ->group("Simulation");
+      addRunLimitOptions(sub, o->pipeline.limits, o->pipeline.timeLimit);
       return [o] { return runAnimateCommand(*o); };
     }};
 

@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "superclothoid/study/compare.h"
+#include "support/checks.h"
 
 namespace sc::app {
 using namespace sc::geometry;
@@ -51,7 +52,7 @@ const CommandRegistration kCompare{
       sub.add_option("--threads,-j", options->threads,
                      "Independent runs in parallel (each timed on its own thread)")
           ->capture_default_str()
-          ->check(CLI::Range(1, 64));
+          ->check(numberIn(1, 64));
       sub.add_option("--sketches", options->sketches,
                      "Directory of bundled sketches (.json/.svg) for the fit counts")
           ->capture_default_str();

@@ -7,6 +7,7 @@
 
 #include "command.h"
 #include "superclothoid/geometry/curves_file.h"
+#include "support/checks.h"
 
 namespace sc::app {
 using namespace sc::geometry;
@@ -47,7 +48,7 @@ const CommandRegistration kEval{
       sub.add_option("curves", options->input, "Curves file (JSON, as written by fit)")->required();
       sub.add_option("--samples,-n", options->samples, "Points per curve, uniform in arc length")
           ->capture_default_str()
-          ->check(CLI::Range(2, 1000000));
+          ->check(numberIn(2, 1000000));
       return [options] { return runEval(*options); };
     }};
 

@@ -11,6 +11,7 @@
 #include "superclothoid/fitting/fit.h"
 #include "superclothoid/fitting/sketch.h"
 #include "superclothoid/geometry/curves_file.h"
+#include "support/checks.h"
 
 namespace sc::app {
 using namespace sc::geometry;
@@ -105,22 +106,22 @@ const CommandRegistration kFit{
           ->group("Fit");
       sub.add_option("--tolerance", o->tolerance, "Target RMS distance to the stroke (px)")
           ->capture_default_str()
-          ->check(CLI::PositiveNumber)
+          ->check(positive())
           ->group("Fit");
       sub.add_option("--segments", o->segments, "Force this many segments per piece (0: choose)")
           ->capture_default_str()
-          ->check(CLI::Range(0, 1000))
+          ->check(numberIn(0, 1000))
           ->group("Fit");
       sub.add_option("--corner-angle", o->cornerAngle,
                      "Turn (degrees) above which a vertex is a corner")
           ->capture_default_str()
-          ->check(CLI::Range(1.0, 180.0))
+          ->check(numberIn(1.0, 180.0))
           ->group("Fit");
       sub.add_flag("--no-corners", o->noCorners, "Never split strokes at corners")->group("Fit");
       sub.add_option("--closed-threshold", o->closedThreshold,
                      "Ends closer than this (px) close a stroke")
           ->capture_default_str()
-          ->check(CLI::NonNegativeNumber)
+          ->check(nonNegative())
           ->group("Fit");
       sub.add_flag("--compare", o->compare,
                    "Fit clothoids and arcs at the same tolerance, print both counts")

@@ -8,6 +8,7 @@
 #include "superclothoid/fitting/sketch.h"
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/render/plot_fits.h"
+#include "support/checks.h"
 
 namespace sc::app {
 using namespace sc::geometry;
@@ -55,10 +56,10 @@ const CommandRegistration kPlot{
           ->capture_default_str();
       sub.add_option("--width", o->width, "Picture width (px)")
           ->capture_default_str()
-          ->check(CLI::Range(200, 16384));
+          ->check(numberIn(200, 16384));
       sub.add_option("--height", o->height, "Picture height (px)")
           ->capture_default_str()
-          ->check(CLI::Range(200, 16384));
+          ->check(numberIn(200, 16384));
       sub.add_flag("--no-nodes", o->noNodes, "Leave out the node markers");
       return [o] { return runPlot(*o); };
     }};

@@ -14,6 +14,7 @@
 #include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/render/sequence.h"
 #include "superclothoid/render/trajectory.h"
+#include "support/checks.h"
 #include "support/progress.h"
 
 namespace sc::app {
@@ -99,17 +100,17 @@ const CommandRegistration kRender{
       sub.add_flag("--svg", o->svg, "Also write vector frames frame_NNNN.svg")->group("Output");
       sub.add_flag("--pdf", o->pdf, "Also write vector frames frame_NNNN.pdf")->group("Output");
       sub.add_option("--fps", o->fps, "Output frame rate (default: the recorded frames)")
-          ->check(CLI::PositiveNumber)
+          ->check(positive())
           ->group("Output");
       sub.add_option("--backend", o->backend, "Renderer: cairo or gl (OpenGL via OSMesa)")
           ->capture_default_str()
           ->check(CLI::IsMember({"cairo", "gl"}))
           ->group("Drawing");
       sub.add_option("--width", o->width, "Canvas width in px (default: the sketch's)")
-          ->check(CLI::Range(1, 16384))
+          ->check(numberIn(1, 16384))
           ->group("Drawing");
       sub.add_option("--height", o->height, "Canvas height in px (default: the sketch's)")
-          ->check(CLI::Range(1, 16384))
+          ->check(numberIn(1, 16384))
           ->group("Drawing");
       sub.add_option("--overlay", o->overlays,
                      "Comma-separated overlays: nodes, comb, ghost, contacts (or all)")
@@ -120,7 +121,7 @@ const CommandRegistration kRender{
       sub.add_flag("--no-taper", o->noTaper, "Draw rods at a uniform width")->group("Drawing");
       sub.add_option("--threads", o->threads, "Worker threads (0: all cores)")
           ->capture_default_str()
-          ->check(CLI::NonNegativeNumber)
+          ->check(nonNegative())
           ->group("Run");
       sub.add_flag("--quiet,-q", o->quiet, "No progress bar")->group("Run");
       return [o] { return runRender(*o); };

@@ -26,6 +26,13 @@ int main(int argc, char** argv) {
     runs.emplace_back(sub, info.setup(*sub));
   }
 
+  // A usage error is one line naming the command and the option (CLI11 adds a second line
+  // pointing at --help; the message says it instead).
+  app.failure_message([](const CLI::App* top, const CLI::Error& e) {
+    std::string command = "superclothoid";
+    for (const CLI::App* sub : top->get_subcommands()) command += " " + sub->get_name();
+    return command + ": " + e.what() + " (see " + command + " --help)\n";
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@ superclothoid_library(geometry
     src/clothoid.cpp
     src/curve.cpp
     src/bezier.cpp
+    src/input_error.cpp
     src/json_view.cpp
     src/curves_file.cpp
     src/obstacle.cpp

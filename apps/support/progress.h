@@ -17,12 +17,19 @@ class ProgressBar {
     const int filled = total > 0 ? done * kCells / total : kCells;
     std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
               << std::string(kCells - filled, '.') << "] " << done << "/" << total << std::flush;
+    drawn_ = done < total;
     if (done == total) std::cerr << "\n";
+  }
+  // Ends a bar left unfinished (a run that stopped early), so the next line starts clean.
+  void finish() {
+    if (enabled_ && drawn_) std::cerr << "\n";
+    drawn_ = false;
   }
 
  private:
   std::string label_;
   bool enabled_;
+  bool drawn_ = false;
 };
 
 }  // namespace sc::app

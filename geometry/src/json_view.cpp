@@ -12,11 +12,7 @@ namespace {
 std::string typeName(const nlohmann::json& j) {
   if (j.is_null()) return "null";
   if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
-  if (j.is_number()) {
-    std::ostringstream os;
-    os << j.get<double>();
-    return os.str();
-  }
+  if (j.is_number()) return readableNumber(j.get<double>());
   if (j.is_string()) return "a string";
   if (j.is_array()) return "an array";
   return "an object";
@@ -185,6 +181,14 @@ double JsonView::nonNegativeNumber() const {
   return v;
 }
 
+double JsonView::numberIn(double lo, double hi, std::string_view unit) const {
+  const double v = number();
+  if (!(v >= lo && v <= hi))
+    fail("expected a number in [" + readableNumber(lo) + ", " + readableNumber(hi) + "]" +
+         (unit.empty() ? std::string() : std::string(" ").append(unit)) + ", got " + describe());
+  return v;
+}
+
 long long JsonView::integer() const {
   const double v = number();
   if (std::floor(v) != v || std::abs(v) > 9.0e15) fail("expected an integer, got " + describe());
@@ -245,7 +249,9 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& t
   const std::filesystem::path tmp = file.string() + ".partial";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+    if (!out)
+      throw InputError(file.string(), "",
+                       "cannot open for writing (does the folder exist, may it be written?)");
     out << text;
     out.flush();
     if (!out) {

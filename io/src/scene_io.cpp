@@ -7,6 +7,7 @@
 #include "json_parts.h"
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/geometry/sketch_frame.h"
+#include "superclothoid/physics/limits.h"
 
 namespace sc::io {
 using namespace sc::geometry;
@@ -16,6 +17,56 @@ namespace {
 using json = nlohmann::json;
 
 const char* kModelNames = "\"super-clothoid\", \"super-circle\" or \"rigid-chain\"";
+
+// Values within the documented magnitudes (physics/limits.h): past them the dynamics has no
+// meaningful digits left, so the file is refused here, by path, before any work.
+std::string unitSuffix(std::string_view unit) {
+  std::string suffix;
+  if (!unit.empty()) suffix.append(" ").append(unit);
+  return suffix;
+}
+double positiveAtMost(const JsonView& v, double hi, std::string_view unit) {
+  const double x = v.number();
+  if (!(x > 0.0 && x <= hi))
+    v.fail("expected a number in (0, " + readableNumber(hi) + "]" + unitSuffix(unit) + ", got " +
+           readableNumber(x));
+  return x;
+}
+double optionalPositiveAtMost(const JsonView& obj, const std::string& key, double fallback,
+                              double hi, std::string_view unit) {
+  const auto v = obj.find(key);
+  return v ? positiveAtMost(*v, hi, unit) : fallback;
+}
+double optionalInRange(const JsonView& obj, const std::string& key, double fallback, double lo,
+                       double hi, std::string_view unit) {
+  const auto v = obj.find(key);
+  return v ? v->numberIn(lo, hi, unit) : fallback;
+}
+// A vector whose length is at most `hi` (a position, a force, a velocity).
+Vec2 vectorAtMost(const JsonView& v, double hi, std::string_view unit) {
+  const Vec2 x = v.vec2();
+  if (!(x.norm() <= hi))
+    v.fail("expected a vector of length at most " + readableNumber(hi) + unitSuffix(unit) +
+           ", got [" + readableNumber(x.x()) + ", " + readableNumber(x.y()) + "]");
+  return x;
+}
+Vec2 position(const JsonView& v) { return vectorAtMost(v, limits::kMaxCoordinate, "m"); }
+std::vector<Vec2> positions(const JsonView& v) {
+  std::vector<Vec2> out;
+  for (const JsonView& p : v.elements()) out.push_back(position(p));
+  return out;
+}
+double coordinate(const JsonView& v) {
+  return v.numberIn(-limits::kMaxCoordinate, limits::kMaxCoordinate, "m");
+}
+// The arc length of a rod as read (its curve, or its polyline).
+double lengthOf(const RodDef& rod) {
+  if (rod.curve) return rod.curve->length();
+  double length = 0.0;
+  for (std::size_t i = 1; i < rod.points.size(); ++i)
+    length += (rod.points[i] - rod.points[i - 1]).norm();
+  return length;
+}
 
 RodModel parseModel(const JsonView& v) {
   const std::string name = v.string();
@@ -46,7 +97,7 @@ std::vector<std::pair<double, double>> parseKeyframes(const JsonView& v, std::si
       item.fail(width == 2 ? "expected a keyframe [t, value]" : "expected a keyframe [t, x, y]");
     const double t = item.at(0).number();
     if (!keys.empty() && !(t > keys.back().first)) item.at(0).fail("expected increasing times");
-    keys.emplace_back(t, item.at(column).number());
+    keys.emplace_back(t, width == 3 ? coordinate(item.at(column)) : item.at(column).number());
   }
   return keys;
 }
@@ -77,8 +128,9 @@ EndSpec parseEnd(const JsonView& v, int axis) {
     double amplitude = 0.0;
     const JsonView a = sine->at("amplitude");
     if (axis < 0) amplitude = a.number();
-    else amplitude = a.isArray() ? a.vec2()[axis] : (axis == 0 ? a.number() : 0.0);
-    const double frequency = sine->at("frequency").nonNegativeNumber();
+    else amplitude = a.isArray() ? position(a)[axis] : (axis == 0 ? coordinate(a) : 0.0);
+    // A drive faster than the step samples is checked against dt with the run's limits.
+    const double frequency = sine->at("frequency").numberIn(0.0, limits::kMaxDriveFrequency, "Hz");
     const double phase = sine->number("phase", 0.0);
     // Centred on the drawn value, so the motion starts there when phase = 0.
     end.motion = Motion::sine(0.0, amplitude, frequency, phase);
@@ -119,13 +171,19 @@ void parseForce(const JsonView& v, SceneDef& scene) {
   const std::string name = rodView.string();
   const auto rod = scene.rodIndex(name);
   if (!rod) rodView.fail("no rod named \"" + name + "\"");
-  const double s = type == "point" ? v.at("s").nonNegativeNumber() : 0.0;
-  const Vec2 force = v.at("force").vec2();
+  const double length = lengthOf(scene.rods[*rod]);
+  const double s = type == "point"
+                       ? v.at("s").numberIn(0.0, length * (1.0 + 1e-12), "m (the rod's length)")
+                       : 0.0;
+  const Vec2 force = vectorAtMost(v.at("force"), limits::kMaxForce, type == "point" ? "N" : "N/m");
   const double from = v.number("from", 0.0);
   const double to = v.number("to", 1e300);
   if (!(to > from)) v.at("to").fail("expected \"to\" > \"from\"");
   if (type == "point")
-    scene.pointForces.push_back({*rod, s, force, v.number("torque", 0.0), from, to});
+    scene.pointForces.push_back(
+        {*rod, std::min(s, length), force,
+         optionalInRange(v, "torque", 0.0, -limits::kMaxForce, limits::kMaxForce, "N m"), from,
+         to});
   else scene.distributedForces.push_back({*rod, force, from, to});
 }
 
@@ -165,7 +223,7 @@ ConstraintDef parseConstraint(const JsonView& c, const SceneDef& scene) {
                                   : Type::Curvature;
     def.s = parseAbscissa(c.at("s"));
     if (const auto target = c.find("target")) {
-      if (def.type == Type::Position) def.targetPosition = target->vec2();
+      if (def.type == Type::Position) def.targetPosition = position(*target);
       else def.target = target->number();
     }
   } else if (type == "loop") {
@@ -193,13 +251,13 @@ std::optional<GroundDef> parseGround(const JsonView& g) {
   if (g.raw().is_boolean() && !g.raw().get<bool>()) return std::nullopt;
   GroundDef ground;
   if (g.isNumber()) {
-    ground.y = g.number();
+    ground.y = coordinate(g);
     return ground;
   }
   if (!g.isObject())
     g.fail("expected a number (y), an object {\"y\", \"friction\", \"normal\"} or false");
   g.requireKeys({"y", "friction", "normal"});
-  ground.y = g.number("y", 0.0);
+  ground.y = optionalInRange(g, "y", 0.0, -limits::kMaxCoordinate, limits::kMaxCoordinate, "m");
   ground.friction = detail::frictionOf(g);
   if (const auto n = g.find("normal")) {
     detail::unitNormalOf(*n);  // checks it is non-zero
@@ -276,9 +334,11 @@ void readSettings(const JsonView& root, SceneDef& scene,
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   root.requireKeys(known);
   scene.source = root.source();
-  if (const auto g = root.find("gravity")) scene.gravity = g->vec2();
-  scene.duration = optionalPositive(root, "duration", scene.duration);
-  scene.dt = optionalPositive(root, "dt", scene.dt);
+  if (const auto g = root.find("gravity"))
+    scene.gravity = vectorAtMost(*g, limits::kMaxGravity, "m/s^2");
+  scene.duration =
+      optionalPositiveAtMost(root, "duration", scene.duration, limits::kMaxDuration, "s");
+  scene.dt = optionalInRange(root, "dt", scene.dt, limits::kMinStep, limits::kMaxStep, "s");
   // "adaptive": true | false | {"tolerance": fraction of each rod's length} (on).
   if (const auto a = root.find("adaptive"); a && a->isObject()) {
     a->requireKeys({"tolerance"});
@@ -294,8 +354,9 @@ void readSettings(const JsonView& root, SceneDef& scene,
                "' (expected \"implicit-midpoint\" or \"semi-implicit\")");
     scene.integrator = *integrator;
   }
-  scene.fps = optionalPositive(root, "fps", scene.fps);
-  scene.pixelsPerMeter = optionalPositive(root, "pixels_per_meter", scene.pixelsPerMeter);
+  scene.fps = optionalPositiveAtMost(root, "fps", scene.fps, limits::kMaxFrameRate, "frames/s");
+  scene.pixelsPerMeter = optionalPositiveAtMost(root, "pixels_per_meter", scene.pixelsPerMeter,
+                                                limits::kMaxPixelsPerMeter, "px/m");
   scene.width = optionalNonNegative(root, "width", scene.width);
   scene.height = optionalNonNegative(root, "height", scene.height);
   scene.inverseStatics = statics;
@@ -318,11 +379,15 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
   if (const auto mat = v.find("material")) {
     mat->requireKeys({"EI", "rhoS", "damping", "air", "angle_damping"});
     const Material defaults;
-    rod.material.bendingStiffness = optionalPositive(*mat, "EI", defaults.bendingStiffness);
-    rod.material.massPerLength = optionalPositive(*mat, "rhoS", defaults.massPerLength);
-    rod.material.internalDamping = optionalNonNegative(*mat, "damping", 0.0);
-    rod.material.airDrag = optionalNonNegative(*mat, "air", 0.0);
-    rod.material.angleDamping = optionalNonNegative(*mat, "angle_damping", 0.0);
+    rod.material.bendingStiffness = optionalPositiveAtMost(*mat, "EI", defaults.bendingStiffness,
+                                                           limits::kMaxStiffness, "N m^2");
+    rod.material.massPerLength = optionalPositiveAtMost(*mat, "rhoS", defaults.massPerLength,
+                                                        limits::kMaxMassPerLength, "kg/m");
+    rod.material.internalDamping =
+        optionalInRange(*mat, "damping", 0.0, 0.0, limits::kMaxInternalDamping, "s");
+    rod.material.airDrag = optionalInRange(*mat, "air", 0.0, 0.0, limits::kMaxDrag, "kg/(m s)");
+    rod.material.angleDamping =
+        optionalInRange(*mat, "angle_damping", 0.0, 0.0, limits::kMaxDrag, "N m s");
     if (const std::string why = rod.material.validate(); !why.empty()) mat->fail(why);
     given.material = true;
   }
@@ -345,8 +410,11 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
     if (const auto y = end->find("y")) rod.leftEnd.y = parseEnd(*y, -1);
     if (const auto a = end->find("angle")) rod.leftEnd.angle = parseEnd(*a, -1);
   }
-  if (const auto iv = v.find("initial_velocity")) rod.initialVelocity = iv->vec2();
-  rod.initialAngularVelocity = v.number("initial_angular_velocity", rod.initialAngularVelocity);
+  if (const auto iv = v.find("initial_velocity"))
+    rod.initialVelocity = vectorAtMost(*iv, limits::kMaxSpeed, "m/s");
+  rod.initialAngularVelocity =
+      optionalInRange(v, "initial_angular_velocity", rod.initialAngularVelocity,
+                      -limits::kMaxAngularSpeed, limits::kMaxAngularSpeed, "rad/s");
   if (const auto c = v.find("color")) {
     rod.color = c->string();
     if (!detail::isColour(rod.color))
@@ -376,10 +444,25 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
   if (const auto m = v.find("model")) model = parseModel(*m);
   std::optional<std::size_t> elements;
   if (const auto e = v.find("elements")) {
+    // The upper limit is the run's (RunLimits::elements, checked before the run).
     const long long n = e->integer();
-    if (n < 1 || n > 100000) e->fail("expected an integer >= 1");
+    if (n < 1) e->fail("expected an integer >= 1, got " + readableNumber(double(n)));
     elements = static_cast<std::size_t>(n);
   }
+  // Exactly one source of geometry: with two, one would be silently ignored.
+  std::vector<std::string> sources;
+  for (const char* key : {"curve", "points", "curves_file"})
+    if (v.has(key)) sources.emplace_back(key);
+  if (sources.size() > 1)
+    v.at(sources[1])
+        .fail("a rod takes one of \"curve\", \"points\" or \"curves_file\", not both \"" +
+              sources[0] + "\" and \"" + sources[1] + "\"");
+  // A scene rod's stiffness and weight have no default that fits every scale (a sketch's do:
+  // they follow the stroke width, docs/DESIGN.md 9).
+  if (!v.has("material"))
+    v.fail(
+        "missing required field \"material\" (EI in N m^2 and rhoS in kg/m; for example "
+        "{\"EI\": 0.001, \"rhoS\": 0.01})");
 
   if (const auto c = v.find("curve")) {
     c->requireKeys({"model", "r0", "theta0", "lengths", "kappa"});
@@ -393,7 +476,7 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
     if (!(curve.length() > 0.0)) c->fail("expected a curve of positive length");
     rod.curve = curve;
   } else if (const auto p = v.find("points")) {
-    rod.points = p->points();
+    rod.points = positions(*p);
     if (rod.points.size() < 2) p->fail("expected at least 2 points");
   } else if (const auto file = v.find("curves_file")) {
     const std::filesystem::path path = baseDir / file->string();
@@ -654,19 +737,20 @@ Obstacle parseObstacle(const JsonView& o) {
   const double mu = frictionOf(o);
   if (type == "halfplane" || type == "half-plane" || type == "half_plane") {
     o.requireKeys({"type", "point", "normal", "friction"});
-    return Obstacle::halfPlane(o.at("point").vec2(), unitNormalOf(o.at("normal")), mu);
+    return Obstacle::halfPlane(position(o.at("point")), unitNormalOf(o.at("normal")), mu);
   }
   if (type == "segment") {
     o.requireKeys({"type", "a", "b", "friction"});
-    const Vec2 a = o.at("a").vec2();
+    const Vec2 a = position(o.at("a"));
     const JsonView bv = o.at("b");
-    const Vec2 b = bv.vec2();
+    const Vec2 b = position(bv);
     if (!((b - a).norm() > 0.0)) bv.fail("the segment has zero length");
     return Obstacle::segment(a, b, mu);
   }
   if (type == "circle") {
     o.requireKeys({"type", "center", "radius", "friction"});
-    return Obstacle::circle(o.at("center").vec2(), o.at("radius").positiveNumber(), mu);
+    return Obstacle::circle(position(o.at("center")),
+                            positiveAtMost(o.at("radius"), limits::kMaxCoordinate, "m"), mu);
   }
   typeView.fail("unknown obstacle type \"" + type + "\" (expected halfplane, segment or circle)");
 }

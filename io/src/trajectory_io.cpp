@@ -2,6 +2,7 @@
 #include "superclothoid/io/trajectory_io.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "json_parts.h"
 #include "superclothoid/geometry/curves_file.h"
@@ -145,7 +146,9 @@ json contactStatsToJson(const ContactStatsSink& stats) {
   j["gauss_seidel_sweeps"] = stats.gaussSeidelSweeps;
   j["fallbacks"] = stats.fallbacks;
   j["unconverged"] = stats.unconverged;
-  j["max_residual"] = stats.maxResidual;
+  // JSON has no inf or nan (nlohmann writes null): a residual that was not finite is said so.
+  if (std::isfinite(stats.maxResidual)) j["max_residual"] = stats.maxResidual;
+  else j["max_residual"] = "not finite";
   j["max_constraint_error"] = stats.maxConstraintError;
   return j;
 }
@@ -225,6 +228,11 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
                 {"max_step", st.maxStep}, {"frames", trajectory.frames.size()},
                 {"notes", run.notes}};
   if (run.contactStats) stats["contact"] = contactStatsToJson(*run.contactStats);
+  stats["attempts"] = st.attempts;
+  // A run that stopped early (the time limit, a step that cannot succeed) says so here and
+  // in the notes; its frames end where it stopped.
+  stats["complete"] = run.complete;
+  if (!run.complete) stats["stopped"] = run.stopped;
   return {{"scene", std::move(scene)}, {"frames", std::move(frames)}, {"stats", std::move(stats)}};
 }
 

@@ -2,6 +2,7 @@
 #include "superclothoid/physics/scene.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -191,23 +192,44 @@ FrameRecord recordFrame(const World& world, std::size_t samples) {
 }
 
 SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& options) {
+  if (const std::string why = checkRunLimits(def, options.samples, options.limits); !why.empty())
+    throw InputError(def.source, "", why.substr(why.find(": ") + 2));
   SimulationRecord out;
   World world = buildWorld(def, &out.notes);
   const std::shared_ptr<ConstraintContactHook> contact = installConstraintsAndContact(world, def);
   for (const Rod& rod : world.rods())
     out.rods.push_back({rod.name(), rod.model(), rod.elementCount(), rod.length()});
+  // The step budget: far more attempts than the nominal steps, so only a run whose adaptive
+  // step keeps collapsing reaches it (docs/DESIGN.md, Errors and failures).
+  const double nominal = def.duration / def.dt;
+  world.options().maxAttempts =
+      options.limits.attempts > 0
+          ? options.limits.attempts
+          : static_cast<long long>(
+                std::min(10.0 * double(options.limits.steps), std::max(1e6, 100.0 * nominal)));
+  if (options.timeLimit > 0.0)
+    world.options().deadline = std::chrono::steady_clock::now() +
+                               std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(options.timeLimit));
 
   const std::size_t samples = std::max<std::size_t>(2, options.samples);
   out.frames.push_back(recordFrame(world, samples));
   const auto frameCount = static_cast<long long>(std::floor(def.duration * def.fps + 1e-9));
-  for (long long k = 1; k <= frameCount + 1; ++k) {
-    double t = static_cast<double>(k) / def.fps;
-    if (k == frameCount + 1) {
-      if (def.duration - world.time() <= 1e-9 * def.duration) break;
-      t = def.duration;  // the last frame lands on the duration
+  try {
+    for (long long k = 1; k <= frameCount + 1; ++k) {
+      double t = static_cast<double>(k) / def.fps;
+      if (k == frameCount + 1) {
+        if (def.duration - world.time() <= 1e-9 * def.duration) break;
+        t = def.duration;  // the last frame lands on the duration
+      }
+      world.advanceTo(t);
+      out.frames.push_back(recordFrame(world, samples));
+      if (options.progress) options.progress(world.time(), def.duration);
     }
-    world.advanceTo(t);
-    out.frames.push_back(recordFrame(world, samples));
+  } catch (const std::runtime_error& e) {  // NumericalFailure, RunStopped
+    if (!options.keepPartial) throw;
+    out.complete = false;
+    out.stopped = e.what();
   }
   out.stats = world.stats();
   if (contact) out.contactStats = contact->stats();
@@ -220,6 +242,17 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
        << out.stats.newtonIterations << " Newton iterations";
     out.notes.push_back(os.str());
   }
+  if (out.contactStats && out.contactStats->unconverged > 0) {
+    std::ostringstream os;
+    os << "contact: " << out.contactStats->unconverged << " of " << out.contactStats->contactSolves
+       << " contact solves did not converge (largest residual "
+       << readableNumber(out.contactStats->maxResidual)
+       << " m/s); the motion near those contacts is approximate";
+    out.notes.push_back(os.str());
+  }
+  if (!out.complete)
+    out.notes.push_back("incomplete: " + out.stopped + "; " + std::to_string(out.frames.size()) +
+                        " frames recorded, up to t = " + readableNumber(world.time()) + " s");
   return out;
 }
 

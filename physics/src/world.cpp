@@ -299,6 +299,21 @@ void World::advanceTo(double tEnd) {
   if (currentStep_ <= 0.0 || currentStep_ > options_.maxStep) currentStep_ = options_.maxStep;
   const double eps = 1e-12 * std::max(1.0, std::abs(tEnd));
   while (time_ < tEnd - eps) {
+    if (options_.maxAttempts > 0 && stats_.attempts >= options_.maxAttempts) {
+      stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
+      throw RunStopped("stopped at t = " + readableNumber(time_) + " s after " +
+                       std::to_string(stats_.attempts) + " attempted steps (" +
+                       std::to_string(stats_.retries) +
+                       " rejected), the step budget: the adaptive step kept shrinking (last "
+                       "step " +
+                       readableNumber(currentStep_) + " s)");
+    }
+    if (options_.deadline && std::chrono::steady_clock::now() > *options_.deadline) {
+      stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
+      throw RunStopped("stopped at t = " + readableNumber(time_) +
+                       " s: the time limit was reached");
+    }
+    ++stats_.attempts;
     double h = options_.adaptive ? currentStep_ : options_.maxStep;
     bool landing = false;
     if (time_ + h >= tEnd - 1e-3 * h) {  // the last step lands exactly on tEnd
@@ -331,9 +346,8 @@ void World::advanceTo(double tEnd) {
     }
     if (!canRetry) {
       stats_.cpuSeconds += double(std::clock() - start) / CLOCKS_PER_SEC;
-      std::ostringstream os;
-      os << "simulation cannot continue at t = " << time_ << " s (step " << h << " s): " << why;
-      throw NumericalFailure(os.str());
+      throw NumericalFailure("simulation cannot continue at t = " + readableNumber(time_) +
+                             " s (step " + readableNumber(h) + " s): " + why);
     }
     ++stats_.retries;
     successStreak_ = 0;

@@ -35,7 +35,8 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
   s.height = scene.height;
   s.gravity = scene.gravity;
   s.fps = scene.fps;
-  s.duration = scene.duration;
+  // An incomplete run ends at its last recorded frame: nothing is drawn past it.
+  s.duration = run.complete || run.frames.empty() ? scene.duration : run.frames.back().t;
   s.obstacles = scene.obstacles;
   if (scene.ground) {
     if (!scene.ground->normal) {
@@ -115,7 +116,22 @@ AnimateResult runAnimate(const AnimateOptions& options,
   const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);
 
-  std::filesystem::create_directories(options.outputDir);
+  if (const std::string why = checkRunLimits(scene, options.samples, options.limits); !why.empty())
+    throw InputError(scene.source, "", why.substr(why.find(": ") + 2));
+  for (const int side : {options.width, options.height})
+    if (side > options.limits.imageSide)
+      throw InputError("--width/--height", "",
+                       std::to_string(side) + " px is past the limit of " +
+                           std::to_string(options.limits.imageSide) + " px per side");
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(options.outputDir, ec);
+    if (ec)
+      throw InputError(options.outputDir.string(), "",
+                       "cannot create the output folder: " + ec.message());
+  }
+  const std::filesystem::path incompleteMarker = options.outputDir / "INCOMPLETE";
+  std::filesystem::remove(incompleteMarker);  // of an earlier run
   {
     // scene.json lives in the output folder: a relative picture is written as an absolute path.
     SceneDef written = scene;
@@ -131,7 +147,16 @@ AnimateResult runAnimate(const AnimateOptions& options,
   const auto simStart = Clock::now();
   TrajectoryOptions trajectoryOptions;
   trajectoryOptions.samples = options.samples;
+  trajectoryOptions.limits = options.limits;
+  trajectoryOptions.timeLimit = options.timeLimit;
+  trajectoryOptions.keepPartial = true;
+  trajectoryOptions.progress = options.simulateProgress;
   const SimulationRecord record = simulateScene(scene, trajectoryOptions);
+  result.complete = record.complete;
+  result.stopped = record.stopped;
+  if (!record.complete)
+    writeFileAtomically(incompleteMarker,
+                        "This folder holds an incomplete run: " + record.stopped + "\n");
   for (const std::string& note : record.notes) result.notes.push_back(note);
   const Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
   writeFileAtomically(options.outputDir / "trajectory.json",
@@ -178,7 +203,10 @@ AnimateResult runAnimate(const AnimateOptions& options,
     report({"render", since(renderStart), os.str()});
   }
 
-  if (options.video) {
+  if (options.video && !record.complete) {
+    report(
+        {"video", 0.0, "skipped: the run is incomplete (see " + incompleteMarker.string() + ")"});
+  } else if (options.video) {
     const auto videoStart = Clock::now();
     const std::filesystem::path video = options.outputDir / "animation.mp4";
     if (!ffmpegAvailable()) {

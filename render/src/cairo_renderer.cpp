@@ -12,6 +12,7 @@
 #include <pango/pangocairo.h>
 
 #include "cairo_util.h"
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/render/frame_renderer.h"
 
 namespace sc::render {
@@ -387,6 +388,12 @@ namespace detail {
 
 void writePicture(const std::filesystem::path& file, PictureFormat format, int width, int height,
                   const std::function<void(cairo_t*)>& draw, const std::string& what) {
+  // A folder that is not there is the caller's mistake (exit 2), not a failed write.
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
+  if (std::error_code ec; !std::filesystem::is_directory(folder, ec))
+    throw geometry::InputError(
+        file.string(), "",
+        "cannot write the " + what + ": the folder " + folder.string() + " does not exist");
   const std::filesystem::path temp = file.string() + ".tmp";
   cairo_surface_t* surface = format == PictureFormat::Svg
                                  ? cairo_svg_surface_create(temp.c_str(), width, height)

@@ -2,6 +2,7 @@
 # time stepping and scenes; the `simulate` command in its own executable (it needs the tool).
 superclothoid_test(physics_tests
   SOURCES rod_test.cpp validation_test.cpp stepper_test.cpp scene_test.cpp integrator_test.cpp
+    limits_test.cpp
   LIBS superclothoid::physics superclothoid::io
   LABELS physics)
 target_include_directories(physics_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -26,8 +26,10 @@ const char* kScene = R"({
      "material": {"EI": 0.001, "rhoS": 0.01, "damping": 0.01, "air": 0.0},
      "rest": "as-drawn", "left_end": {"position": "clamped", "angle": "clamped"}, "color": "#00ff00"},
     {"name": "line", "points": [[0.5, 0.5], [0.6, 0.52], [0.7, 0.5]], "model": "super-circle", "elements": 3,
+     "material": {"EI": 0.001, "rhoS": 0.01},
      "left_end": {"position": {"sine": {"amplitude": [0.01, 0], "frequency": 2}}, "angle": "free"}},
     {"name": "chain", "points": [[1, 1], [1.2, 1.0]], "model": "rigid-chain", "elements": 4,
+     "material": {"EI": 0.001, "rhoS": 0.01},
      "left_end": {"position": "clamped", "angle": {"keyframes": [[0, 0], [0.2, 0.3]], "smooth": true}}}
   ],
   "forces": [{"type": "point", "rod": "stem", "s": 0.2, "force": [0.01, 0], "from": 0, "to": 0.05},

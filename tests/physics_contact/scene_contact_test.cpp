@@ -101,7 +101,7 @@ TEST(SceneContact, BadDefinitionsNameFileAndPath) {
       {R"("constraints": [{"type": "weld", "rod": "a"}])", "unknown constraint type",
        "$.constraints[0].type"},
       {R"("constraints": [{"rod": "a"}])", "missing required field \"type\"", "$.constraints[0]"},
-      {R"("obstacles": [{"type": "circle", "center": [0, 0], "radius": -1}])", "> 0",
+      {R"("obstacles": [{"type": "circle", "center": [0, 0], "radius": -1}])", "(0, 1e6] m",
        "$.obstacles[0].radius"},
       {R"("obstacles": [{"type": "segment", "a": [0, 0], "b": [0, 0]}])", "zero length",
        "$.obstacles[0].b"},

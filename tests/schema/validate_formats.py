@@ -169,7 +169,7 @@ def check_written_scenes(tool, checker, samples, work):
 def agreement_cases(root):
     """(name, command, scene, accepted, text the error must contain). Each scene must be valid
     against the schema exactly when the tool accepts it."""
-    rod = {"points": [[0.0, 1.0], [0.3, 1.0]], "elements": 2}
+    rod = {"points": [[0.0, 1.0], [0.3, 1.0]], "elements": 2, "material": {"EI": 0.001, "rhoS": 0.01}}
     sketch = str(root / "samples" / "sketches" / "strokes.json")
     everywhere = {
         "comment": "a comment is allowed in every object",
@@ -224,6 +224,16 @@ def agreement_cases(root):
          False, "$.render.style.rod_width"),
         ("clamp-without-stroke", simulate, {"rods": [{**rod, "clamp": "first"}]}, False,
          'unknown key "clamp"'),
+        ("rod-without-material", simulate, {"rods": [{"points": [[0, 1], [0.3, 1]]}]}, False,
+         'missing required field "material"'),
+        ("curve-and-points", simulate,
+         {"rods": [{**rod, "curve": {"model": "clothoid", "r0": [0, 0], "theta0": 0,
+                                     "lengths": [0.1], "kappa": [0, 0]}}]}, False,
+         'not both "curve" and "points"'),
+        ("stiffness-past-the-limit", simulate, {"rods": [{**rod, "material": {"EI": 1e308}}]}, False,
+         "$.rods[0].material.EI"),
+        ("elements-past-the-limit", simulate, {"rods": [{**rod, "elements": 501}]}, False,
+         "--max-elements"),
         ("gust-true", animate, {"rods": [rod], "gust": True}, True, ""),
         ("gust-false", animate, {"rods": [rod], "gust": False}, True, ""),
         ("gust-misspelt-key", animate, {"rods": [rod], "gust": {"strenght": 1.0}}, False,

@@ -45,4 +45,9 @@ class NumericalFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number as a person writes it in a message: a whole number below 1e6 in full ("100000"),
+// others with 4 significant digits, no trailing zeros and the exponent unpadded ("1e308",
+// "0.3", "-2.5e-9", "inf"). Never the 300 digits of a double.
+std::string readableNumber(double value);
+
 }  // namespace sc::geometry

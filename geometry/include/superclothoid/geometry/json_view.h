@@ -64,6 +64,9 @@ class JsonView {
   double number() const;          // finite
   double positiveNumber() const;  // finite, > 0
   double nonNegativeNumber() const;
+  // A finite number in [lo, hi] (a documented limit, physics/limits.h); `unit` goes into
+  // the message ("expected a number in [0, 1e9] N m^2, got 1e308").
+  double numberIn(double lo, double hi, std::string_view unit = {}) const;
   long long integer() const;
   std::string string() const;
   bool boolean() const;
@@ -86,7 +89,9 @@ class JsonView {
 };
 
 // Write text to `file` through a temporary file in the same folder and a rename, so a
-// failure never leaves a partial file behind. Throws std::runtime_error naming the file.
+// failure never leaves a partial file behind. A file that cannot be opened for writing (no
+// such folder, no permission) is bad input: InputError naming it (exit 2); a write that
+// fails midway (a full disk) throws std::runtime_error naming the file.
 void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace sc::geometry

@@ -7,6 +7,7 @@
 // the JSON path it came from (`where`) so that errors found while building the world still
 // name the place in the file (InputError(scene.source, where, ...)).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
@@ -19,6 +20,7 @@
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/inverse_statics.h"
+#include "superclothoid/physics/limits.h"
 #include "superclothoid/physics/rod.h"
 #include "superclothoid/physics/world.h"
 
@@ -145,6 +147,16 @@ std::shared_ptr<ConstraintContactHook> installConstraintsAndContact(
 
 struct TrajectoryOptions {
   std::size_t samples = 32;  // points per rod per frame, uniform in arc length
+  // Checked before any work (limits.h): past one, simulateScene throws InputError.
+  RunLimits limits;
+  // Wall-clock limit of the run, s (0: none): past it the run stops (RunStopped, world.h).
+  double timeLimit = 0.0;
+  // Called after each recorded frame: the simulated time and the duration (a progress bar).
+  std::function<void(double t, double duration)> progress;
+  // A run that stops (the time limit, the step budget) or cannot continue (NumericalFailure):
+  // false: simulateScene throws; true: it returns the frames recorded so far with
+  // SimulationRecord::complete = false and the reason.
+  bool keepPartial = false;
 };
 
 // One rod in one recorded frame.
@@ -173,11 +185,17 @@ struct SimulationRecord {
   WorldStats stats;
   std::optional<ContactStatsSink> contactStats;  // when constraints or contact were installed
   std::vector<std::string> notes;
+  // False when the run ended before the duration (TrajectoryOptions::keepPartial); `stopped`
+  // says why, where and when.
+  bool complete = true;
+  std::string stopped;
 };
 
 // Simulate the scene from t = 0 to duration, recording a frame at t = 0 and every 1/fps.
-// The scene's constraints, ground, obstacles and contact are installed.
-// Throws std::runtime_error (naming time and rod) when the run cannot continue.
+// The scene's constraints, ground, obstacles and contact are installed. Throws InputError
+// when the scene is past a limit of options.limits (before any work); NumericalFailure
+// (naming time and rod) when the run cannot continue and RunStopped at the time limit or the
+// step budget, unless options.keepPartial.
 SimulationRecord simulateScene(const SceneDef& scene, const TrajectoryOptions& options = {});
 
 // One frame of the world.

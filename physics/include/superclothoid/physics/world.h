@@ -16,6 +16,7 @@
 // The adaptive driver retries with h/2 on a large velocity change, a solver failure or a
 // NaN, grows h back after successful steps and lands exactly on requested times.
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -77,6 +78,19 @@ struct StepOptions {
   double maxRelativeChange = 0.5;
   double velocityFloor = 0.05;  // m/s
   int growAfter = 4;            // successful steps before h doubles (up to maxStep)
+  // Bounds on the work of advanceTo (docs/DESIGN.md, Errors and failures): every attempted
+  // step, accepted or rejected, counts towards maxAttempts (0: no bound), and the run stops at
+  // the wall-clock deadline. Past either, advanceTo throws RunStopped with the state of the
+  // last accepted step kept.
+  long long maxAttempts = 0;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+// A run stopped by a bound of StepOptions (the time limit, the step budget): the state is
+// that of the last accepted step; the run is incomplete, not wrong.
+class RunStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // One rod's linear system for the current step, over its free coordinates.
@@ -116,6 +130,7 @@ class StepHook {
 struct WorldStats {
   long long steps = 0;      // accepted steps
   long long retries = 0;    // rejected attempts (each followed by a retry with h/2)
+  long long attempts = 0;   // every attempted step (steps + retries, counted by advanceTo)
   double minStep = 0.0;     // s, smallest accepted step
   double maxStep = 0.0;     // s, largest accepted step
   double cpuSeconds = 0.0;  // CPU time spent stepping

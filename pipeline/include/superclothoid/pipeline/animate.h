@@ -49,6 +49,11 @@ struct AnimateOptions {
   std::optional<Integrator> integrator;  // overrides the scene's (--integrator)
   int longSide = 1280;                   // px: default size of the frames' longer side for
                                          // drawings (width/height override it)
+  RunLimits limits;                      // checked before any work (physics/limits.h)
+  double timeLimit = 600.0;              // s of wall-clock simulation (0: none): past it the
+                                         // frames so far are rendered, marked incomplete
+  // The simulation's progress: simulated time and duration (s).
+  std::function<void(double t, double duration)> simulateProgress;
 };
 
 struct StageReport {
@@ -63,6 +68,10 @@ struct AnimateResult {
   std::vector<std::string> details;  // the exact numbers behind the notes (--verbose)
   int frames = 0;
   std::filesystem::path video;  // empty when none was written
+  // False when the simulation stopped early (the time limit, a step that cannot succeed):
+  // the frames it recorded are rendered, no video is made, DIR/INCOMPLETE says why.
+  bool complete = true;
+  std::string stopped;
 };
 
 // The scene a sketch or scene file becomes (strokes fitted and mapped to world metres as
@@ -78,7 +87,9 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
                         const std::filesystem::path& baseDir);
 
 // Runs every stage; `log` receives one line per stage as it finishes; `progress` the frames
-// rendered so far. Throws InputError for bad input, std::runtime_error for failures.
+// rendered so far. Throws InputError for bad input (before any work for a run past its
+// limits), std::runtime_error for failures; a simulation that stops early is a result with
+// complete = false, not an exception.
 AnimateResult runAnimate(const AnimateOptions& options,
                          const std::function<void(const StageReport&)>& log = {},
                          const std::function<void(int, int)>& progress = {});
