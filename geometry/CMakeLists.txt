@@ -5,6 +5,7 @@ superclothoid_library(geometry
     src/curve.cpp
     src/bezier.cpp
     src/json_view.cpp
+    src/number_format.cpp
     src/curves_file.cpp
     src/obstacle.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -416,22 +416,31 @@ StrokeFit fitStroke(const std::vector<Vec2>& input, const FitOptions& options, b
     while (windows.back() > 2.0 * finest) windows.push_back(0.5 * windows.back());
     if (windows.back() > finest) windows.push_back(finest);
     const double closedLength = isClosed ? len + (pts.back() - pts.front()).norm() : 0.0;
+    // `found` stays sorted, so the corner nearest a new one is a neighbour in it (or, around
+    // the seam of a closed stroke, its first or last): O(log) per corner, where comparing with
+    // every corner found was quadratic in a polyline of many corners.
+    auto distance = [&](int a, int b) {
+      double d = std::abs(s[static_cast<std::size_t>(a)] - s[static_cast<std::size_t>(b)]);
+      return isClosed ? std::min(d, closedLength - d) : d;
+    };
     for (auto w = windows.rbegin(); w != windows.rend(); ++w) {
       std::vector<int> more;
       const double legs = *w < window ? kStraightLegs : 0.0;
       for (int c : detectCorners(pts, *w, options.cornerAngleDegrees * std::numbers::pi / 180.0,
                                  isClosed, fit.noiseLevel, legs)) {
         bool seen = false;
-        for (int f : found) {
-          double d = std::abs(s[static_cast<std::size_t>(c)] - s[static_cast<std::size_t>(f)]);
-          if (isClosed) d = std::min(d, closedLength - d);
-          seen = seen || d < *w;
+        if (!found.empty()) {
+          const auto at = std::lower_bound(found.begin(), found.end(), c);
+          if (at != found.end()) seen = seen || distance(c, *at) < *w;
+          if (at != found.begin()) seen = seen || distance(c, *(at - 1)) < *w;
+          if (isClosed)
+            seen = seen || distance(c, found.front()) < *w || distance(c, found.back()) < *w;
         }
         if (!seen) more.push_back(c);
       }
       found.insert(found.end(), more.begin(), more.end());
+      std::sort(found.begin(), found.end());
     }
-    std::sort(found.begin(), found.end());
     return found;
   };
   Denoised smooth = denoise(points, clusterSpan);

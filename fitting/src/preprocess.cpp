@@ -1,6 +1,7 @@
 // Stroke pre-processing: repeated points, resampling, noise level, corners.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <numbers>
 
 #include "fit_internal.h"
@@ -83,12 +84,15 @@ double estimateNoise(const std::vector<Vec2>& points) {
 
 namespace {
 
-// Position at arc length `target` on the polyline (clamped), searching from index `hint`.
-Vec2 pointAt(const std::vector<Vec2>& points, const std::vector<double>& s, double target) {
-  if (target <= 0.0) return points.front();
+// Position at arc length `target` on the polyline (clamped). The cursor `k` is a segment index
+// kept between calls: the targets of one scan move monotonically, so each cursor walks the
+// polyline once (linear time, not a binary search per call).
+Vec2 pointAt(const std::vector<Vec2>& points, const std::vector<double>& s, double target,
+             std::size_t& k) {
+  if (target <= 0.0 || target <= s.front()) return points.front();
   if (target >= s.back()) return points.back();
-  const auto it = std::upper_bound(s.begin(), s.end(), target);
-  const std::size_t k = static_cast<std::size_t>(it - s.begin()) - 1;
+  while (k + 1 < s.size() - 1 && s[k + 1] <= target) ++k;
+  while (k > 0 && s[k] > target) --k;
   const double seg = s[k + 1] - s[k];
   const double t = seg > 0.0 ? (target - s[k]) / seg : 0.0;
   return points[k] + t * (points[k + 1] - points[k]);
@@ -115,18 +119,19 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
   const std::vector<double> s = cumulativeLength(ring);
   const std::size_t count = closed ? (ring.size() / 3) : n;
   std::vector<double> turn(count, 0.0);
+  std::size_t before = 0, after = 0, before3 = 0, after3 = 0;  // pointAt cursors
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t i = k + offset;
     if (!closed && (s[i] < window || s.back() - s[i] < window)) continue;
     const Vec2& p = ring[i];
-    const Vec2 a = pointAt(ring, s, s[i] - window);
-    const Vec2 b = pointAt(ring, s, s[i] + window);
+    const Vec2 a = pointAt(ring, s, s[i] - window, before);
+    const Vec2 b = pointAt(ring, s, s[i] + window, after);
     if (straightLegs > 0.0 && std::min((p - a).norm(), (b - p).norm()) < straightLegs * window)
       continue;
     const double wide = std::abs(turnAngle(p - a, b - p));
     if (wide <= angle) continue;
-    const Vec2 a3 = pointAt(ring, s, s[i] - window / 3.0);
-    const Vec2 b3 = pointAt(ring, s, s[i] + window / 3.0);
+    const Vec2 a3 = pointAt(ring, s, s[i] - window / 3.0, before3);
+    const Vec2 b3 = pointAt(ring, s, s[i] + window / 3.0, after3);
     const double narrow = std::abs(turnAngle(p - a3, b3 - p));
     if (narrow <= 0.8 * angle) continue;
     // The vertex stands out of the chord by more than the noise could push it.
@@ -137,20 +142,44 @@ std::vector<int> detectCorners(const std::vector<Vec2>& points, double window, d
     // The vertex itself must turn: a corner sits on a vertex of the polyline.
     turn[k] = narrow;
   }
-  // Non-maximum suppression within one window.
-  for (std::size_t k = 0; k < count; ++k) {
-    if (turn[k] <= 0.0) continue;
-    const std::size_t i = k + offset;
-    bool best = true;
-    for (std::size_t q = 0; q < count && best; ++q) {
-      if (q == k || turn[q] <= 0.0) continue;
-      const std::size_t j = q + offset;
-      double d = std::abs(s[j] - s[i]);
-      if (closed) d = std::min(d, s[offset + count] - s[offset] - d);
-      if (d < window && (turn[q] > turn[k] || (turn[q] == turn[k] && q < k))) best = false;
+  // Non-maximum suppression within one window: candidate k is kept when no other candidate
+  // nearer than the window (around the seam for a closed stroke) turns more (ties: the first).
+  // The candidates in arc-length order (for a closed stroke with copies one period before and
+  // after) and the sliding-window maximum of a monotone deque answer every window in O(c)
+  // total for c candidates, where comparing every pair was quadratic (a sawtooth of 3e4
+  // vertices, every one a candidate, took 9 s).
+  struct Candidate {
+    double s;
+    double turn;
+    std::size_t k;
+    bool copy;
+  };
+  // The order of the maximum: more turn first, then the lower index.
+  auto beats = [](const Candidate& x, const Candidate& y) {
+    return x.turn > y.turn || (x.turn == y.turn && x.k < y.k);
+  };
+  const double period = closed ? s[offset + count] - s[offset] : 0.0;
+  std::vector<Candidate> sorted;
+  for (int copy = closed ? -1 : 0; copy <= (closed ? 1 : 0); ++copy)
+    for (std::size_t k = 0; k < count; ++k)
+      if (turn[k] > 0.0) sorted.push_back({s[k + offset] + copy * period, turn[k], k, copy != 0});
+  // Already in s order: copies -1, 0, +1 each ascending and (at least) a period apart.
+  const std::size_t c = sorted.size();
+  std::deque<std::size_t> inWindow;  // candidates in (s - w, s + w), each beating those after it
+  std::size_t next = 0;              // the first candidate not yet pushed
+  for (std::size_t j = 0; j < c; ++j) {
+    const Candidate& me = sorted[j];
+    if (me.copy) continue;
+    while (next < c && sorted[next].s < me.s + window) {
+      while (!inWindow.empty() && !beats(sorted[inWindow.back()], sorted[next]))
+        inWindow.pop_back();
+      inWindow.push_back(next++);
     }
-    if (best) corners.push_back(static_cast<int>(k));
+    while (sorted[inWindow.front()].s <= me.s - window) inWindow.pop_front();
+    // A copy of itself in the window (a stroke shorter than two windows) is not another.
+    if (sorted[inWindow.front()].k == me.k) corners.push_back(static_cast<int>(me.k));
   }
+  std::sort(corners.begin(), corners.end());
   return corners;
 }
 

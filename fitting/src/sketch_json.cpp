@@ -2,12 +2,15 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "sketch_roles.h"
 #include "superclothoid/fitting/sketch.h"
+#include "superclothoid/geometry/limits.h"
+#include "superclothoid/geometry/number_format.h"
 
 namespace sc::fitting {
 using namespace sc::geometry;
@@ -33,6 +36,39 @@ std::string hexColour(const JsonView& value) {
   return out;
 }
 
+// A point of a stroke beyond the coordinate limit (limits.h): its index, or nullopt.
+std::optional<std::size_t> pointBeyondLimit(const std::vector<Vec2>& points) {
+  for (std::size_t j = 0; j < points.size(); ++j)
+    if (!(points[j].cwiseAbs().maxCoeff() <= limits::kFittingMaxCoordinate)) return j;
+  return std::nullopt;
+}
+
+std::string coordinateLimitText(const Vec2& p) {
+  return "the point (" + formatNumber(p.x()) + ", " + formatNumber(p.y()) +
+         ") lies beyond the coordinate limit |x|, |y| <= " +
+         formatNumber(limits::kFittingMaxCoordinate) + " px";
+}
+
+// The fitting limits (limits.h) for a sketch read without them (SVG): at most
+// kFittingMaxPointsPerStroke points per stroke and every coordinate within
+// kFittingMaxCoordinate, else an InputError naming the element and the point.
+void checkSketchLimits(const Sketch& sketch, const std::string& source) {
+  for (const SketchStroke& stroke : sketch.strokes) {
+    std::string where = stroke.origin.describe();
+    if (stroke.origin.element != stroke.name && !stroke.name.empty())
+      where += " (stroke '" + stroke.name + "')";
+    if (stroke.points.size() > limits::kFittingMaxPointsPerStroke)
+      throw InputError(source, where,
+                       std::to_string(stroke.points.size()) + " points, more than the limit of " +
+                           std::to_string(limits::kFittingMaxPointsPerStroke) +
+                           " points per stroke");
+    if (const auto j = pointBeyondLimit(stroke.points))
+      throw InputError(
+          source, where,
+          "point " + std::to_string(*j) + ": " + coordinateLimitText(stroke.points[*j]));
+  }
+}
+
 }  // namespace
 
 Sketch parseSketchJson(const JsonView& root) {
@@ -46,7 +82,14 @@ Sketch parseSketchJson(const JsonView& root) {
   for (const JsonView& stroke : strokes.elements()) {
     stroke.requireObject();
     SketchStroke out;
-    out.points = stroke.at("points").points();
+    const JsonView points = stroke.at("points");
+    // The limits (limits.h) before the points are converted.
+    if (points.size() > limits::kFittingMaxPointsPerStroke)
+      points.fail(std::to_string(points.size()) + " points, more than the limit of " +
+                  std::to_string(limits::kFittingMaxPointsPerStroke) + " points per stroke");
+    out.points = points.points();
+    if (const auto j = pointBeyondLimit(out.points))
+      points.at(*j).fail(coordinateLimitText(out.points[*j]));
     out.name = stroke.string("name", "");
     out.closed = stroke.boolean("closed", false);
     if (auto c = stroke.find("color")) out.color = c->string();
@@ -104,7 +147,9 @@ Sketch readSketch(const std::filesystem::path& file) {
     if (!in) throw InputError(file.string(), "", "cannot open the file");
     std::ostringstream text;
     text << in.rdbuf();
-    return parseSvg(text.str(), file.string());
+    Sketch sketch = parseSvg(text.str(), file.string());
+    checkSketchLimits(sketch, file.string());
+    return sketch;
   }
   throw InputError(file.string(), "",
                    "unknown sketch format '" + ext + "' (expected .json or .svg)");

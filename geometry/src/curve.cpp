@@ -7,7 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "superclothoid/geometry/curve_limits.h"
 #include "superclothoid/geometry/gauss_legendre.h"
+#include "superclothoid/geometry/limits.h"
+#include "superclothoid/geometry/number_format.h"
 
 namespace sc::geometry {
 namespace {
@@ -18,6 +21,10 @@ using Gauss = GaussLegendre<kGaussPoints>;
 // Largest tangent turn per quadrature interval (radians): with 10 Gauss points the rule is
 // then exact to rounding for the analytic integrands of the Jacobian.
 constexpr double kMaxTurnPerInterval = 0.5;
+// Intervals per element: enough for every element within the turning limit (limits.h).
+constexpr int kMaxIntervals =
+    static_cast<int>(limits::kGeometryMaxElementTurning / kMaxTurnPerInterval);
+static_assert(kMaxIntervals * kMaxTurnPerInterval >= limits::kGeometryMaxElementTurning);
 
 void requireFinite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " is not finite");
@@ -29,6 +36,59 @@ void requireFiniteValues(const Vec2& origin, double startAngle,
   requireFinite(origin.y(), "r0.y");
   requireFinite(startAngle, "theta0");
   for (double c : coordinates) requireFinite(c, "a curve coordinate");
+}
+
+// The bounding box of a spiral: the part [ua, ub] of an element on which the curvature keeps
+// one sign, so that |kappa| is linear and theta monotone (docs/DESIGN.md, 3). Walking from
+// the end of smaller |kappa| (the outer end), the turning is tau(t) = k0 t + g t^2 / 2
+// (k0 = |kappa| there, g = |kappa'|), and the extrema of x and y are where theta crosses a
+// multiple of pi / 2. They are found exactly over the first kExactBoxTurning of turning; the
+// rest of the spiral lies inside the osculating circle at that point (Tait-Kneser: the
+// osculating circles of an arc of monotone curvature are nested), whose box bounds it. So the
+// work is bounded whatever the turning, and the box is exact up to that turning.
+constexpr double kExactBoxTurning = 8.0 * std::numbers::pi;  // four turns
+
+void extendBySpiral(const ClothoidElement& el, double ua, double ub, BoundingBox& box) {
+  const double ka = el.curvatureAt(ua), kb = el.curvatureAt(ub);
+  const bool fromStart = std::abs(ka) <= std::abs(kb);
+  const double outer = fromStart ? ua : ub;
+  const double walk = fromStart ? 1.0 : -1.0;  // du/dt
+  const double k0 = std::abs(fromStart ? ka : kb);
+  const double g = std::abs(el.curvatureSlope);
+  const double span = ub - ua;
+  const double total = span * (k0 + 0.5 * g * span);
+  if (!(total > 0.0)) return;                            // straight
+  const double kappaSign = ka + kb >= 0.0 ? 1.0 : -1.0;  // one sign on [ua, ub]
+  // dtheta/dt along the walk has the sign of kappa du/dt.
+  const double turnSign = kappaSign * walk;
+  // t(tau): the root of g t^2 / 2 + k0 t - tau = 0 without cancellation.
+  auto abscissa = [&](double tau) {
+    const double t = 2.0 * tau / (k0 + std::sqrt(std::max(0.0, k0 * k0 + 2.0 * g * tau)));
+    return std::clamp(outer + walk * t, ua, ub);
+  };
+  constexpr double kQuarter = 0.5 * std::numbers::pi;
+  const double exact = std::min(total, kExactBoxTurning);
+  // The angle at the outer end reduced to (-pi, pi] (as accurate as the angle itself, and
+  // defined for any angle, even one too large to mean anything: refused at the input).
+  const Vec2 tangent = el.tangent(outer);
+  const double theta0 = std::atan2(tangent.y(), tangent.x());
+  // Turning to the first multiple of pi / 2 ahead of theta0, in [0, pi / 2].
+  double first = turnSign > 0.0 ? kQuarter * std::ceil(theta0 / kQuarter) - theta0
+                                : theta0 - kQuarter * std::floor(theta0 / kQuarter);
+  if (!(first >= 0.0 && first <= kQuarter)) first = 0.0;
+  constexpr int kMaxCrossings = static_cast<int>(kExactBoxTurning / kQuarter) + 2;
+  for (int m = 0; m < kMaxCrossings; ++m) {
+    const double tau = first + m * kQuarter;
+    if (tau > exact) break;
+    box.extend(el.position(abscissa(tau)));
+  }
+  if (total <= kExactBoxTurning) return;
+  const double u = abscissa(kExactBoxTurning);
+  const double kappa = el.curvatureAt(u);
+  const Vec2 centre = el.position(u) + perp(el.tangent(u)) / kappa;
+  const double radius = 1.0 / std::abs(kappa);
+  box.extend(centre - Vec2(radius, radius));
+  box.extend(centre + Vec2(radius, radius));
 }
 
 }  // namespace
@@ -56,6 +116,101 @@ std::size_t coordinateCount(CurveModel model, std::size_t elementCount) {
     case CurveModel::Polyline: return elementCount == 0 ? 0 : elementCount - 1;
   }
   return 0;
+}
+
+double elementTurning(const ClothoidElement& el) {
+  // theta(u) - theta(0) = curvature u + curvatureSlope u^2 / 2, monotone on each side of the
+  // zero of the curvature, u* = -curvature / curvatureSlope.
+  auto swept = [&](double u) { return u * (el.curvature + 0.5 * el.curvatureSlope * u); };
+  if (el.curvatureSlope != 0.0) {
+    const double zero = -el.curvature / el.curvatureSlope;
+    if (zero > 0.0 && zero < el.length)
+      return std::abs(swept(zero)) + std::abs(swept(el.length) - swept(zero));
+  }
+  return std::abs(swept(el.length));
+}
+
+std::optional<CurveLimitViolation> checkCurveLimits(CurveModel model, const Vec2& origin,
+                                                    double startAngle,
+                                                    std::span<const double> lengths,
+                                                    std::span<const double> coordinates) {
+  using namespace sc::limits;
+  auto violation = [](std::string field, std::optional<std::size_t> index, std::string what) {
+    return CurveLimitViolation{std::move(field), index, std::move(what)};
+  };
+  auto beyond = [](double value, double limit) { return !(std::abs(value) <= limit); };
+  const char* axes[] = {"x", "y"};
+  for (int i = 0; i < 2; ++i)
+    if (beyond(origin[i], kGeometryMaxCoordinate))
+      return violation("r0", i,
+                       std::string("expected |") + axes[i] +
+                           "| <= " + formatNumber(kGeometryMaxCoordinate) +
+                           " (the coordinate limit), got " + formatNumber(origin[i]));
+  if (beyond(startAngle, kGeometryMaxAngle))
+    return violation("theta0", std::nullopt,
+                     "expected |theta0| <= " + formatNumber(kGeometryMaxAngle) +
+                         " rad (the angle limit: beyond it an angle has no meaningful value in "
+                         "double precision), got " +
+                         formatNumber(startAngle));
+  double total = 0.0;
+  for (std::size_t e = 0; e < lengths.size(); ++e) {
+    if (beyond(lengths[e], kGeometryMaxCurveLength))
+      return violation("lengths", e,
+                       "expected an element length <= " + formatNumber(kGeometryMaxCurveLength) +
+                           " (the length limit), got " + formatNumber(lengths[e]));
+    total += lengths[e];
+  }
+  if (beyond(total, kGeometryMaxCurveLength))
+    return violation("lengths", std::nullopt,
+                     "expected a total length <= " + formatNumber(kGeometryMaxCurveLength) +
+                         " (the length limit), got " + formatNumber(total));
+  for (std::size_t e = 0; e < lengths.size(); ++e)
+    if (!(lengths[e] >= kGeometryMinRelativeElementLength * total))
+      return violation(
+          "lengths", e,
+          "expected an element length >= " + formatNumber(kGeometryMinRelativeElementLength) +
+              " of the curve's length " + formatNumber(total) + ", got " +
+              formatNumber(lengths[e]));
+  // The elements as rebuild() makes them: their turning and the angle at every node.
+  double theta = startAngle;
+  for (std::size_t e = 0; e < lengths.size(); ++e) {
+    ClothoidElement el;
+    el.length = lengths[e];
+    std::size_t last = e;  // the coordinate that ends the element, named when its end fails
+    switch (model) {
+      case CurveModel::Clothoid:
+        el.curvature = coordinates[e];
+        el.curvatureSlope = (coordinates[e + 1] - coordinates[e]) / lengths[e];
+        last = e + 1;
+        break;
+      case CurveModel::Arcs: el.curvature = coordinates[e]; break;
+      case CurveModel::Polyline:
+        if (e > 0) {
+          theta += coordinates[e - 1];
+          if (beyond(theta, kGeometryMaxAngle))
+            return violation("kappa", e - 1,
+                             "the tangent angle after this joint is " + formatNumber(theta) +
+                                 " rad, beyond the angle limit " + formatNumber(kGeometryMaxAngle) +
+                                 " rad");
+        }
+        break;
+    }
+    el.startAngle = theta;
+    const double turning = elementTurning(el);
+    if (beyond(turning, kGeometryMaxElementTurning))
+      return violation("kappa", e,
+                       "element " + std::to_string(e) + " (length " + formatNumber(el.length) +
+                           ") turns by " + formatNumber(turning) + " rad, beyond the limit of " +
+                           formatNumber(kGeometryMaxElementTurning) +
+                           " rad per element (the turning limit)");
+    theta = el.endAngle();
+    if (model != CurveModel::Polyline && beyond(theta, kGeometryMaxAngle))
+      return violation("kappa", last,
+                       "the tangent angle at node " + std::to_string(e + 1) + " is " +
+                           formatNumber(theta) + " rad, beyond the angle limit " +
+                           formatNumber(kGeometryMaxAngle) + " rad");
+  }
+  return std::nullopt;
 }
 
 AngleBasisCurve::AngleBasisCurve()
@@ -215,43 +370,17 @@ std::vector<Vec2> AngleBasisCurve::sample(std::size_t count) const {
 
 BoundingBox AngleBasisCurve::boundingBox() const {
   BoundingBox box{origin_, origin_};
-  constexpr double kQuarter = 0.5 * std::numbers::pi;
   for (const ClothoidElement& el : elements_) {
     box.extend(el.start);
     box.extend(el.end());
-    // Interior extrema: theta(u) = m pi / 2. theta is quadratic in u.
-    const double a = 0.5 * el.curvatureSlope;
-    const double b = el.curvature;
-    double lo = std::min(el.startAngle, el.endAngle());
-    double hi = std::max(el.startAngle, el.endAngle());
-    if (a != 0.0) {
-      const double uv = -b / (2.0 * a);
-      if (uv > 0.0 && uv < el.length) {
-        lo = std::min(lo, el.angle(uv));
-        hi = std::max(hi, el.angle(uv));
-      }
-    }
-    for (double m = std::ceil(lo / kQuarter); m * kQuarter <= hi; m += 1.0) {
-      const double target = m * kQuarter - el.startAngle;  // a u^2 + b u = target
-      double roots[2];
-      int count = 0;
-      if (a == 0.0) {
-        if (b != 0.0) roots[count++] = target / b;
-      } else {
-        const double disc = b * b + 4.0 * a * target;
-        if (disc >= 0.0) {
-          const double sq = std::sqrt(disc);
-          const double qq = -0.5 * (b + std::copysign(sq, b));  // stable quadratic roots
-          if (qq != 0.0) {
-            roots[count++] = qq / a;
-            roots[count++] = -target / qq;
-          } else {
-            roots[count++] = 0.0;
-          }
-        }
-      }
-      for (int r = 0; r < count; ++r)
-        if (roots[r] > 0.0 && roots[r] < el.length) box.extend(el.position(roots[r]));
+    // theta is monotone on each side of the zero of the curvature (docs/DESIGN.md, 3).
+    double zero = -1.0;
+    if (el.curvatureSlope != 0.0) zero = -el.curvature / el.curvatureSlope;
+    if (zero > 0.0 && zero < el.length) {
+      extendBySpiral(el, 0.0, zero, box);
+      extendBySpiral(el, zero, el.length, box);
+    } else {
+      extendBySpiral(el, 0.0, el.length, box);
     }
   }
   return box;
@@ -321,7 +450,8 @@ AngleBasisCurve::Jacobian AngleBasisCurve::positionJacobian(double s) const {
     const double uEnd = std::min(sc, nodes_[e + 1]) - nodes_[e];
     const double turn =
         std::abs(el.curvature) * uEnd + 0.5 * std::abs(el.curvatureSlope) * uEnd * uEnd;
-    const int pieces = std::clamp(static_cast<int>(std::ceil(turn / kMaxTurnPerInterval)), 1, 256);
+    const int pieces =
+        std::clamp(static_cast<int>(std::ceil(turn / kMaxTurnPerInterval)), 1, kMaxIntervals);
     const double h = uEnd / pieces;
     Vec2 left(0, 0);   // int (r(s) - r(s')) * (1 - u/l)   (falling part, coordinate e)
     Vec2 right(0, 0);  // int (r(s) - r(s')) * (u/l)       (rising part, coordinate e+1)

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "superclothoid/geometry/curve_limits.h"
+
 namespace sc::geometry {
 
 AngleBasisCurve parseCurve(const JsonView& view, std::optional<CurveModel> modelFallback) {
@@ -28,6 +30,11 @@ AngleBasisCurve parseCurve(const JsonView& view, std::optional<CurveModel> model
     kappaView.fail("a " + std::string(curveModelName(*model)) + " curve with " +
                    std::to_string(lengths.size()) + " elements needs " + std::to_string(expected) +
                    " values, got " + std::to_string(kappa.size()));
+  if (const auto bad = checkCurveLimits(*model, r0, theta0, lengths, kappa)) {
+    JsonView where = view.at(bad->field);
+    if (bad->index) where = where.at(*bad->index);
+    where.fail(bad->message);
+  }
   try {
     return AngleBasisCurve(*model, r0, theta0, std::move(lengths), std::move(kappa));
   } catch (const std::invalid_argument& e) {

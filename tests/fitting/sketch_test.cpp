@@ -2,6 +2,8 @@
 #include "superclothoid/fitting/sketch.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -46,6 +48,48 @@ TEST(SketchJson, ErrorsNameTheJsonPath) {
   }
   const auto missing = JsonView::parseString(R"svg({"width": 3})svg", "m.json");
   EXPECT_THROW(parseSketchJson(missing.root()), InputError);
+}
+
+// Issue 19: a stroke with one point at 1e308 was dropped as "fewer than 2 distinct points"
+// (every other point a repeat at that magnitude) with exit 0. Now the coordinate limit
+// (limits.h) refuses it by its JSON path, with the value written readably.
+TEST(SketchJson, CoordinatesPastTheLimitAreRefusedByPath) {
+  auto error = [](const std::string& text) -> std::string {
+    try {
+      const auto doc = JsonView::parseString(text, "far.json");
+      parseSketchJson(doc.root());
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error(R"({"strokes": [{"points": [[0, 0], [10, 5], [1e308, 0], [20, 0]]}]})"),
+            "far.json: $.strokes[0].points[2]: the point (1e+308, 0) lies beyond the coordinate "
+            "limit |x|, |y| <= 1e+07 px");
+  EXPECT_NE(error(R"({"strokes": [{"points": [[0, 0]]}, {"points": [[0, -2e7], [1, 1]]}]})")
+                .find("far.json: $.strokes[1].points[0]: the point (0, -2e+07)"),
+            std::string::npos);
+  EXPECT_EQ(error(R"({"strokes": [{"points": [[0, 0], [1e7, -1e7]]}]})"), "no error");
+}
+
+// An SVG scaled far beyond the page: readSketch checks the limit after the transforms, naming
+// the element (1e200 is refused earlier, by the page limit of the SVG reader).
+TEST(Svg, CoordinatesPastTheLimitAreRefusedByElement) {
+  for (const char* scale : {"1e10", "1e200"}) {
+    const auto file = std::filesystem::path(::testing::TempDir()) / "sc_far_sketch.svg";
+    std::ofstream(file) << "<svg xmlns=\"http://www.w3.org/2000/svg\">\n<g transform=\"scale("
+                        << scale << ")\"><path id=\"far\" d=\"M 0 0 L 1 2 L 3 1\" "
+                        << "stroke=\"black\" fill=\"none\"/></g></svg>\n";
+    try {
+      readSketch(file);
+      ADD_FAILURE() << "no error at scale " << scale;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.source(), file.string());
+      EXPECT_EQ(std::string(e.where()).substr(0, 15), "path 'far' (lin") << e.what();
+      EXPECT_LT(std::string(e.what()).size(), 300u) << e.what();
+    }
+    std::filesystem::remove(file);
+  }
 }
 
 TEST(SketchJson, RoundTrip) {

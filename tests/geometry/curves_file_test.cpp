@@ -94,6 +94,36 @@ TEST(CurvesFile, NumberBeyondDoubleRangeIsAnInputErrorAtItsPosition) {
   }
 }
 
+// The cases of issue 19 that hung `eval` (the bounding box swept every quarter turn): refused
+// by the limits (limits.h) with the file, the JSON path, the value and the limit, readably.
+std::string curveWith(const std::string& theta0, const std::string& lengths,
+                      const std::string& kappa) {
+  return R"({"curves": [{"model": "clothoid", "r0": [0, 0], "theta0": )" + theta0 +
+         R"(, "lengths": )" + lengths + R"(, "kappa": )" + kappa + "}]}";
+}
+
+TEST(CurvesFile, ValuesPastTheLimitsAreRefusedByName) {
+  EXPECT_EQ(errorOf(curveWith("0", "[1]", "[1e10, 1e10]")),
+            "curves.json: $.curves[0].kappa[0]: element 0 (length 1) turns by 1e+10 rad, beyond "
+            "the limit of 128 rad per element (the turning limit)");
+  EXPECT_EQ(errorOf(curveWith("1e308", "[1]", "[0, 0]")),
+            "curves.json: $.curves[0].theta0: expected |theta0| <= 1e+06 rad (the angle limit: "
+            "beyond it an angle has no meaningful value in double precision), got 1e+308");
+  const std::string straight = errorOf(curveWith("1e17", "[1]", "[0, 0]"));
+  EXPECT_NE(straight.find("curves.json: $.curves[0].theta0: expected |theta0| <= 1e+06 rad"),
+            std::string::npos)
+      << straight;
+  EXPECT_NE(straight.find("got 1e+17"), std::string::npos) << straight;
+  EXPECT_EQ(errorOf(curveWith("0", "[1e308]", "[1, 1]")),
+            "curves.json: $.curves[0].lengths[0]: expected an element length <= 1e+12 (the "
+            "length limit), got 1e+308");
+  EXPECT_EQ(errorOf(curveWith("0", "[6e11, 6e11]", "[0, 0, 0]")),
+            "curves.json: $.curves[0].lengths: expected a total length <= 1e+12 (the length "
+            "limit), got 1.2e+12");
+  // Just under the limits: read.
+  EXPECT_EQ(errorOf(curveWith("-9.9e5", "[1]", "[0, 255.9]")), "no error");
+}
+
 TEST(CurvesFile, MissingFileIsAnInputError) {
   EXPECT_THROW(readCurvesFile("/nonexistent/curves.json"), InputError);
 }

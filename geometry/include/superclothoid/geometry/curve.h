@@ -93,7 +93,7 @@ class AngleBasisCurve {
 
   // count >= 2 points uniform in arc length, both ends included.
   std::vector<Vec2> sample(std::size_t count) const;
-  // Exact: ends, nodes and every point where the tangent is axis-aligned.
+  // Contains the curve, in time independent of the turning (docs/DESIGN.md, 3; exact to 4 turns).
   BoundingBox boundingBox() const;
 
   // F_j(s) and G_j(s) = int_0^s F_j for coordinate j. F_j of the polyline is a Dirac mass, so
