@@ -6,7 +6,6 @@ superclothoid_library(geometry
     src/bezier.cpp
     src/input_error.cpp
     src/json_view.cpp
-    src/number_format.cpp
     src/curves_file.cpp
     src/obstacle.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -9,8 +9,8 @@
 
 #include "sketch_roles.h"
 #include "superclothoid/fitting/sketch.h"
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/limits.h"
-#include "superclothoid/geometry/number_format.h"
 
 namespace sc::fitting {
 using namespace sc::geometry;
@@ -44,9 +44,9 @@ std::optional<std::size_t> pointBeyondLimit(const std::vector<Vec2>& points) {
 }
 
 std::string coordinateLimitText(const Vec2& p) {
-  return "the point (" + formatNumber(p.x()) + ", " + formatNumber(p.y()) +
+  return "the point (" + readableNumber(p.x()) + ", " + readableNumber(p.y()) +
          ") lies beyond the coordinate limit |x|, |y| <= " +
-         formatNumber(limits::kFittingMaxCoordinate) + " px";
+         readableNumber(limits::kFittingMaxCoordinate) + " px";
 }
 
 // The fitting limits (limits.h) for a sketch read without them (SVG): at most

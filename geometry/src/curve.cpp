@@ -9,8 +9,8 @@
 
 #include "superclothoid/geometry/curve_limits.h"
 #include "superclothoid/geometry/gauss_legendre.h"
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/limits.h"
-#include "superclothoid/geometry/number_format.h"
 
 namespace sc::geometry {
 namespace {
@@ -144,33 +144,33 @@ std::optional<CurveLimitViolation> checkCurveLimits(CurveModel model, const Vec2
     if (beyond(origin[i], kGeometryMaxCoordinate))
       return violation("r0", i,
                        std::string("expected |") + axes[i] +
-                           "| <= " + formatNumber(kGeometryMaxCoordinate) +
-                           " (the coordinate limit), got " + formatNumber(origin[i]));
+                           "| <= " + readableNumber(kGeometryMaxCoordinate) +
+                           " (the coordinate limit), got " + readableNumber(origin[i]));
   if (beyond(startAngle, kGeometryMaxAngle))
     return violation("theta0", std::nullopt,
-                     "expected |theta0| <= " + formatNumber(kGeometryMaxAngle) +
+                     "expected |theta0| <= " + readableNumber(kGeometryMaxAngle) +
                          " rad (the angle limit: beyond it an angle has no meaningful value in "
                          "double precision), got " +
-                         formatNumber(startAngle));
+                         readableNumber(startAngle));
   double total = 0.0;
   for (std::size_t e = 0; e < lengths.size(); ++e) {
     if (beyond(lengths[e], kGeometryMaxCurveLength))
       return violation("lengths", e,
-                       "expected an element length <= " + formatNumber(kGeometryMaxCurveLength) +
-                           " (the length limit), got " + formatNumber(lengths[e]));
+                       "expected an element length <= " + readableNumber(kGeometryMaxCurveLength) +
+                           " (the length limit), got " + readableNumber(lengths[e]));
     total += lengths[e];
   }
   if (beyond(total, kGeometryMaxCurveLength))
     return violation("lengths", std::nullopt,
-                     "expected a total length <= " + formatNumber(kGeometryMaxCurveLength) +
-                         " (the length limit), got " + formatNumber(total));
+                     "expected a total length <= " + readableNumber(kGeometryMaxCurveLength) +
+                         " (the length limit), got " + readableNumber(total));
   for (std::size_t e = 0; e < lengths.size(); ++e)
     if (!(lengths[e] >= kGeometryMinRelativeElementLength * total))
       return violation(
           "lengths", e,
-          "expected an element length >= " + formatNumber(kGeometryMinRelativeElementLength) +
-              " of the curve's length " + formatNumber(total) + ", got " +
-              formatNumber(lengths[e]));
+          "expected an element length >= " + readableNumber(kGeometryMinRelativeElementLength) +
+              " of the curve's length " + readableNumber(total) + ", got " +
+              readableNumber(lengths[e]));
   // The elements as rebuild() makes them: their turning and the angle at every node.
   double theta = startAngle;
   for (std::size_t e = 0; e < lengths.size(); ++e) {
@@ -189,9 +189,9 @@ std::optional<CurveLimitViolation> checkCurveLimits(CurveModel model, const Vec2
           theta += coordinates[e - 1];
           if (beyond(theta, kGeometryMaxAngle))
             return violation("kappa", e - 1,
-                             "the tangent angle after this joint is " + formatNumber(theta) +
-                                 " rad, beyond the angle limit " + formatNumber(kGeometryMaxAngle) +
-                                 " rad");
+                             "the tangent angle after this joint is " + readableNumber(theta) +
+                                 " rad, beyond the angle limit " +
+                                 readableNumber(kGeometryMaxAngle) + " rad");
         }
         break;
     }
@@ -199,16 +199,16 @@ std::optional<CurveLimitViolation> checkCurveLimits(CurveModel model, const Vec2
     const double turning = elementTurning(el);
     if (beyond(turning, kGeometryMaxElementTurning))
       return violation("kappa", e,
-                       "element " + std::to_string(e) + " (length " + formatNumber(el.length) +
-                           ") turns by " + formatNumber(turning) + " rad, beyond the limit of " +
-                           formatNumber(kGeometryMaxElementTurning) +
+                       "element " + std::to_string(e) + " (length " + readableNumber(el.length) +
+                           ") turns by " + readableNumber(turning) + " rad, beyond the limit of " +
+                           readableNumber(kGeometryMaxElementTurning) +
                            " rad per element (the turning limit)");
     theta = el.endAngle();
     if (model != CurveModel::Polyline && beyond(theta, kGeometryMaxAngle))
       return violation("kappa", last,
                        "the tangent angle at node " + std::to_string(e + 1) + " is " +
-                           formatNumber(theta) + " rad, beyond the angle limit " +
-                           formatNumber(kGeometryMaxAngle) + " rad");
+                           readableNumber(theta) + " rad, beyond the angle limit " +
+                           readableNumber(kGeometryMaxAngle) + " rad");
   }
   return std::nullopt;
 }

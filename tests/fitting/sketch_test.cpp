@@ -64,10 +64,10 @@ TEST(SketchJson, CoordinatesPastTheLimitAreRefusedByPath) {
     return "no error";
   };
   EXPECT_EQ(error(R"({"strokes": [{"points": [[0, 0], [10, 5], [1e308, 0], [20, 0]]}]})"),
-            "far.json: $.strokes[0].points[2]: the point (1e+308, 0) lies beyond the coordinate "
-            "limit |x|, |y| <= 1e+07 px");
+            "far.json: $.strokes[0].points[2]: the point (1e308, 0) lies beyond the coordinate "
+            "limit |x|, |y| <= 1e7 px");
   EXPECT_NE(error(R"({"strokes": [{"points": [[0, 0]]}, {"points": [[0, -2e7], [1, 1]]}]})")
-                .find("far.json: $.strokes[1].points[0]: the point (0, -2e+07)"),
+                .find("far.json: $.strokes[1].points[0]: the point (0, -2e7)"),
             std::string::npos);
   EXPECT_EQ(error(R"({"strokes": [{"points": [[0, 0], [1e7, -1e7]]}]})"), "no error");
 }

@@ -10,8 +10,8 @@
 
 #include "superclothoid/geometry/curve.h"
 #include "superclothoid/geometry/curve_limits.h"
+#include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/limits.h"
-#include "superclothoid/geometry/number_format.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -147,21 +147,21 @@ TEST(BoundedGeometry, LimitsNameTheValueAndTheLimitReadably) {
   std::string field;
   std::string m = violation(CurveModel::Clothoid, Vec2(0, 0), 1e308, {1.0}, {0.0, 0.0}, &field);
   EXPECT_EQ(field, "theta0");
-  EXPECT_NE(m.find("1e+308"), std::string::npos) << m;
-  EXPECT_NE(m.find("1e+06"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e308"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e6"), std::string::npos) << m;
   EXPECT_LT(m.size(), 200u) << m;  // no 309-digit numbers
   m = violation(CurveModel::Clothoid, Vec2(0, 0), 0.0, {1.0}, {1e10, 1e10}, &field);
   EXPECT_EQ(field, "kappa[0]");
-  EXPECT_NE(m.find("turns by 1e+10 rad"), std::string::npos) << m;
+  EXPECT_NE(m.find("turns by 1e10 rad"), std::string::npos) << m;
   EXPECT_NE(m.find("128"), std::string::npos) << m;
   m = violation(CurveModel::Arcs, Vec2(0, 0), 0.0, {1e308}, {1.0}, &field);
   EXPECT_EQ(field, "lengths[0]");
-  EXPECT_NE(m.find("1e+308"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e308"), std::string::npos) << m;
   m = violation(CurveModel::Arcs, Vec2(0, 0), 0.0, {1.0, 1e-13}, {0.0, 0.0}, &field);
   EXPECT_EQ(field, "lengths[1]");
   m = violation(CurveModel::Clothoid, Vec2(0, 2e12), 0.0, {1.0}, {0.0, 0.0}, &field);
   EXPECT_EQ(field, "r0[1]");
-  EXPECT_NE(m.find("2e+12"), std::string::npos) << m;
+  EXPECT_NE(m.find("2e12"), std::string::npos) << m;
   // The angle at a node: 200 elements that each turn 100 rad (under the turning limit) end
   // at 2e4 rad, then a joint of the polyline past 1e6 rad.
   EXPECT_EQ(violation(CurveModel::Arcs, Vec2(0, 0), 0.0, std::vector<double>(200, 1.0),
@@ -172,9 +172,9 @@ TEST(BoundedGeometry, LimitsNameTheValueAndTheLimitReadably) {
   // Overflow is a violation, not a NaN that slips through the comparisons.
   m = violation(CurveModel::Clothoid, Vec2(0, 0), 0.0, {1e12}, {-1.7e308, 1.7e308}, &field);
   EXPECT_EQ(field, "kappa[0]");
-  EXPECT_EQ(formatNumber(1.7976931348623157e308), "1.79769e+308");
-  EXPECT_EQ(formatNumber(0.25), "0.25");
-  EXPECT_EQ(formatNumber(-INFINITY), "-inf");
+  EXPECT_EQ(readableNumber(1.7976931348623157e308), "1.798e308");
+  EXPECT_EQ(readableNumber(0.25), "0.25");
+  EXPECT_EQ(readableNumber(-INFINITY), "-inf");
 }
 
 }  // namespace

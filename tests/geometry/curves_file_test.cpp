@@ -104,22 +104,22 @@ std::string curveWith(const std::string& theta0, const std::string& lengths,
 
 TEST(CurvesFile, ValuesPastTheLimitsAreRefusedByName) {
   EXPECT_EQ(errorOf(curveWith("0", "[1]", "[1e10, 1e10]")),
-            "curves.json: $.curves[0].kappa[0]: element 0 (length 1) turns by 1e+10 rad, beyond "
+            "curves.json: $.curves[0].kappa[0]: element 0 (length 1) turns by 1e10 rad, beyond "
             "the limit of 128 rad per element (the turning limit)");
   EXPECT_EQ(errorOf(curveWith("1e308", "[1]", "[0, 0]")),
-            "curves.json: $.curves[0].theta0: expected |theta0| <= 1e+06 rad (the angle limit: "
-            "beyond it an angle has no meaningful value in double precision), got 1e+308");
+            "curves.json: $.curves[0].theta0: expected |theta0| <= 1e6 rad (the angle limit: "
+            "beyond it an angle has no meaningful value in double precision), got 1e308");
   const std::string straight = errorOf(curveWith("1e17", "[1]", "[0, 0]"));
-  EXPECT_NE(straight.find("curves.json: $.curves[0].theta0: expected |theta0| <= 1e+06 rad"),
+  EXPECT_NE(straight.find("curves.json: $.curves[0].theta0: expected |theta0| <= 1e6 rad"),
             std::string::npos)
       << straight;
-  EXPECT_NE(straight.find("got 1e+17"), std::string::npos) << straight;
+  EXPECT_NE(straight.find("got 1e17"), std::string::npos) << straight;
   EXPECT_EQ(errorOf(curveWith("0", "[1e308]", "[1, 1]")),
-            "curves.json: $.curves[0].lengths[0]: expected an element length <= 1e+12 (the "
-            "length limit), got 1e+308");
+            "curves.json: $.curves[0].lengths[0]: expected an element length <= 1e12 (the "
+            "length limit), got 1e308");
   EXPECT_EQ(errorOf(curveWith("0", "[6e11, 6e11]", "[0, 0, 0]")),
-            "curves.json: $.curves[0].lengths: expected a total length <= 1e+12 (the length "
-            "limit), got 1.2e+12");
+            "curves.json: $.curves[0].lengths: expected a total length <= 1e12 (the length "
+            "limit), got 1.2e12");
   // Just under the limits: read.
   EXPECT_EQ(errorOf(curveWith("-9.9e5", "[1]", "[0, 255.9]")), "no error");
 }

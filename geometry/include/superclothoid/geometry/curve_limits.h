@@ -20,7 +20,7 @@ double elementTurning(const ClothoidElement& element);
 
 // A value of a curve past one of the limits: the curves-file field that holds it ("r0",
 // "theta0", "lengths", "kappa"), its index there, and what is wrong, with the value and the
-// limit written readably (formatNumber).
+// limit written readably (readableNumber).
 struct CurveLimitViolation {
   std::string field;
   std::optional<std::size_t> index;
