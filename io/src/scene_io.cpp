@@ -632,7 +632,8 @@ json sceneToJson(const SceneDef& scene) {
   if (!scene.render.style.empty()) {
     json style = json::object();
     for (const auto& [key, value] : scene.render.style)
-      std::visit([&](const auto& v) { style[key] = v; }, value);
+      // A named copy of the binding: clang 14 (the fuzz build) cannot capture a structured binding.
+      std::visit([&, &name = key](const auto& v) { style[name] = v; }, value);
     render["style"] = std::move(style);
   }
   if (!scene.render.shapes.empty()) {

@@ -191,7 +191,7 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
     if (!s.style.empty()) {
       json style = json::object();
       for (const auto& [key, value] : s.style)
-        std::visit([&](const auto& v) { style[key] = v; }, value);
+        std::visit([&, &name = key](const auto& v) { style[name] = v; }, value);
       render["style"] = std::move(style);
     }
     scene["render"] = std::move(render);

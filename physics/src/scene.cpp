@@ -152,8 +152,29 @@ World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   World world(scene.gravity);
   for (std::size_t i = 0; i < scene.rods.size(); ++i) {
     const RodDef& def = scene.rods[i];
+    // A "rest" list of the wrong length is the user's input (found by fuzz_simulate: buildRod's
+    // invalid_argument escaped), refused by name: one value per curvature coordinate.
+    const std::size_t m = coordinateCount(
+        toCurveModel(def.model),
+        def.curve ? def.curve->elementCount() : std::max<std::size_t>(1, def.elements));
+    if (def.rest == RestShape::Explicit && def.restCoordinates.size() != m)
+      throw InputError(scene.source, def.where + ".rest",
+                       "expected " + std::to_string(m) +
+                           " rest curvatures (one per curvature "
+                           "coordinate), got " +
+                           std::to_string(def.restCoordinates.size()));
     Rod rod = buildRod(def);
     if (def.rest == RestShape::InverseStatics) {
+      // The solve holds the drawing up from its base (inverse_statics.h): a free base is the
+      // user's input, refused by name (found by fuzz_simulate; it escaped as invalid_argument).
+      if (!rod.isPrescribed(rod.xIndex()) || !rod.isPrescribed(rod.yIndex()))
+        throw InputError(scene.source, def.where + ".rest",
+                         "\"inverse-statics\" needs a clamped or driven base position "
+                         "(left_end.position, x and y)");
+      if (!rod.hasRootSpring() && !rod.isPrescribed(rod.angleIndex()))
+        throw InputError(scene.source, def.where + ".rest",
+                         "\"inverse-statics\" needs a clamped or driven base angle "
+                         "(left_end.angle)");
       // Velocities are zeroed by the solve; the initial rigid motion is applied again.
       const Eigen::VectorXd v = rod.velocities();
       const InverseStaticsResult res =
