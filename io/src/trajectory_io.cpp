@@ -224,6 +224,11 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
                 {"cpu_s", st.cpuSeconds}, {"min_step", st.minStep},
                 {"max_step", st.maxStep}, {"frames", trajectory.frames.size()},
                 {"notes", run.notes}};
+  // The implicit midpoint's work (docs/DESIGN.md, Time stepping); zero under semi-implicit.
+  stats["newton_iterations"] = st.newtonIterations;
+  stats["semi_implicit_fallbacks"] = st.semiImplicitFallbacks;
+  stats["energy_fallbacks"] = st.energyFallbacks;
+  stats["energy_projections"] = st.energyProjections;
   if (run.contactStats) stats["contact"] = contactStatsToJson(*run.contactStats);
   return {{"scene", std::move(scene)}, {"frames", std::move(frames)}, {"stats", std::move(stats)}};
 }

@@ -156,7 +156,12 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     for (Eigen::Index a = 0; a < nf; ++a) dwFull[step.free[a]] = dw[a];
     const double change = h * std::sqrt(std::max(0.0, dwFull.dot(M * dwFull)) / r.mass());
     if (!std::isfinite(change)) break;
-    if (change <= tolerance) {
+    // Stop when the correction, or the error left after it, is below the tolerance: with the
+    // measured contraction rho = change / previous the error left is rho / (1 - rho) x change
+    // (Hairer & Wanner, Solving ODEs II, IV.8: the simplified Newton's stopping test).
+    const double rho = iterations > 0 && previous > 0.0 ? change / previous : 0.0;
+    if (change <= tolerance ||
+        (rho > 0.0 && rho < 0.5 && rho / (1.0 - rho) * change <= tolerance)) {
       converged = true;
       ++iterations;
       break;
@@ -304,6 +309,165 @@ void World::correctCentre(std::size_t i, double h, bool constrained) {
   r.setState(q, v);
   c.position = pNext;
   c.velocity = vNext;
+}
+
+}  // namespace sc::physics
+
+namespace sc::physics {
+
+namespace {
+
+// The mechanical energy of a rod at its state (kinetic + elastic + gravity, J), its energy
+// scale (the same with gravity measured from the lowest a rod of its length can reach
+// hanging from its root (x0, y0): V_g + m g.r0 + m |g| L / 2 >= 0) and its mass matrix.
+struct RodEnergy {
+  double energy = 0.0, scale = 0.0, kinetic = 0.0;
+  Eigen::MatrixXd mass;
+};
+
+RodEnergy rodEnergy(const Rod& r, const Vec2& gravity, double t) {
+  RodDynamics d;
+  r.evaluate(gravity, Vec2(0.0, 0.0), {}, t, d);
+  const Eigen::VectorXd& q = r.coordinates();
+  const Vec2 root(q[static_cast<Eigen::Index>(r.xIndex())],
+                  q[static_cast<Eigen::Index>(r.yIndex())]);
+  RodEnergy e;
+  e.energy = d.kineticEnergy + d.elasticEnergy + d.gravityEnergy;
+  e.kinetic = d.kineticEnergy;
+  e.scale =
+      std::max(0.0, e.energy + r.mass() * (gravity.dot(root) + 0.5 * gravity.norm() * r.length()));
+  e.mass = std::move(d.mass);
+  return e;
+}
+
+bool driven(const Rod& r) {
+  for (std::size_t k : {r.angleIndex(), r.xIndex(), r.yIndex()})
+    if (r.endMode(k) == EndMode::Driven) return true;
+  return false;
+}
+
+}  // namespace
+
+// The energy guard (docs/DESIGN.md, Time stepping, "Energy guard"). The midpoint rule conserves
+// the energy of the linear part exactly but not that of the full rod (M depends on q): on a
+// fast whip at a coarse step it can gain energy without bound. The guard carries a budget,
+// the energy at the start plus the work of the loads minus the dissipation of damping and air
+// drag, and redoes with the semi-implicit scheme (which never gains energy) a step that
+// would take the energy above it by more than energyTolerance x the energy scale.
+World::EnergyStart World::beginEnergyGuard(double h) {
+  EnergyStart s;
+  if (options_.integrator != Integrator::Midpoint || !(options_.energyTolerance > 0.0)) return s;
+  for (const Rod& r : rods_)
+    if (driven(r)) {
+      energy_.valid = false;
+      return s;
+    }
+  bool same = energy_.valid && energy_.q.size() == rods_.size();
+  for (std::size_t i = 0; same && i < rods_.size(); ++i)
+    same = energy_.q[i].size() == rods_[i].coordinates().size() &&
+           energy_.q[i] == rods_[i].coordinates() && energy_.v[i] == rods_[i].velocities();
+  if (!same) {
+    // A new run, or a state set from outside: the budget starts again from this energy.
+    energy_.energy = 0.0;
+    energy_.q.clear();
+    energy_.v.clear();
+    for (const Rod& r : rods_) {
+      energy_.energy += rodEnergy(r, gravity_, time_).energy;
+      energy_.q.push_back(r.coordinates());
+      energy_.v.push_back(r.velocities());
+    }
+    energy_.budget = energy_.energy;
+    energy_.valid = true;
+  }
+  s.active = true;
+  s.energy = energy_.energy;
+  const double tm = time_ + 0.5 * h;
+  for (const PointForce& pf : pointForces_)
+    if (tm >= pf.from && tm < pf.to && pf.rod < rods_.size()) {
+      s.points.push_back(rods_[pf.rod].position(pf.s));
+      s.angles.push_back(rods_[pf.rod].angle(pf.s));
+    }
+  for (const DistributedForce& df : distributed_)
+    if (tm >= df.from && tm < df.to && df.rod < rods_.size())
+      s.points.push_back(rods_[df.rod].centerOfMass());
+  return s;
+}
+
+bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
+  if (!s.active || !energy_.valid) return true;
+  double energy = 0.0, scale = 0.0, dissipated = 0.0, work = 0.0, kinetic = 0.0;
+  std::vector<Eigen::VectorXd> q, v;
+  for (std::size_t i = 0; i < rods_.size(); ++i) {
+    const Rod& r = rods_[i];
+    const RodEnergy e = rodEnergy(r, gravity_, time_ + h);
+    energy += e.energy;
+    scale += e.scale;
+    kinetic += e.kinetic;
+    // Damping and air drag dissipate h w^T (mu K + nu / rhoS M + tau) w over the step
+    // (the midpoint equation times w), w the step's mean velocity.
+    const Material& mat = r.material();
+    const Eigen::VectorXd w = (r.coordinates() - energy_.q[i]) / h;
+    double rate = mat.internalDamping * w.dot(r.stiffness() * w) +
+                  (mat.airDrag / mat.massPerLength) * w.dot(e.mass * w);
+    if (r.endMode(r.angleIndex()) == EndMode::Free) {
+      const double wa = w[static_cast<Eigen::Index>(r.angleIndex())];
+      rate += mat.angleDamping * wa * wa;
+    }
+    dissipated += h * rate;
+    q.push_back(r.coordinates());
+    v.push_back(r.velocities());
+  }
+  // The loads are constant over the step (world axes): their work is force x displacement.
+  const double tm = time_ + 0.5 * h;
+  std::size_t k = 0, a = 0;
+  for (const PointForce& pf : pointForces_)
+    if (tm >= pf.from && tm < pf.to && pf.rod < rods_.size()) {
+      const Rod& r = rods_[pf.rod];
+      work += pf.force.dot(r.position(pf.s) - s.points[k++]) +
+              pf.torque * (r.angle(pf.s) - s.angles[a++]);
+    }
+  for (const DistributedForce& df : distributed_)
+    if (tm >= df.from && tm < df.to && df.rod < rods_.size()) {
+      const Rod& r = rods_[df.rod];
+      work += r.length() * df.forcePerLength.dot(r.centerOfMass() - s.points[k++]);
+    }
+  const double budget = energy_.budget + work - dissipated;
+  const double allowed = budget + options_.energyTolerance * scale;
+  if (!fallback && energy > allowed) return false;
+  if (fallback && energy > allowed) {
+    // The semi-implicit step gained energy too (its velocity-product terms are explicit: a
+    // whip at a coarse step): the last resort. When the end shape is within the budget, the
+    // end velocities are scaled down so that the energy lands on it; otherwise the step
+    // keeps the start shape with its velocities scaled so (the start was within the budget).
+    // Rare: a few steps of a violent whip at a coarse fixed step (docs/DESIGN.md).
+    double potential = energy - kinetic;
+    if (potential > budget) {
+      energy = kinetic = 0.0;
+      for (std::size_t i = 0; i < rods_.size(); ++i) {
+        q[i] = energy_.q[i];
+        v[i] = energy_.v[i];
+        rods_[i].setState(q[i], v[i]);
+        const RodEnergy e = rodEnergy(rods_[i], gravity_, time_ + h);
+        energy += e.energy;
+        kinetic += e.kinetic;
+      }
+      potential = energy - kinetic;
+    }
+    const double alpha =
+        kinetic > 0.0 ? std::sqrt(std::clamp((budget - potential) / kinetic, 0.0, 1.0)) : 0.0;
+    for (std::size_t i = 0; i < rods_.size(); ++i) {
+      v[i] *= alpha;
+      rods_[i].setState(q[i], v[i]);
+    }
+    energy = potential + alpha * alpha * kinetic;
+    ++stats_.energyProjections;
+  }
+  // Above the budget still (the potential alone exceeds it): the budget follows.
+  energy_.budget = std::max(budget, energy);
+  energy_.energy = energy;
+  energy_.q = std::move(q);
+  energy_.v = std::move(v);
+  return true;
 }
 
 }  // namespace sc::physics

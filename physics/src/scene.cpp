@@ -212,11 +212,13 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
   out.stats = world.stats();
   if (contact) out.contactStats = contact->stats();
   if (out.stats.semiImplicitFallbacks > 0) {
-    // The trajectory's stats object has no field for it yet: say it in the notes.
+    // Also in the stats object (semi_implicit_fallbacks, energy_fallbacks); said in words.
     std::ostringstream os;
     os << "implicit midpoint: " << out.stats.semiImplicitFallbacks << " of " << out.stats.steps
-       << " steps taken with the semi-implicit scheme (contact, or a Newton failure at a fixed "
-          "step); "
+       << " steps taken with the semi-implicit scheme (" << out.stats.energyFallbacks
+       << " by the energy guard, " << out.stats.energyProjections
+       << " of them with their velocities scaled onto its budget; the others for contact or a "
+          "Newton failure at a fixed step); "
        << out.stats.newtonIterations << " Newton iterations";
     out.notes.push_back(os.str());
   }

@@ -176,8 +176,17 @@ bool World::step(double h, bool check, std::string* why) {
   std::vector<History> start(rods_.size());
   for (std::size_t i = 0; i < rods_.size(); ++i)
     start[i] = {true, time_, rods_[i].coordinates(), rods_[i].velocities()};
+  const EnergyStart energyStart = beginEnergyGuard(h);
   bool touching = false;
   bool ok = attemptMidpoint(h, check, why, &touching);
+  if (ok && !checkEnergyGuard(energyStart, h, false)) {
+    // The step broke the energy budget (integrator.cpp, the energy guard): undo it and take
+    // it with the semi-implicit scheme.
+    for (std::size_t i = 0; i < rods_.size(); ++i) rods_[i].setState(start[i].q, start[i].v);
+    ++stats_.energyFallbacks;
+    ok = false;
+    touching = true;
+  }
   // Fixed steps: a step whose midpoint equation Newton cannot solve (a whip-like unrolling at
   // a coarse step) is taken with the semi-implicit scheme rather than ending the run; the
   // adaptive driver instead retries it smaller.
@@ -188,6 +197,7 @@ bool World::step(double h, bool check, std::string* why) {
     lastWasFallback_ = true;
     errorRatio_ = 0.0;
     ok = attempt(h, check, why);
+    if (ok) checkEnergyGuard(energyStart, h, true);
   }
   if (ok) history_ = std::move(start);
   return ok;

@@ -251,10 +251,66 @@ void fig1Charts(const Fig1Study& study, const std::filesystem::path& dir) {
 
 }  // namespace
 
+void integratorCharts(const IntegratorStudy& study, const std::filesystem::path& dir) {
+  auto label = [](Integrator i) { return std::string(integratorName(i)); };
+  auto marker = [](Integrator i) {
+    return i == Integrator::Midpoint ? MarkerShape::Circle : MarkerShape::Square;
+  };
+  Chart front;
+  front.title =
+      "speed-accuracy front in time (heavy swing, N = " + std::to_string(study.options.elements) +
+      ", over the step size)";
+  logLogAxes(front, "CPU s per simulated s (one thread)");
+  for (Integrator i : allIntegrators()) {
+    std::vector<double> cs, es;
+    for (const FrontPoint& p : study.front)
+      if (p.integrator == i && std::isfinite(p.error) && p.error > 0 && p.cpuPerSecond > 0) {
+        cs.push_back(p.cpuPerSecond);
+        es.push_back(p.error);
+      }
+    front.addLine(label(i), cs, es).marker = marker(i);
+  }
+  writeChart(front, dir, "integrators_front");
+
+  Chart energy;
+  energy.title = "undamped heavy swing at dt = " + sci(study.options.energyStep, 2) + " s";
+  energy.x.label = "t (s)";
+  energy.y.label = "(E - E_eq) / (E0 - E_eq)";
+  for (const EnergyTrace& trace : study.energy)
+    energy.addLine(label(trace.integrator), trace.t, trace.energy);
+  writeChart(energy, dir, "integrators_energy");
+
+  Chart decay;
+  decay.title = "decay rate of mode 1 seen, over the step size";
+  decay.x.label = "step dt (s)";
+  decay.x.scale = AxisScale::Log;
+  decay.y.label = "decay rate (1/s)";
+  for (Integrator i : allIntegrators())
+    for (bool damped : {true, false}) {
+      std::vector<double> ds, rs;
+      for (const DecayPoint& p : study.decay)
+        if (p.integrator == i && p.damped == damped && std::isfinite(p.rate)) {
+          ds.push_back(p.dt);
+          rs.push_back(p.rate);
+        }
+      Series& line = decay.addLine(
+          label(i) +
+              (damped ? ", damping ratio " + general(study.options.dampingRatio) : ", undamped"),
+          ds, rs);
+      line.marker = marker(i);
+      line.dashed = !damped;
+    }
+  const auto [lo, hi] = std::minmax_element(study.options.steps.begin(), study.options.steps.end());
+  Series& set = decay.addLine("set: mu omega_1^2 / 2", {*lo, *hi}, {study.setRate, study.setRate});
+  set.lineWidth = 2.5;
+  writeChart(decay, dir, "integrators_decay");
+}
+
 void writeCharts(const StudyResults& results, const std::filesystem::path& dir) {
   swingCharts(results.swing, dir);
   staticsChart(results.statics, dir);
   stabilityCharts(results.stability, dir);
+  integratorCharts(results.integrators, dir);
   fitChart(results.fits, dir);
   fig1Charts(results.fig1, dir);
 }

@@ -302,6 +302,51 @@ void addFig1(TemplateValues& v, const Fig1Study& study) {
   }
 }
 
+void addIntegrators(TemplateValues& v, const IntegratorStudy& study) {
+  const IntegratorStudyOptions& o = study.options;
+  v.set("integrators.elements", to_string(o.elements));
+  v.set("integrators.gravityNumber", general(o.gravityNumber));
+  v.set("integrators.duration", general(o.duration));
+  v.set("integrators.frameInterval", general(o.frameInterval));
+  v.set("integrators.referenceStep", sci(o.referenceStep, 0));
+  v.set("integrators.referenceCheck", sci(study.referenceCheck, 1));
+  v.set("integrators.repeats", to_string(o.repeats));
+  v.set("integrators.energyStep", sci(o.energyStep, 3));
+  v.set("integrators.energyDuration", general(o.energyDuration));
+  v.set("integrators.dampingRatio", percent(o.dampingRatio));
+  v.set("integrators.decayDuration", general(o.decayDuration));
+  v.set("integrators.setRate", fixed(study.setRate, 4));
+  v.setList("integratorEnergy");
+  for (const EnergyTrace& trace : study.energy) {
+    double worst = 0.0;
+    for (double e : trace.energy) worst = std::max(worst, std::abs(e - 1.0));
+    v.addItem("integratorEnergy")
+        .set("integrator", std::string(integratorName(trace.integrator)))
+        .set("worst", percent(worst))
+        .set("final", percent(trace.energy.back()));
+  }
+  v.setList("integratorRows");
+  for (double dt : o.steps) {
+    TemplateValues& row = v.addItem("integratorRows").set("dt", sci(dt, 3));
+    row.setList("cells");
+    for (Integrator i : allIntegrators()) {
+      const FrontPoint* p = study.find(i, dt);
+      const DecayPoint* damped = study.findDecay(i, dt, true);
+      const DecayPoint* undamped = study.findDecay(i, dt, false);
+      row.addItem("cells")
+          .set("error", p ? sci(p->error, 2) : "n/a")
+          .set("cpu", p ? milliseconds(p->cpuPerSecond) : "n/a")
+          .set("damped", damped ? fixed(damped->rate, 4) : "n/a")
+          .set("undamped", undamped ? fixed(undamped->rate, 4) : "n/a");
+    }
+    const FrontPoint* mid = study.find(Integrator::Midpoint, dt);
+    const long long steps = static_cast<long long>(std::lround(o.duration / dt));
+    row.set("newton",
+            mid ? fixed(double(mid->newtonIterations) / double(std::max(1LL, steps)), 2) : "n/a");
+    row.set("fallbacks", mid ? to_string(mid->fallbacks) : "n/a");
+  }
+}
+
 // The model choice on this run's front (the compiled table may be older): the cheapest
 // undamped point within each target, as chooseModel picks.
 void addChoices(TemplateValues& v, const SwingStudy& study) {
@@ -326,6 +371,7 @@ TemplateValues resultsValues(const StudyResults& results) {
   addSwing(v, results.swing);
   addStatics(v, results.statics);
   addStability(v, results.stability);
+  addIntegrators(v, results.integrators);
   addFits(v, results.fits);
   addFig1(v, results.fig1);
   addChoices(v, results.swing);

@@ -9,8 +9,8 @@ StudyOptions fullStudyOptions(const std::filesystem::path& sketchDir, int thread
   StudyOptions o;  // the defaults are the published grids
   o.fits.sketchDir = sketchDir;
   o.fig1.sketchDir = sketchDir;
-  o.swing.threads = o.statics.threads = o.stability.threads = o.fits.threads = o.fig1.threads =
-      threads;
+  o.swing.threads = o.statics.threads = o.stability.threads = o.integrators.threads =
+      o.fits.threads = o.fig1.threads = threads;
   return o;
 }
 
@@ -30,6 +30,11 @@ StudyOptions quickStudyOptions(int threads) {
   o.stability.elements = 4;
   o.stability.duration = 0.5;
   o.stability.cpuBudget = 1.0;
+  o.integrators.steps = {1e-3, 1.0 / 60, 0.05};
+  o.integrators.duration = 0.5;
+  o.integrators.repeats = 1;
+  o.integrators.energyDuration = 1.0;
+  o.integrators.decayDuration = 2.5;
   o.fits.tolerances = {1.0};
   o.fits.maxSegments = 24;
   o.fits.includeBundled = false;
@@ -43,6 +48,7 @@ StudyResults runStudy(const StudyOptions& options, const Progress& progress) {
   results.swing = runSwingStudy(options.swing, progress);
   results.statics = runStaticsStudy(options.statics, progress);
   results.stability = runStabilityStudy(options.stability, progress);
+  results.integrators = runIntegratorStudy(options.integrators, progress);
   results.fits = runFitStudy(options.fits, progress);
   results.fig1 = runFig1Study(options.fig1, progress);
   return results;

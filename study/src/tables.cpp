@@ -1,5 +1,6 @@
 #include "superclothoid/study/tables.h"
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -65,6 +66,29 @@ void writeStability(const StabilityStudy& study, const std::filesystem::path& di
   }
 }
 
+void writeIntegrators(const IntegratorStudy& study, const std::filesystem::path& dir) {
+  CsvWriter csv(dir / "integrators.csv", {"section", "integrator", "dt_s", "damped", "t_s", "value",
+                                          "cpu_per_sim_s", "newton_iterations", "fallbacks"});
+  for (const FrontPoint& p : study.front) {
+    csv << std::string("front_rms_error_over_L") << std::string(integratorName(p.integrator))
+        << p.dt << 0 << std::nan("") << p.error << p.cpuPerSecond << p.newtonIterations
+        << p.fallbacks;
+    csv.endRow();
+  }
+  for (const DecayPoint& p : study.decay) {
+    csv << std::string("decay_rate_per_s") << std::string(integratorName(p.integrator)) << p.dt
+        << (p.damped ? 1 : 0) << std::nan("") << p.rate << std::nan("") << 0 << 0;
+    csv.endRow();
+  }
+  for (const EnergyTrace& trace : study.energy)
+    for (std::size_t k = 0; k < trace.t.size(); ++k) {
+      csv << std::string("swing_energy_fraction") << std::string(integratorName(trace.integrator))
+          << study.options.energyStep << 0 << trace.t[k] << trace.energy[k] << std::nan("") << 0
+          << 0;
+      csv.endRow();
+    }
+}
+
 void writeFits(const FitStudy& study, const std::filesystem::path& dir) {
   CsvWriter csv(dir / "fit_segments.csv", {"corpus", "stroke", "model", "tolerance_px", "status",
                                            "segments", "rms_px", "max_px", "length_px", "cpu_s"});
@@ -100,6 +124,7 @@ void writeTables(const StudyResults& results, const std::filesystem::path& dir) 
   writeSwing(results.swing, dir);
   writeStatics(results.statics, dir);
   writeStability(results.stability, dir);
+  writeIntegrators(results.integrators, dir);
   writeFits(results.fits, dir);
   writeFig1(results.fig1, dir);
   writeFront(results, dir);

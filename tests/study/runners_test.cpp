@@ -25,9 +25,9 @@ namespace {
 // The runs of the study's stability maps (swing, unroll, flick; the three models; both
 // stiffnesses; fixed and adaptive steps up to 0.05 s) with the implicit midpoint: no NaN, no
 // failure and no energy growth beyond 1% (the study's energy ratio, E + 1/2 rhoS g L^2 over
-// its value at t = 0). Not yet met, hence left out: the unroll at fixed steps, where the
-// midpoint rule gains energy on the whip of the free end (up to 46x at 0.01 s for the stiff
-// rod; docs/DESIGN.md, Time stepping, open problems); its adaptive runs are in.
+// its value at t = 0), every run included. The fixed-step unroll, where the plain midpoint
+// rule gained up to 46x on the whip of the free end, is held by the energy guard
+// (docs/DESIGN.md, Time stepping): its energyTolerance is 0.5% of the same energy scale.
 TEST(StabilityRunner, MidpointNeverDivergesNorGainsEnergy) {
   constexpr double kGrowthTol = 1.01;
   double worst = 0.0;
@@ -37,7 +37,6 @@ TEST(StabilityRunner, MidpointNeverDivergesNorGainsEnergy) {
       for (bool adaptive : {false, true})
         for (double dt : {1e-3, 1e-2, 5e-2})
           for (double gravityNumber : {10.0, 0.1}) {
-            if (motion == StabilityMotion::Unroll && !adaptive) continue;
             StabilityCase c;
             c.motion = motion;
             c.model = model;
@@ -58,7 +57,7 @@ TEST(StabilityRunner, MidpointNeverDivergesNorGainsEnergy) {
             EXPECT_LE(r.maxEnergyRatio, kGrowthTol) << what;
             worst = std::max(worst, r.maxEnergyRatio);
           }
-  std::printf("implicit midpoint, 90 stability runs: largest energy ratio %.5f\n", worst);
+  std::printf("implicit midpoint, 108 stability runs: largest energy ratio %.5f\n", worst);
 }
 
 // ----- swing ----------------------------------------------------------------------------

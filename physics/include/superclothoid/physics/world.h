@@ -72,6 +72,14 @@ struct StepOptions {
   // newtonTolerance x L; after maxNewtonIterations it fails (the adaptive driver retries).
   double newtonTolerance = 1e-7;
   int maxNewtonIterations = 30;
+  // Implicit midpoint: the energy guard (docs/DESIGN.md, Time stepping). The world's
+  // mechanical energy may exceed its budget (the energy at the start of the run, plus the
+  // work of the loads, minus what damping and air drag dissipate) by at most energyTolerance
+  // x its energy scale (kinetic + elastic + gravity energy above the lowest a rod can reach
+  // hanging from its root); a step that would go beyond is redone with the semi-implicit
+  // scheme (counted in WorldStats). <= 0: no guard. Off while a coordinate is driven (the
+  // drive's work is not accounted).
+  double energyTolerance = 5e-3;
   double minStep = 1e-8;  // s: below this a failing step is an error
   // Accept a step when ||v+ - v||_M <= maxRelativeChange ||v||_M + sqrt(m) (floor + |g| h).
   double maxRelativeChange = 0.5;
@@ -123,6 +131,11 @@ struct WorldStats {
   // redone with the semi-implicit scheme because a rod was in contact.
   long long newtonIterations = 0;
   long long semiImplicitFallbacks = 0;
+  // Of those, the steps redone because the midpoint step broke the energy budget.
+  long long energyFallbacks = 0;
+  // Of those, the steps whose semi-implicit redo broke the budget too and whose end
+  // velocities the guard scaled down onto it (integrator.cpp, the energy guard).
+  long long energyProjections = 0;
 };
 
 class World {
@@ -194,6 +207,26 @@ class World {
   };
   std::vector<Centre> centres_;
   void correctCentre(std::size_t i, double h, bool constrained);
+  // The energy guard of the implicit midpoint (integrator.cpp; StepOptions::energyTolerance).
+  // `budget` (J) is carried from step to step with the state it was measured at.
+  struct EnergyGuard {
+    bool valid = false;  // budget, energy and the state below belong together
+    double budget = 0.0, energy = 0.0, time = 0.0;
+    std::vector<Eigen::VectorXd> q, v;
+  };
+  // What a step needs from its start (the loads' points, the energy) and its verdict.
+  struct EnergyStart {
+    bool active = false;
+    double energy = 0.0;
+    std::vector<Vec2> points;    // the loads' points and centres at the start
+    std::vector<double> angles;  // the point torques' angles at the start
+  };
+  EnergyGuard energy_;
+  EnergyStart beginEnergyGuard(double h);
+  // After a step of h (the state is the end state, time_ not yet advanced): true when the
+  // midpoint step kept its energy budget (or `fallback`: the budget is carried through a
+  // semi-implicit step, which is accepted whatever its energy).
+  bool checkEnergyGuard(const EnergyStart& start, double h, bool fallback);
 
   Vec2 gravity_;
   double time_ = 0.0;

@@ -12,6 +12,7 @@
 #include "superclothoid/study/common.h"
 #include "superclothoid/study/fig1.h"
 #include "superclothoid/study/fits.h"
+#include "superclothoid/study/integrators.h"
 #include "superclothoid/study/stability.h"
 #include "superclothoid/study/statics.h"
 #include "superclothoid/study/swing.h"
@@ -25,6 +26,7 @@ struct StudyOptions {
   SwingStudyOptions swing;
   StaticsStudyOptions statics;
   StabilityStudyOptions stability;
+  IntegratorStudyOptions integrators;
   FitStudyOptions fits;
   Fig1StudyOptions fig1;
 };
@@ -50,11 +52,12 @@ struct StudyResults {
   SwingStudy swing;
   StaticsStudy statics;
   StabilityStudy stability;
+  IntegratorStudy integrators;
   FitStudy fits;
   Fig1Study fig1;
 };
 
-// Every runner in turn (swing, statics, stability, fits, Fig. 1); `run` is left default.
+// Every runner in turn (swing, statics, stability, integrators, fits, Fig. 1); `run` is left default.
 StudyResults runStudy(const StudyOptions& options, const Progress& progress = {});
 
 }  // namespace sc::study
