@@ -11,6 +11,7 @@
 #include "superclothoid/study/fits.h"
 #include "superclothoid/study/stability.h"
 #include "superclothoid/study/statics.h"
+#include "superclothoid/study/study.h"
 #include "superclothoid/study/swing.h"
 
 namespace sc::study {
@@ -58,6 +59,51 @@ TEST(StabilityRunner, MidpointNeverDivergesNorGainsEnergy) {
             worst = std::max(worst, r.maxEnergyRatio);
           }
   std::printf("implicit midpoint, 108 stability runs: largest energy ratio %.5f\n", worst);
+}
+
+// ----- integrators in time ------------------------------------------------------------
+
+// The quick grid of section 4 (three steps, short runs): truths are the closed-form decay rate
+// mu omega_1^2 / 2 (Euler-Bernoulli omega_1), the energy at t = 0 and the fine reference.
+TEST(IntegratorStudy, TheMidpointKeepsEnergyAndTheDampingSet) {
+  IntegratorStudyOptions o = quickStudyOptions(1).integrators;
+  const IntegratorStudy study = runIntegratorStudy(o);
+  ASSERT_EQ(study.front.size(), 2 * o.steps.size());
+  ASSERT_EQ(study.decay.size(), 4 * o.steps.size());
+  ASSERT_EQ(study.energy.size(), 2u);
+  // The reference (1e-4 s, second order) against 2e-4 s: measured ~1e-7 L.
+  EXPECT_LT(study.referenceCheck, 1e-5);
+  const double h = 1.0 / 60;
+  // Issue 15: the decay rate seen at 1/60 s within 10% of the one set (measured 0.5%); the
+  // undamped mode does not decay: measured 2.7% of the set rate, the least-squares fit over
+  // the four peaks of 2.5 s of a mode carrying ~1% of mode 2 (the semi-implicit scheme: 230%).
+  constexpr double kRateTol = 0.10, kUndampedTol = 0.05;
+  const DecayPoint* damped = study.findDecay(Integrator::Midpoint, h, true);
+  const DecayPoint* undamped = study.findDecay(Integrator::Midpoint, h, false);
+  const DecayPoint* semi = study.findDecay(Integrator::SemiImplicit, h, false);
+  ASSERT_TRUE(damped && undamped && semi);
+  EXPECT_NEAR(damped->rate / study.setRate, 1.0, kRateTol);
+  EXPECT_LT(std::abs(undamped->rate), kUndampedTol * study.setRate);
+  // The semi-implicit scheme damps the undamped mode (numerical damping) more than the set one.
+  EXPECT_GT(semi->rate, study.setRate);
+  // The undamped swing at 1/60 s: the midpoint's energy within 2% of E0 - E_eq (issue 15), the
+  // semi-implicit's below its start.
+  for (const EnergyTrace& trace : study.energy) {
+    double worst = 0.0;
+    for (double e : trace.energy) worst = std::max(worst, std::abs(e - 1.0));
+    if (trace.integrator == Integrator::Midpoint) EXPECT_LT(worst, 0.02);
+    else EXPECT_LT(trace.energy.back(), 1.0);
+  }
+  // At 1/60 s the midpoint rule is closer to the reference than the semi-implicit scheme.
+  const FrontPoint* mid = study.find(Integrator::Midpoint, h);
+  const FrontPoint* semiFront = study.find(Integrator::SemiImplicit, h);
+  ASSERT_TRUE(mid && semiFront);
+  EXPECT_LT(mid->error, semiFront->error);
+  EXPECT_GT(mid->newtonIterations, 0);
+  std::printf(
+      "integrators, 1/60 s: error midpoint %.3g, semi-implicit %.3g; decay set %.4f, "
+      "seen %.4f (midpoint), undamped %.2g; semi-implicit undamped %.4f\n",
+      mid->error, semiFront->error, study.setRate, damped->rate, undamped->rate, semi->rate);
 }
 
 // ----- swing ----------------------------------------------------------------------------

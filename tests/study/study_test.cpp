@@ -182,12 +182,26 @@ test::CommandResult* CompareQuick::result_ = nullptr;
 
 TEST_F(CompareQuick, ExitsCleanlyAndWritesEveryOutput) {
   ASSERT_EQ(result_->exitCode, 0) << result_->err;
-  for (const char* f : {"RESULTS.md", "swing_convergence.csv", "reference_convergence.csv",
-                        "statics_convergence.csv", "stability.csv", "fit_segments.csv",
-                        "fig1_curvature_jumps.csv", "model_choice.json", "swing_undamped_front.png",
-                        "swing_undamped_front.svg", "swing_undamped_error_vs_n.png",
-                        "statics_error_vs_n.svg", "stability_swing_super-clothoid_fixed.png",
-                        "fit_segments.png", "fig1_frames.png", "fig1_frames.svg"}) {
+  for (const char* f : {"RESULTS.md",
+                        "swing_convergence.csv",
+                        "reference_convergence.csv",
+                        "statics_convergence.csv",
+                        "stability.csv",
+                        "fit_segments.csv",
+                        "fig1_curvature_jumps.csv",
+                        "model_choice.json",
+                        "swing_undamped_front.png",
+                        "swing_undamped_front.svg",
+                        "swing_undamped_error_vs_n.png",
+                        "statics_error_vs_n.svg",
+                        "stability_swing_super-clothoid_fixed.png",
+                        "fit_segments.png",
+                        "fig1_frames.png",
+                        "fig1_frames.svg",
+                        "integrators.csv",
+                        "integrators_front.png",
+                        "integrators_energy.png",
+                        "integrators_decay.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(*dir_ / f)) << f;
     if (std::filesystem::exists(*dir_ / f)) {
       EXPECT_GT(std::filesystem::file_size(*dir_ / f), 100u) << f;
