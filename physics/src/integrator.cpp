@@ -437,11 +437,12 @@ bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
   if (fallback && energy > allowed) {
     // The semi-implicit step gained energy too (its velocity-product terms are explicit: a
     // whip at a coarse step): the last resort. When the end shape is within the budget, the
-    // end velocities are scaled down so that the energy lands on it; otherwise the step
-    // keeps the start shape with its velocities scaled so (the start was within the budget).
+    // end velocities are scaled down so that the energy lands on it (or the velocities are
+    // zeroed when the shape alone is above it); when the end shape is beyond the tolerance,
+    // the step keeps the start shape, which was within it, with its velocities scaled so.
     // Rare: a few steps of a violent whip at a coarse fixed step (docs/DESIGN.md).
     double potential = energy - kinetic;
-    if (potential > budget) {
+    if (potential > allowed) {
       energy = kinetic = 0.0;
       for (std::size_t i = 0; i < rods_.size(); ++i) {
         q[i] = energy_.q[i];
@@ -462,8 +463,9 @@ bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
     energy = potential + alpha * alpha * kinetic;
     ++stats_.energyProjections;
   }
-  // Above the budget still (the potential alone exceeds it): the budget follows.
-  energy_.budget = std::max(budget, energy);
+  // The budget is never raised (raising it to a fallback's energy would let it ratchet up
+  // by the tolerance at each fallback): every accepted state stays within the tolerance.
+  energy_.budget = budget;
   energy_.energy = energy;
   energy_.q = std::move(q);
   energy_.v = std::move(v);
