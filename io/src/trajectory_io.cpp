@@ -227,6 +227,11 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
                 {"cpu_s", st.cpuSeconds}, {"min_step", st.minStep},
                 {"max_step", st.maxStep}, {"frames", trajectory.frames.size()},
                 {"notes", run.notes}};
+  // The implicit midpoint's work (docs/DESIGN.md, Time stepping); zero under semi-implicit.
+  stats["newton_iterations"] = st.newtonIterations;
+  stats["semi_implicit_fallbacks"] = st.semiImplicitFallbacks;
+  stats["energy_fallbacks"] = st.energyFallbacks;
+  stats["energy_projections"] = st.energyProjections;
   if (run.contactStats) stats["contact"] = contactStatsToJson(*run.contactStats);
   stats["attempts"] = st.attempts;
   // A run that stopped early (the time limit, a step that cannot succeed) says so here and
