@@ -26,6 +26,7 @@ struct AnimateCommandOptions {
   double fps = 0.0;
   bool noGust = false;
   bool noVideo = false;
+  bool noFrames = false;
   bool quiet = false;
   bool verbose = false;
   std::string integrator;  // "" = the scene's
@@ -36,6 +37,7 @@ int runAnimateCommand(AnimateCommandOptions& o) {
   if (o.fps > 0) o.pipeline.fps = o.fps;
   o.pipeline.gust = !o.noGust;
   o.pipeline.video = !o.noVideo;
+  o.pipeline.frames = !o.noFrames;
   if (!o.integrator.empty()) o.pipeline.integrator = *parseIntegrator(o.integrator);
   ProgressBar bar("render", !o.quiet);
   const AnimateResult result = pipeline::runAnimate(
@@ -111,6 +113,9 @@ const CommandRegistration kAnimate{
           ->check(CLI::PositiveNumber)
           ->group("Render");
       sub.add_flag("--no-video", o->noVideo, "Frames only, no animation.mp4")->group("Render");
+      sub.add_flag("--no-frames", o->noFrames,
+                   "animation.mp4 only, no frame_NNNN.png (encoded from memory either way)")
+          ->group("Render");
       sub.add_flag("--quiet,-q", o->quiet, "No progress bar")->group("Render");
       sub.add_option("--world-height", o->pipeline.worldHeight,
                      "Height of the drawing's page in the world, m (default 0.5)")

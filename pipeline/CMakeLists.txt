@@ -7,6 +7,7 @@ superclothoid_library(pipeline
     src/assemble.cpp
     src/drawing.cpp
     src/model_choice.cpp
+    src/photo.cpp
   DEPS superclothoid::fitting superclothoid::physics superclothoid::render superclothoid::io)
 
 # The model-choice table (src/model_choice.cpp) is generated into the build tree from the

@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(osmesa REQUIRED IMPORTED_TARGET osmesa)  # only OSMesa, never libGL
 pkg_check_modules(libpng REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(libjpeg REQUIRED IMPORTED_TARGET libjpeg)  # photographs (photo.h)
 pkg_check_modules(pangocairo REQUIRED IMPORTED_TARGET pangocairo)  # text of drawings
 
 superclothoid_library(render
@@ -14,8 +15,9 @@ superclothoid_library(render
     src/frame_drawing.cpp
     src/cairo_renderer.cpp
     src/gl_renderer.cpp
+    src/photo.cpp
     src/sequence.cpp
     src/chart.cpp
     src/plot_fits.cpp
   DEPS superclothoid::geometry Threads::Threads
-  PRIVATE_DEPS PkgConfig::cairo PkgConfig::pangocairo PkgConfig::osmesa PkgConfig::libpng)
+  PRIVATE_DEPS PkgConfig::cairo PkgConfig::pangocairo PkgConfig::osmesa PkgConfig::libpng PkgConfig::libjpeg)

@@ -273,7 +273,7 @@ class SvgReader {
                                      "filter",  "tspan",    "textPath",       "stop"};
     if (std::find(std::begin(kSkipped), std::end(kSkipped), tag) != std::end(kSkipped)) return;
     // Drawn content the sketch cannot hold: said in the hidden list, not silently dropped.
-    if (tag == "image" || tag == "foreignObject" || tag == "flowRoot") {
+    if (tag == "foreignObject" || tag == "flowRoot") {
       sketch_.hidden.push_back(briefly(node) + ": " +
                                (tag == "flowRoot" ? "flowed text is not read (Inkscape: Text > "
                                                     "Convert to Text)"
@@ -335,6 +335,10 @@ class SvgReader {
     }
     if (tag == "text") {
       text(node, frame, origin, where);
+      return;
+    }
+    if (tag == "image") {
+      image(node, frame, origin, where);
       return;
     }
     static const char* kShapes[] = {"path", "polyline", "polygon", "line",
@@ -427,6 +431,44 @@ class SvgReader {
       stroke.order = order;
       sketch_.strokes.push_back(std::move(stroke));
     }
+  }
+
+  // <image>: a photograph (x, y, width, height in user units, SVG 1.1 section 5.7), placed
+  // through the transforms; only translations and scalings keep it a rectangle of the page.
+  void image(const pugi::xml_node& node, const Frame& frame, const SketchOrigin& origin,
+             const std::string& where) {
+    if (!frame.hiddenBy.empty() || (frame.role && *frame.role == "hidden") ||
+        frame.style.visibility != "visible" || !(frame.style.opacity > 0.0)) {
+      sketch_.hidden.push_back(where + ": " +
+                               (frame.hiddenBy.empty() ? "hidden image" : frame.hiddenBy));
+      return;
+    }
+    SketchImage im;
+    im.href = href(node);
+    if (im.href.empty()) ctx_.fail(where, "an image without href");
+    const double vw = viewport_.x(), vh = viewport_.y();
+    const double x = attr(node, "x", where, vw), y = attr(node, "y", where, vh);
+    const double w = attr(node, "width", where, vw), h = attr(node, "height", where, vh);
+    if (!(w > 0.0) || !(h > 0.0)) {
+      sketch_.hidden.push_back(where + ": an image of zero size");
+      return;
+    }
+    constexpr double kShear = 1e-9;  // relative: a rotated or skewed image has off-diagonals
+    if (std::abs(frame.xf.a(0, 1)) > kShear * frame.xf.maxScale() ||
+        std::abs(frame.xf.a(1, 0)) > kShear * frame.xf.maxScale())
+      ctx_.fail(where + " attribute transform",
+                "a rotated or skewed image is not supported (only translate and scale)");
+    const Vec2 a = frame.xf(Vec2(x, y)), b = frame.xf(Vec2(x + w, y + h));
+    im.min = a.cwiseMin(b);
+    im.max = a.cwiseMax(b);
+    if (!im.min.allFinite() || !im.max.allFinite())
+      ctx_.fail(where, "the image's place on the page is not finite");
+    const std::string aspect = node.attribute("preserveAspectRatio").value();
+    im.keepAspect = aspect.rfind("none", 0) != 0;
+    im.role = frame.role;
+    im.origin = origin;
+    im.order = order_++;
+    sketch_.images.push_back(std::move(im));
   }
 
   // <use>: the referenced element drawn as a child of the use, moved by x, y (SVG 1.1

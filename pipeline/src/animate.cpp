@@ -111,7 +111,8 @@ AnimateResult runAnimate(const AnimateOptions& options,
     if (log) log(stage);
   };
   std::vector<StageReport> fitStages;
-  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details);
+  std::shared_ptr<const PhotoLayer> photo;  // a drawing with a photograph (9.3)
+  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details, &photo);
   const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);
 
@@ -133,7 +134,8 @@ AnimateResult runAnimate(const AnimateOptions& options,
   trajectoryOptions.samples = options.samples;
   const SimulationRecord record = simulateScene(scene, trajectoryOptions);
   for (const std::string& note : record.notes) result.notes.push_back(note);
-  const Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
+  Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
+  trajectory.scene.photo = photo;
   writeFileAtomically(options.outputDir / "trajectory.json",
                       io::trajectoryToJson(trajectory, record).dump() + "\n");
   {
@@ -166,6 +168,15 @@ AnimateResult runAnimate(const AnimateOptions& options,
     renderOptions.height = std::max(1, static_cast<int>(std::lround(scene.height * k)));
   }
   renderOptions.fps = scene.fps;
+  // The MP4 is encoded from memory while the frames render (raw pixels piped to ffmpeg),
+  // through a temporary file renamed when complete (render/sequence.h).
+  renderOptions.png = options.frames;
+  const bool encode = options.video && ffmpegAvailable();
+  if (encode) renderOptions.video = options.outputDir / "animation.mp4";
+  if (!options.frames && !encode)
+    throw InputError("--no-frames", "",
+                     options.video ? "ffmpeg is not installed: nothing would be written"
+                                   : "with --no-video nothing would be written");
   const SequenceResult frames =
       renderSequence(trajectory, renderOptions, options.outputDir, [&](int done, int total) {
         if (progress) progress(done, total);
@@ -174,21 +185,14 @@ AnimateResult runAnimate(const AnimateOptions& options,
   {
     std::ostringstream os;
     os << frames.frames << " frames " << frames.width << "x" << frames.height << " ("
-       << options.backend << ")";
+       << options.backend << (options.frames ? "" : ", no frame files") << ")";
     report({"render", since(renderStart), os.str()});
   }
-
-  if (options.video) {
-    const auto videoStart = Clock::now();
-    const std::filesystem::path video = options.outputDir / "animation.mp4";
-    if (!ffmpegAvailable()) {
-      report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
-    } else {
-      const VideoStatus status = encodeVideo(options.outputDir, frames.fps, video);
-      if (!status) throw std::runtime_error("video: " + status.message);
-      result.video = video;
-      report({"video", since(videoStart), video.string()});
-    }
+  if (options.video && !encode)
+    report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
+  if (encode) {
+    result.video = frames.video;
+    report({"video", frames.videoSeconds, frames.video.string() + " (encoded while rendering)"});
   }
   return result;
 }

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "photo.h"
 #include "stage_clock.h"
 #include "superclothoid/fitting/fit.h"
 #include "superclothoid/fitting/sketch.h"
@@ -431,7 +432,8 @@ std::pair<std::size_t, double> nearestOnRods(const SceneDef& scene,
 std::string assembleDrawing(const Sketch& sketch, const std::string& source, const JsonView& root,
                             double tolerance, const std::optional<ModelChoice>& choice,
                             SceneDef& scene, std::vector<std::string>& notes,
-                            std::vector<std::string>& details) {
+                            std::vector<std::string>& details,
+                            std::shared_ptr<const PhotoLayer>* photo) {
   const SketchFrame page{scene.pixelsPerMeter, scene.height};
   for (const std::string& h : sketch.hidden) notes.push_back("left out (hidden): " + h);
   auto describe = [&](std::size_t i) {
@@ -703,6 +705,25 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
                              why + ")" + from);
       },
       notes, details);
+  if (!sketch.images.empty()) {
+    // A photo drawing (9.3): every rod made from a stroke is a traced part of the photo, its
+    // painted width the part's width.
+    std::vector<TracedPart> parts;
+    for (const auto& [stroke, made] : rodsOf)
+      for (const std::size_t r : made.rods)
+        parts.push_back(
+            {scene.rods[r].name, sketch.strokes[stroke].width.value_or(
+                                     scene.rods[r].width > 0.0 ? scene.rods[r].width : 4.0)});
+    auto layer =
+        photoLayerOf(sketch, std::filesystem::path(source).parent_path(), source, std::move(parts));
+    if (layer) {
+      notes.push_back("photo " + std::to_string(layer->photo->width) + "x" +
+                      std::to_string(layer->photo->height) + " px with " +
+                      std::to_string(layer->parts.size()) +
+                      " traced parts (moved with their rods, not drawn as strokes)");
+      if (photo) *photo = std::move(layer);
+    }
+  }
   std::ostringstream os;
   os << builder.summary(scene.rods.size()) << ", " << scene.render.shapes.size() << " shapes";
   return os.str();
@@ -711,7 +732,8 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
 }  // namespace
 
 SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
-                       std::vector<StageReport>& stages, std::vector<std::string>* verbose) {
+                       std::vector<StageReport>& stages, std::vector<std::string>* verbose,
+                       std::shared_ptr<const PhotoLayer>* photo) {
   std::vector<std::string> ignored;
   std::vector<std::string>& details = verbose ? *verbose : ignored;
   const std::filesystem::path& input = options.input;
@@ -787,8 +809,8 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
       }
       scene.pixelsPerMeter = sketch->height / worldHeight;
     }
-    const std::string summary =
-        assembleDrawing(*sketch, sketchSource, root, tolerance, choice, scene, notes, details);
+    const std::string summary = assembleDrawing(*sketch, sketchSource, root, tolerance, choice,
+                                                scene, notes, details, photo);
     stages.push_back({"fit", since(fitStart), summary});
     if (scene.rods.empty() && scene.render.shapes.empty())
       throw InputError(input.string(), "", "nothing to draw: no stroke could be fitted");

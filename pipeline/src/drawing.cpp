@@ -388,8 +388,14 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
     }
     if (!lowest) break;
     Candidate c;
-    c.last = endPoint(*lowest, true).y() > endPoint(*lowest, false).y();
     c.holder = Holder::Nothing;
+    if (!sketch.images.empty()) {
+      // Traced over a photo (9.3): whiskers, tails and stems are traced from the root.
+      c.last = false;
+      hold(*lowest, c, "traced over the photo: held where the tracing starts (its first point)");
+      continue;
+    }
+    c.last = endPoint(*lowest, true).y() > endPoint(*lowest, false).y();
     hold(*lowest, c,
          std::string("free-standing (touches nothing that holds it): held at its lower (") +
              (c.last ? "last" : "first") + ") point");

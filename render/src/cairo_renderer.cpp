@@ -3,9 +3,11 @@
 // linearly with arc length from root to tip, closed by round caps. Shapes are Cairo fills
 // (nonzero or even-odd) and strokes of their polylines; text is laid out by Pango.
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
+#include <Eigen/LU>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -267,7 +269,85 @@ Image surfaceToImage(cairo_surface_t* surface) {
   return image;
 }
 
-void drawFrame(cairo_t* cr, const FrameDrawing& d, cairo_surface_t* cached) {
+cairo_surface_t* premultipliedToSurface(const Image& image) {
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int y = 0; y < image.height; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      row[x] = (std::uint32_t{p[3]} << 24) | (std::uint32_t{p[0]} << 16) |
+               (std::uint32_t{p[1]} << 8) | p[2];
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+  return surface;
+}
+
+TextureCache::~TextureCache() {
+  for (auto& [key, entry] : surfaces) cairo_surface_destroy(entry.second);
+}
+
+cairo_surface_t* TextureCache::get(const std::shared_ptr<const Image>& image) {
+  auto it = surfaces.find(image.get());
+  if (it != surfaces.end() && it->second.first == image) return it->second.second;
+  if (it != surfaces.end()) {
+    cairo_surface_destroy(it->second.second);
+    surfaces.erase(it);
+  }
+  constexpr std::size_t kMaxTextures = 4096;  // a new sequence's textures replace the old
+  if (surfaces.size() >= kMaxTextures) {
+    for (auto& [key, entry] : surfaces) cairo_surface_destroy(entry.second);
+    surfaces.clear();
+  }
+  cairo_surface_t* s = premultipliedToSurface(*image);
+  surfaces.emplace(image.get(), std::make_pair(image, s));
+  return s;
+}
+
+void drawMeshes(cairo_t* cr, const std::vector<TexturedMesh>& meshes, TextureCache* cache) {
+  if (meshes.empty()) return;
+  TextureCache local;
+  TextureCache& textures = cache ? *cache : local;
+  cairo_save(cr);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
+  for (const TexturedMesh& mesh : meshes) {
+    if (!mesh.texture || mesh.texture->width <= 0 || mesh.texture->height <= 0) continue;
+    cairo_pattern_t* pattern = cairo_pattern_create_for_surface(textures.get(mesh.texture));
+    cairo_pattern_set_filter(pattern, CAIRO_FILTER_BILINEAR);
+    cairo_pattern_set_extend(pattern, CAIRO_EXTEND_NONE);
+    for (const auto& t : mesh.triangles) {
+      const Vec2 p0 = mesh.positions[t[0]], p1 = mesh.positions[t[1]], p2 = mesh.positions[t[2]];
+      const Vec2 u0 = mesh.uv[t[0]], u1 = mesh.uv[t[1]], u2 = mesh.uv[t[2]];
+      Eigen::Matrix2d dp, du;
+      dp << p1 - p0, p2 - p0;
+      du << u1 - u0, u2 - u0;
+      // Degenerate on either side (a folded or zero-length piece): nothing to map.
+      constexpr double kMinArea = 1e-9;  // px^2 (twice the area)
+      if (std::abs(dp.determinant()) < kMinArea || std::abs(du.determinant()) < kMinArea) continue;
+      const Eigen::Matrix2d a = du * dp.inverse();  // canvas -> texture
+      const Vec2 b = u0 - a * p0;
+      cairo_matrix_t m;
+      cairo_matrix_init(&m, a(0, 0), a(1, 0), a(0, 1), a(1, 1), b.x(), b.y());
+      cairo_pattern_set_matrix(pattern, &m);
+      cairo_set_source(cr, pattern);
+      cairo_move_to(cr, p0.x(), p0.y());
+      cairo_line_to(cr, p1.x(), p1.y());
+      cairo_line_to(cr, p2.x(), p2.y());
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
+    cairo_pattern_destroy(pattern);
+  }
+  cairo_restore(cr);
+}
+
+void drawFrame(cairo_t* cr, const FrameDrawing& d, cairo_surface_t* cached,
+               TextureCache* textures) {
   cairo_save(cr);
   setColor(cr, d.background);
   cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
@@ -287,6 +367,7 @@ void drawFrame(cairo_t* cr, const FrameDrawing& d, cairo_surface_t* cached) {
     cairo_restore(cr);
     cairo_surface_destroy(pic);
   }
+  drawMeshes(cr, d.meshes, textures);
   for (std::size_t i = 0; i < d.polygons.size(); ++i) {
     const auto& poly = d.polygons[i];
     cairo_move_to(cr, poly[0].x(), poly[0].y());
@@ -331,6 +412,7 @@ struct CairoRenderer::Impl {
   // The background picture converted once (sequences share one picture across frames).
   std::shared_ptr<const Image> picture;
   cairo_surface_t* pictureSurface = nullptr;
+  detail::TextureCache textures;
   ~Impl() {
     if (surface) cairo_surface_destroy(surface);
     if (pictureSurface) cairo_surface_destroy(pictureSurface);
@@ -353,7 +435,7 @@ struct CairoRenderer::Impl {
       picture = drawing.picture;
     }
     cairo_t* cr = cairo_create(surface);
-    detail::drawFrame(cr, drawing, drawing.picture ? pictureSurface : nullptr);
+    detail::drawFrame(cr, drawing, drawing.picture ? pictureSurface : nullptr, &textures);
     cairo_destroy(cr);
     cairo_surface_flush(surface);
     return surface;
@@ -369,7 +451,22 @@ Image CairoRenderer::render(const FrameDrawing& drawing) {
 
 void CairoRenderer::renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
                               int compression) {
+  renderTo(drawing, &file, compression, nullptr);
+}
+
+void CairoRenderer::renderTo(const FrameDrawing& drawing, const std::filesystem::path* png,
+                             int compression, std::vector<std::uint8_t>* bgra) {
   cairo_surface_t* s = impl_->draw(drawing);
+  if (bgra) {
+    const int stride = cairo_image_surface_get_stride(s);
+    const unsigned char* data = cairo_image_surface_get_data(s);
+    const std::size_t row = static_cast<std::size_t>(drawing.width) * 4;
+    bgra->resize(row * drawing.height);
+    for (int y = 0; y < drawing.height; ++y)
+      std::memcpy(bgra->data() + row * y, data + static_cast<std::ptrdiff_t>(y) * stride, row);
+  }
+  if (!png) return;
+  const std::filesystem::path& file = *png;
   const bool littleEndian = [] {
     const std::uint32_t one = 1;
     return *reinterpret_cast<const unsigned char*>(&one) == 1;

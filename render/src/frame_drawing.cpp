@@ -310,6 +310,11 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
         r.evenOdd = paint.evenOdd;
       }
     }
+    if (scene.photo && std::any_of(scene.photo->parts.begin(), scene.photo->parts.end(),
+                                   [&](const TracedPart& p) { return p.rod == rod.name; })) {
+      r.stroked = false;  // a traced part: the photo's ribbon shows it (photo.h)
+      r.fill.reset();
+    }
     r.tipWidth = r.rootWidth;
     if (options.taper && rs && rs->tipWidth)
       r.tipWidth = *rs->tipWidth * scale / scene.pixelsPerMeter;

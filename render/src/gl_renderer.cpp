@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -291,6 +292,8 @@ struct GlRenderer::Impl {
   GLuint texture = 0;
   const Image* texturePicture = nullptr;
   GLuint textTexture = 0;
+  // Mesh textures (a photo's parts), uploaded once while a drawing still holds them.
+  std::map<const Image*, std::pair<std::shared_ptr<const Image>, GLuint>> meshTextures;
 
   // Everything is released here, so that a constructor that throws part way (no entry
   // point, a shader that does not compile) leaks neither GL objects nor the context.
@@ -301,6 +304,7 @@ struct GlRenderer::Impl {
       deleteFramebuffers();
       if (texture) gl.glDeleteTextures(1, &texture);
       if (textTexture) gl.glDeleteTextures(1, &textTexture);
+      for (auto& [key, entry] : meshTextures) gl.glDeleteTextures(1, &entry.second);
       if (vbo) gl.glDeleteBuffers(1, &vbo);
       if (vao) gl.glDeleteVertexArrays(1, &vao);
       if (program) gl.glDeleteProgram(program);
@@ -438,6 +442,41 @@ struct GlRenderer::Impl {
     put(a.x(), b.y(), 0, 1);
     draw(pictureProgram, quad.v, w, h);
   }
+  GLuint meshTexture(const std::shared_ptr<const Image>& image) {
+    auto it = meshTextures.find(image.get());
+    if (it != meshTextures.end() && it->second.first == image) return it->second.second;
+    GLuint tex = 0;
+    if (it != meshTextures.end()) {
+      tex = it->second.second;
+      meshTextures.erase(it);
+    } else {
+      gl.glGenTextures(1, &tex);
+    }
+    upload(tex, *image);  // premultiplied RGBA, drawn with GL_ONE, GL_ONE_MINUS_SRC_ALPHA
+    meshTextures.emplace(image.get(), std::make_pair(image, tex));
+    return tex;
+  }
+  // The meshes of a drawing: premultiplied textures, bilinear, transparent outside (each
+  // texture has a transparent border and clamps to its edge).
+  void drawMeshes(const std::vector<TexturedMesh>& meshes, int w, int h) {
+    if (meshes.empty()) return;
+    gl.glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    for (const TexturedMesh& mesh : meshes) {
+      if (!mesh.texture || mesh.texture->width <= 0 || mesh.texture->height <= 0) continue;
+      const GLuint tex = meshTexture(mesh.texture);
+      gl.glActiveTexture(GL_TEXTURE0);
+      gl.glBindTexture(GL_TEXTURE_2D, tex);
+      gl.glUseProgram(pictureProgram);
+      gl.glUniform1i(gl.glGetUniformLocation(pictureProgram, "picture"), 0);
+      const double tw = mesh.texture->width, th = mesh.texture->height;
+      Batch b;
+      for (const auto& t : mesh.triangles)
+        for (const int k : t)
+          b.put(mesh.positions[k], {mesh.uv[k].x() / tw, mesh.uv[k].y() / th, 0.0, 1.0});
+      draw(pictureProgram, b.v, w, h);
+    }
+    gl.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
   void upload(GLuint tex, const Image& image) {
     gl.glActiveTexture(GL_TEXTURE0);
     gl.glBindTexture(GL_TEXTURE_2D, tex);
@@ -518,6 +557,7 @@ Image GlRenderer::render(const FrameDrawing& d) {
     }
     m.texturedQuad(m.texture, d.pictureMin, d.pictureMax, d.width, d.height);
   }
+  m.drawMeshes(d.meshes, d.width, d.height);
 
   // Opaque pieces are collected and drawn together; anything else first flushes them, so
   // the z order holds.

@@ -1,10 +1,14 @@
 #include "superclothoid/render/image.h"
 
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <system_error>
 
+#include <jpeglib.h>
 #include <png.h>
 
 #include "cairo_util.h"
@@ -85,6 +89,89 @@ Image readPng(const std::filesystem::path& file) {
     throw InputError(file.string(), "", "cannot decode the PNG: " + message);
   }
   return out;
+}
+
+namespace {
+
+struct JpegError {
+  jpeg_error_mgr base;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX] = {};
+};
+
+Image decodeJpeg(const std::vector<std::uint8_t>& bytes, const std::string& source) {
+  jpeg_decompress_struct info;
+  JpegError error;
+  info.err = jpeg_std_error(&error.base);
+  error.base.error_exit = [](j_common_ptr c) {
+    auto* e = reinterpret_cast<JpegError*>(c->err);
+    (*c->err->format_message)(c, e->message);
+    std::longjmp(e->jump, 1);
+  };
+  error.base.output_message = [](j_common_ptr) {};  // warnings: a library never prints
+  // Declared before setjmp: a longjmp back here skips no constructor or destructor.
+  Image out;
+  std::vector<std::uint8_t> row;
+  if (setjmp(error.jump)) {
+    jpeg_destroy_decompress(&info);
+    throw InputError(source, "", std::string("cannot decode the JPEG: ") + error.message);
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  info.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&info);
+  constexpr unsigned kMaxSide = 16384;  // px, as RenderOptions
+  if (info.output_width > kMaxSide || info.output_height > kMaxSide) {
+    jpeg_destroy_decompress(&info);
+    throw InputError(source, "", "the JPEG is larger than 16384 px on a side");
+  }
+  out = Image(static_cast<int>(info.output_width), static_cast<int>(info.output_height));
+  row.resize(static_cast<std::size_t>(info.output_width) * 3);
+  while (info.output_scanline < info.output_height) {
+    const int y = static_cast<int>(info.output_scanline);
+    JSAMPROW rows[1] = {row.data()};
+    jpeg_read_scanlines(&info, rows, 1);
+    std::uint8_t* p = out.pixel(0, y);
+    for (unsigned x = 0; x < info.output_width; ++x, p += 4) {
+      p[0] = row[3 * x], p[1] = row[3 * x + 1], p[2] = row[3 * x + 2], p[3] = 255;
+    }
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  return out;
+}
+
+}  // namespace
+
+Image decodeImage(const std::vector<std::uint8_t>& bytes, const std::string& source) {
+  static const std::uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPng, 8) == 0) {
+    png_image img;
+    std::memset(&img, 0, sizeof img);
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&img, bytes.data(), bytes.size()))
+      throw InputError(source, "", std::string("cannot read the PNG: ") + img.message);
+    img.format = PNG_FORMAT_RGBA;
+    Image out(static_cast<int>(img.width), static_cast<int>(img.height));
+    if (!png_image_finish_read(&img, nullptr, out.rgba.data(), 0, nullptr)) {
+      const std::string message = img.message;
+      png_image_free(&img);
+      throw InputError(source, "", "cannot decode the PNG: " + message);
+    }
+    return out;
+  }
+  if (bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff)
+    return decodeJpeg(bytes, source);
+  throw InputError(source, "", "not a PNG or JPEG picture");
+}
+
+Image readImage(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open the picture");
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  return decodeImage(bytes, file.string());
 }
 
 }  // namespace sc::render

@@ -49,7 +49,13 @@ std::string RenderOptions::validate() const {
   if (!(defaultRodWidth > 0.0)) return fail("rod_width", "expected a number > 0 (px)");
   if (!(margin >= 0.0)) return fail("margin", "expected a number >= 0 (px)");
   if (pngCompression < 0 || pngCompression > 9) return fail("png_compression", "expected 0..9");
-  if (!png && !svg && !pdf) return fail("png", "nothing to write: enable png, svg or pdf");
+  if (!png && !svg && !pdf && !video)
+    return fail("png", "nothing to write: enable png, svg, pdf or a video");
+  if (video) {
+    const std::string ext = video->extension().string();
+    if (ext != ".mp4" && ext != ".mov" && ext != ".mkv" && ext != ".gif")
+      return fail("video", "unknown video format \"" + ext + "\" (expected .mp4 or .gif)");
+  }
   if (background) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(*background, ec))

@@ -278,6 +278,7 @@ TEST(SvgHidden, HiddenElementsAreLeftOutAndListed) {
   EXPECT_EQ(s.strokes[0].name, "shown");
   EXPECT_EQ(s.strokes[1].name, "visible-again");
   EXPECT_TRUE(s.texts.empty());
+  EXPECT_EQ(s.images.size(), 1u);  // a photograph is read (SvgImage below), not hidden
   const std::vector<std::string> expected = {
       "path 'none' (line 2): display:none",
       "path 'in-layer' (line 4): display:none (hidden layer 'Sketch')",
@@ -290,9 +291,30 @@ TEST(SvgHidden, HiddenElementsAreLeftOutAndListed) {
       "line 'fill-only' (line 14): nothing to paint (a line without a stroke)",
       "path 'role' (line 15): data-role hidden",
       "path 'collapse' (line 18): visibility:collapse",
-      "image (line 19): image is not read",
       "flowRoot 'flow' (line 19): flowed text is not read (Inkscape: Text > Convert to Text)"};
   EXPECT_EQ(s.hidden, expected);
+}
+
+// An <image> is placed through its groups' transforms, in page px; a rotated one is refused.
+TEST(SvgImage, PlacedThroughTransformsAndRefusedWhenRotated) {
+  const Sketch s = svg(R"svg(<g transform="translate(10 20) scale(2)">
+  <image id="photo" x="1" y="2" width="30" height="40" xlink:href="cat.png"
+         preserveAspectRatio="none" data-role="clean-plate"/></g>
+<image href="data:image/png;base64,AAAA" width="5" height="6"/>)svg");
+  ASSERT_EQ(s.images.size(), 2u);
+  constexpr double kExact = 1e-12;  // affine maps of small integers
+  EXPECT_EQ(s.images[0].href, "cat.png");
+  EXPECT_NEAR(s.images[0].min.x(), 12.0, kExact);
+  EXPECT_NEAR(s.images[0].min.y(), 24.0, kExact);
+  EXPECT_NEAR(s.images[0].max.x(), 72.0, kExact);
+  EXPECT_NEAR(s.images[0].max.y(), 104.0, kExact);
+  EXPECT_FALSE(s.images[0].keepAspect);
+  EXPECT_EQ(s.images[0].role.value_or(""), "clean-plate");
+  EXPECT_EQ(s.images[0].origin.element, "photo");
+  EXPECT_TRUE(s.images[1].keepAspect);
+  EXPECT_EQ(s.images[1].href.rfind("data:", 0), 0u);
+  EXPECT_THROW(svg(R"svg(<image href="a.png" width="5" height="5" transform="rotate(10)"/>)svg"),
+               InputError);
 }
 
 // ---- 4. roles -----------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 superclothoid_test(render_tests
-  SOURCES renderer_test.cpp shapes_test.cpp sequence_test.cpp chart_test.cpp
+  SOURCES renderer_test.cpp shapes_test.cpp sequence_test.cpp chart_test.cpp photo_test.cpp
   LIBS superclothoid::render
   LABELS render)
 superclothoid_test(render_cli_tests SOURCES render_cli_test.cpp LIBS superclothoid::render

@@ -5,7 +5,7 @@
 //   JSON: {"width": W, "height": H, "strokes": [{"points": [[x, y], ...], "name", "closed",
 //          "color": "#rrggbb", "width": px}]}
 //   SVG:  path (M L H V C S Q T A Z, absolute and relative), polyline, polygon, line, rect,
-//         circle, ellipse, text, use, nested g, transform (matrix, translate, scale, rotate,
+//         circle, ellipse, text, image (a photograph: SketchImage), use, nested g, transform (matrix, translate, scale, rotate,
 //         skewX, skewY), presentation attributes and style (Paint), data-role, Inkscape
 //         layers, the page from viewBox / width / height (any CSS unit) and its colour.
 //         Everything is converted to rendered-page pixels (CSS px, 96 per inch): a page
@@ -70,6 +70,18 @@ struct SketchText {
   int order = 0;
 };
 
+// An <image> of an SVG sketch: a photograph under the strokes traced over it (docs/DESIGN.md,
+// 9.3). The picture itself is not read here (the pipeline resolves and decodes it).
+struct SketchImage {
+  std::string href;                 // as written: a file name (relative to the SVG) or a data: URI
+  Vec2 min{0.0, 0.0};               // page px: the viewport the picture is placed in (x, y, width,
+  Vec2 max{0.0, 0.0};               // height after the transforms; axis-aligned)
+  bool keepAspect = true;           // preserveAspectRatio is not "none": fitted inside, centred
+  std::optional<std::string> role;  // data-role, e.g. "clean-plate"
+  SketchOrigin origin;
+  int order = 0;
+};
+
 struct Sketch {
   double width = 0.0;  // page size, rendered px (0 when unknown)
   double height = 0.0;
@@ -77,6 +89,7 @@ struct Sketch {
   std::optional<std::string> pageColor;  // "#rrggbb" (Inkscape's pagecolor), when given
   std::vector<SketchStroke> strokes;
   std::vector<SketchText> texts;
+  std::vector<SketchImage> images;  // photographs, in document order
   std::vector<std::string>
       hidden;  // one line per left-out element: "path 'x' (line 9): display:none"
 };

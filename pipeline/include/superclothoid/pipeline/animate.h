@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct AnimateOptions {
   double safety = 1.5;                   // EI = safety x threshold when raised
   std::string backend = "cairo";         // "cairo" | "gl"
   bool video = true;                     // MP4 through ffmpeg when it is installed
+  bool frames = true;                    // frame_NNNN.png (the MP4 is encoded from memory)
   int width = 0, height = 0;             // canvas override, px
   std::size_t samples = 48;              // points per rod per frame in trajectory.json
   std::optional<double> accuracy;        // target error / L: choose the cheapest model and N
@@ -68,9 +70,12 @@ struct AnimateResult {
 // The scene a sketch or scene file becomes (strokes fitted and mapped to world metres as
 // curve rods), with the fit's remarks appended to `notes` and its stage to `stages`.
 // Throws InputError.
+// A drawing with a photograph (an <image>) also gives `photo`, when asked for: the picture
+// and its traced parts (every rod made from a stroke; docs/DESIGN.md, 9.3).
 SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
                        std::vector<StageReport>& stages,
-                       std::vector<std::string>* details = nullptr);
+                       std::vector<std::string>* details = nullptr,
+                       std::shared_ptr<const PhotoLayer>* photo = nullptr);
 
 // The recorded run as the renderer draws it; `baseDir` resolves a relative background
 // picture (not checked here: the renderer reads it).

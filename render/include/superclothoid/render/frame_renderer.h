@@ -3,6 +3,7 @@
 // (y down), so the two back ends (Cairo, OpenGL through OSMesa) draw exactly the same thing.
 // FrameRenderer hides the back end: an EGL renderer could replace OSMesa behind it.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -73,6 +74,16 @@ struct TextDrawing {
   Rgba color;
 };
 
+// Triangles cut out of a texture and placed on the canvas (a photo's moving part, photo.h):
+// triangle t maps texture px uv[i] to canvas px positions[i] affinely (pixel (i, j) of the
+// texture covers [i, i+1) x [j, j+1)); sampled bilinearly, transparent outside the texture.
+struct TexturedMesh {
+  std::shared_ptr<const Image> texture;  // premultiplied RGBA
+  std::vector<Vec2> positions;           // canvas px
+  std::vector<Vec2> uv;                  // texture px, one per position
+  std::vector<std::array<int, 3>> triangles;
+};
+
 // One entry of a drawing's z order.
 struct DrawItem {
   enum class Kind { Rod, Path, Text };
@@ -92,7 +103,7 @@ struct Segment {
 };
 
 // Everything of one frame, in canvas pixels, in drawing order: background colour, picture,
-// ground and obstacles (filled polygons), then rods, shapes and texts in the order of
+// the photo's moving parts (meshes, over the picture), ground and obstacles (filled polygons), then rods, shapes and texts in the order of
 // `items` (every rod in order when `items` is empty), then overlay segments and discs.
 struct FrameDrawing {
   int width = 0;
@@ -100,6 +111,7 @@ struct FrameDrawing {
   Rgba background{1.0, 1.0, 1.0, 1.0};
   std::shared_ptr<const Image> picture;  // scaled to pictureRect
   Vec2 pictureMin{0.0, 0.0}, pictureMax{0.0, 0.0};
+  std::vector<TexturedMesh> meshes;         // a photo's traced parts at this frame's pose
   std::vector<std::vector<Vec2>> polygons;  // ground, half-planes (clipped to the canvas)
   std::vector<Rgba> polygonColors;
   std::vector<RodDrawing> rods;
@@ -157,6 +169,10 @@ class CairoRenderer final : public FrameRenderer {
   // Renders and writes a PNG straight from Cairo's surface (no copy).
   void renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
                  int compression = 1);
+  // Renders once and writes a PNG (when png is not null) and/or copies the pixels as rows of
+  // B, G, R, A bytes, premultiplied, tightly packed (when bgra is not null: a video's frame).
+  void renderTo(const FrameDrawing& drawing, const std::filesystem::path* png, int compression,
+                std::vector<std::uint8_t>* bgra);
   void renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file);
   void renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file);
 

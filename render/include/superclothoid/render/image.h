@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace sc::render {
@@ -27,5 +28,9 @@ struct Image {
 void writePng(const std::filesystem::path& file, const Image& image, int compression = 1);
 // Throws InputError when the file is missing or not a PNG.
 Image readPng(const std::filesystem::path& file);
+// A PNG or JPEG (by its first bytes) in memory; `source` names it in errors (InputError).
+Image decodeImage(const std::vector<std::uint8_t>& bytes, const std::string& source);
+// A PNG or JPEG file (by its first bytes). Throws InputError naming the file.
+Image readImage(const std::filesystem::path& file);
 
 }  // namespace sc::render

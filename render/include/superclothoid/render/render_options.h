@@ -40,6 +40,11 @@ struct RenderOptions {
   double margin = 40.0;          // px around the frames' box when the canvas is derived
   std::uint32_t backgroundColor = 0xffffffff;  // ARGB, under the picture
   int pngCompression = 1;                      // zlib level 0..9 (1: fast, files ~ level 6 + 20 %)
+  // The video encoded from memory while the frames render (raw pixels through a pipe to
+  // ffmpeg, in order; no PNG is read back), written to a temporary file beside it and renamed
+  // when complete: .mp4 (H.264 yuv420p) or .gif. Unset: no video.
+  std::optional<std::filesystem::path> video;
+  std::string ffmpeg = "ffmpeg";  // the encoder program (tests put a failing one here)
 
   // Empty when valid, else the first problem, naming the field ("width: expected ...").
   std::string validate() const;

@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "superclothoid/geometry/shape.h"
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/geometry/types.h"
+#include "superclothoid/render/photo.h"
 
 namespace sc::render {
 using namespace sc::geometry;
@@ -66,6 +68,9 @@ struct TrajectoryScene {
   std::optional<std::string> backgroundName;  // the picture as the file names it
   std::optional<std::filesystem::path> background;  // resolved against the trajectory's folder
   std::map<std::string, StyleValue> style;          // "render.style" overrides (render_hints.h)
+  // A photograph whose traced parts (rods) move (photo.h): in memory only, from a drawing
+  // with an <image> (the trajectory file does not carry it). Its traced rods are not stroked.
+  std::shared_ptr<const PhotoLayer> photo;
 };
 
 struct RodState {
