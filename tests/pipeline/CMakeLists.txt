@@ -18,3 +18,5 @@ target_compile_definitions(drawing_pictures_tests PRIVATE
   SUPERCLOTHOID_BINARY="$<TARGET_FILE:superclothoid>"
   SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(drawing_pictures_tests superclothoid)
+# Drawings with a photograph (docs/DESIGN.md 9.3): the <image> and its traced parts.
+superclothoid_test(photo_svg_tests SOURCES photo_svg_test.cpp LIBS superclothoid::pipeline)

@@ -1,0 +1,123 @@
+// A drawing with a photograph (docs/DESIGN.md, 9.3): the <image> (a file beside the SVG or a
+// data: URI) becomes the frames' photo, the strokes traced over it rods that are not drawn;
+// frame 1 of `animate` is the photo at the output size.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/pipeline/animate.h"
+#include "superclothoid/render/frame_renderer.h"
+#include "superclothoid/render/image.h"
+#include "superclothoid/render/photo.h"
+
+namespace sc {
+using namespace sc::geometry;
+using namespace sc::pipeline;
+using namespace sc::render;
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("sc_photo_svg_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A 120 x 80 photo of smooth colour stripes.
+Image stripes() {
+  Image im(120, 80);
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      std::uint8_t* p = im.pixel(x, y);
+      p[0] = static_cast<std::uint8_t>(std::lround(128 + 90 * std::sin(x / 3.0)));
+      p[1] = static_cast<std::uint8_t>(std::lround(128 + 90 * std::cos(y / 4.0)));
+      p[2] = 128;
+      p[3] = 255;
+    }
+  return im;
+}
+
+std::string photoSvg(const std::string& href) {
+  return R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"
+     width="120" height="80" viewBox="0 0 120 80">
+  <image x="0" y="0" width="120" height="80" preserveAspectRatio="none" xlink:href=")" +
+         href + R"("/>
+  <path id="tail" d="M 20 40 C 50 35 80 30 100 20" fill="none" stroke="#ff0000" stroke-width="4"/>
+</svg>)";
+}
+
+TEST(PhotoSvg, FrameOneIsThePhotoAndTheTracedStrokeIsNotDrawn) {
+  const fs::path dir = tempDir("file");
+  writePng(dir / "photo.png", stripes());
+  std::ofstream(dir / "photo.svg") << photoSvg("photo.png");
+  AnimateOptions options;
+  options.input = dir / "photo.svg";
+  options.outputDir = dir / "out";
+  options.duration = 0.2;
+  options.video = false;
+  options.width = 240;  // twice the page
+  options.height = 160;
+  const AnimateResult result = runAnimate(options);
+  EXPECT_TRUE(std::any_of(result.notes.begin(), result.notes.end(), [](const std::string& n) {
+    return n.find("photo 120x80 px with 1 traced parts") != std::string::npos;
+  }));
+  const Image frame = readPng(options.outputDir / "frame_0001.png");
+  // The photo at the output size, drawn as the renderer draws a picture.
+  FrameDrawing d;
+  d.width = 240;
+  d.height = 160;
+  d.picture = std::make_shared<Image>(stripes());
+  d.pictureMax = {240.0, 160.0};
+  CairoRenderer cairo;
+  const Image photo = cairo.render(d);
+  constexpr double kMinPsnr = 40.0;  // dB, issue 17: frame 1 equals the photo (no red stroke)
+  EXPECT_GE(psnr(photo, frame), kMinPsnr);
+}
+
+TEST(PhotoSvg, DataUriPhotoAndMissingFileNamed) {
+  const fs::path dir = tempDir("data");
+  // The PNG as a base64 data: URI.
+  writePng(dir / "p.png", stripes());
+  std::ifstream in(dir / "p.png", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string b64;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
+    b64 += kAlphabet[(v >> 18) & 63];
+    b64 += kAlphabet[(v >> 12) & 63];
+    b64 += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    b64 += i + 2 < bytes.size() ? kAlphabet[v & 63] : '=';
+  }
+  fs::remove(dir / "p.png");
+  std::ofstream(dir / "inline.svg") << photoSvg("data:image/png;base64," + b64);
+  AnimateOptions options;
+  options.input = dir / "inline.svg";
+  options.outputDir = dir / "out";
+  options.duration = 0.1;
+  options.video = false;
+  const AnimateResult result = runAnimate(options);
+  EXPECT_GT(result.frames, 0);
+
+  std::ofstream(dir / "missing.svg") << photoSvg("nowhere.png");
+  options.input = dir / "missing.svg";
+  try {
+    runAnimate(options);
+    FAIL() << "a missing picture must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nowhere.png"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("image"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sc
