@@ -111,7 +111,7 @@ AnimateResult runAnimate(const AnimateOptions& options,
     if (log) log(stage);
   };
   std::vector<StageReport> fitStages;
-  std::shared_ptr<const PhotoLayer> photo;  // a drawing with a photograph (9.3)
+  std::shared_ptr<const PhotoLayer> photo;  // a drawing with a photograph (docs/DESIGN.md 9)
   const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details, &photo);
   const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);

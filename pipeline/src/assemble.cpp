@@ -706,7 +706,7 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
       },
       notes, details);
   if (!sketch.images.empty()) {
-    // A photo drawing (9.3): every rod made from a stroke is a traced part of the photo, its
+    // A photo drawing (docs/DESIGN.md 9): every rod made from a stroke is a traced part of the photo, its
     // painted width the part's width.
     std::vector<TracedPart> parts;
     for (const auto& [stroke, made] : rodsOf)

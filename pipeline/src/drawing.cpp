@@ -390,7 +390,7 @@ DrawingPlan planDrawing(const Sketch& sketch, const RoleOverrides& overrides) {
     Candidate c;
     c.holder = Holder::Nothing;
     if (!sketch.images.empty()) {
-      // Traced over a photo (9.3): whiskers, tails and stems are traced from the root.
+      // Traced over a photo (docs/DESIGN.md 9): whiskers, tails and stems are traced from the root.
       c.last = false;
       hold(*lowest, c, "traced over the photo: held where the tracing starts (its first point)");
       continue;

@@ -1,4 +1,4 @@
-// A drawing's photograph (photo.h; docs/DESIGN.md, 9.3).
+// A drawing's photograph (photo.h; docs/DESIGN.md, 9, a drawing with a photograph).
 #include "photo.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// A drawing with a photograph (docs/DESIGN.md, 9.3): the <image> under the tracing becomes
+// A drawing with a photograph (docs/DESIGN.md, 9, a drawing with a photograph): the <image> under the tracing becomes
 // the trajectory's PhotoLayer (render/photo.h), its traced strokes the parts that move it.
 
 #include <filesystem>

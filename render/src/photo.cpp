@@ -1,4 +1,4 @@
-// Photographs with moving parts (render/photo.h; docs/DESIGN.md, 10.2).
+// Photographs with moving parts (render/photo.h; docs/DESIGN.md, 10, photographs).
 #include "superclothoid/render/photo.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// A drawing with a photograph (docs/DESIGN.md, 9.3): the <image> (a file beside the SVG or a
+// A drawing with a photograph (docs/DESIGN.md, 9, a drawing with a photograph): the <image> (a file beside the SVG or a
 // data: URI) becomes the frames' photo, the strokes traced over it rods that are not drawn;
 // frame 1 of `animate` is the photo at the output size.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Photographs with moving parts (render/photo.h; docs/DESIGN.md, 10.2): frame 1 is the photo,
+// Photographs with moving parts (render/photo.h; docs/DESIGN.md, 10, photographs): frame 1 is the photo,
 // everything away from the ribbons is the photo in every frame, a part's pixels move with it,
 // the harmonic fill reproduces a harmonic image; the video is encoded from memory, atomically,
 // and a re-render removes what a killed run left.

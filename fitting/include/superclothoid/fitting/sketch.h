@@ -70,8 +70,8 @@ struct SketchText {
   int order = 0;
 };
 
-// An <image> of an SVG sketch: a photograph under the strokes traced over it (docs/DESIGN.md,
-// 9.3). The picture itself is not read here (the pipeline resolves and decodes it).
+// An <image> of an SVG sketch: a photograph under the strokes traced over it (docs/DESIGN.md, 9,
+// a drawing with a photograph). The picture itself is not read here (the pipeline resolves and decodes it).
 struct SketchImage {
   std::string href;                 // as written: a file name (relative to the SVG) or a data: URI
   Vec2 min{0.0, 0.0};               // page px: the viewport the picture is placed in (x, y, width,

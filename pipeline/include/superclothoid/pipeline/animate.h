@@ -71,7 +71,7 @@ struct AnimateResult {
 // curve rods), with the fit's remarks appended to `notes` and its stage to `stages`.
 // Throws InputError.
 // A drawing with a photograph (an <image>) also gives `photo`, when asked for: the picture
-// and its traced parts (every rod made from a stroke; docs/DESIGN.md, 9.3).
+// and its traced parts (every rod made from a stroke; docs/DESIGN.md, 9, a drawing with a photograph).
 SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& notes,
                        std::vector<StageReport>& stages,
                        std::vector<std::string>* details = nullptr,

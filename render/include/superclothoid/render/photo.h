@@ -1,6 +1,6 @@
 #pragma once
-// A photograph whose slender parts move with the rods traced over them (docs/DESIGN.md,
-// 10.2; the paper's section 6.2, "bringing dynamics to still images").
+// A photograph whose slender parts move with the rods traced over them (docs/DESIGN.md, 10,
+// photographs with moving parts; the paper's section 6.2, "bringing dynamics to still images").
 //
 // Once per sequence (preparePhoto): each traced part becomes a ribbon around its rod's rest
 // centreline (the first frame, which inverse statics makes the drawn pose), of the painted
