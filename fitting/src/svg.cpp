@@ -310,7 +310,11 @@ class SvgReader {
     }
     const Declarations props = declarations(node, &sheet_);
     frame.style = cascade(ctx_, props, parent.style, where, gradientLookup(), diagonal_);
-    if (auto r = role(node, where)) frame.role = r;
+    // An image's data-role may also say "clean-plate" (the photo without its traced parts).
+    const bool cleanPlate =
+        tag == "image" && std::string(node.attribute("data-role").value()) == "clean-plate";
+    if (!cleanPlate)
+      if (auto r = role(node, where)) frame.role = r;
     if (frame.hiddenBy.empty())
       if (auto it = props.find("display"); it != props.end() && it->second.value == "none")
         frame.hiddenBy = "display:none";
@@ -465,7 +469,9 @@ class SvgReader {
       ctx_.fail(where, "the image's place on the page is not finite");
     const std::string aspect = node.attribute("preserveAspectRatio").value();
     im.keepAspect = aspect.rfind("none", 0) != 0;
-    im.role = frame.role;
+    im.role = std::string(node.attribute("data-role").value()) == "clean-plate"
+                  ? std::optional<std::string>("clean-plate")
+                  : frame.role;
     im.origin = origin;
     im.order = order_++;
     sketch_.images.push_back(std::move(im));

@@ -99,7 +99,7 @@ Trajectory photoTrajectory(double turn, bool withPart = true) {
 }
 
 // Frame k of the trajectory drawn as renderSequence draws it, at `scale` x the page.
-Image renderFrame(const Trajectory& tr, int k, double scale) {
+Image renderFrame(const Trajectory& tr, int k, double scale, bool gl = false) {
   RenderOptions options;
   options.width = static_cast<int>(kPhotoW * scale);
   options.height = static_cast<int>(kPhotoH * scale);
@@ -110,12 +110,13 @@ Image renderFrame(const Trajectory& tr, int k, double scale) {
   d.pictureMin = prepared->canvasMin;
   d.pictureMax = prepared->canvasMax;
   addPhotoMeshes(d, *prepared, tr.frames[k], mapping);
+  if (gl) return GlRenderer().render(d);
   CairoRenderer cairo;
   return cairo.render(d);
 }
 
 // The photo alone at the output size, drawn the same way (the reference "photo at output size").
-Image plainPhoto(double scale) {
+Image plainPhoto(double scale, bool gl = false) {
   const Trajectory tr = photoTrajectory(0.0);
   FrameDrawing d;
   d.width = static_cast<int>(kPhotoW * scale);
@@ -123,6 +124,7 @@ Image plainPhoto(double scale) {
   d.picture = tr.scene.photo->photo;
   d.pictureMin = {0.0, 0.0};
   d.pictureMax = {d.width, d.height};
+  if (gl) return GlRenderer().render(d);
   CairoRenderer cairo;
   return cairo.render(d);
 }
@@ -153,6 +155,21 @@ TEST(Photo, FrameOneEqualsThePhotoAtOutputSize) {
       }
     EXPECT_GE(psnr(photo, frame, &ribbon), kMinPsnr) << "scale " << scale;
   }
+}
+
+// The GL back end draws the same meshes (textured triangles, premultiplied blending).
+TEST(Photo, GlFrameOneIsThePhotoAndThePartMoves) {
+  const Trajectory tr = photoTrajectory(0.4);
+  constexpr double kScale = 2.0;
+  const Image photo = plainPhoto(kScale, true);
+  EXPECT_GE(psnr(photo, renderFrame(tr, 0, kScale, true)), kMinPsnr);
+  // Moved: against Cairo's frame of the same drawing, the two back ends agree (bilinear
+  // lookups at 8-bit precision in both; 4x multisampled triangle edges in GL).
+  const Image gl = renderFrame(tr, 1, kScale, true);
+  const Image cairo = renderFrame(tr, 1, kScale, false);
+  constexpr double kBackEnds = 35.0;  // dB: edges of the ribbon differ by a fraction of a pixel
+  EXPECT_GE(psnr(cairo, gl), kBackEnds);
+  EXPECT_LT(psnr(photo, gl), 35.0);  // and it did move
 }
 
 TEST(Photo, AwayFromTheRibbonsEveryFrameIsThePhoto) {
