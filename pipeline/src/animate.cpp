@@ -112,7 +112,8 @@ AnimateResult runAnimate(const AnimateOptions& options,
     if (log) log(stage);
   };
   std::vector<StageReport> fitStages;
-  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details);
+  std::shared_ptr<const PhotoLayer> photo;  // a drawing with a photograph (docs/DESIGN.md 9)
+  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details, &photo);
   const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);
 
@@ -123,6 +124,11 @@ AnimateResult runAnimate(const AnimateOptions& options,
       throw InputError("--width/--height", "",
                        std::to_string(side) + " px is past the limit of " +
                            std::to_string(options.limits.imageSide) + " px per side");
+  const bool canEncode = options.video && ffmpegAvailable();
+  if (!options.frames && !canEncode)
+    throw InputError("--no-frames", "",
+                     options.video ? "ffmpeg is not installed: nothing would be written"
+                                   : "with --no-video nothing would be written");
   {
     std::error_code ec;
     std::filesystem::create_directories(options.outputDir, ec);
@@ -158,7 +164,8 @@ AnimateResult runAnimate(const AnimateOptions& options,
     writeFileAtomically(incompleteMarker,
                         "This folder holds an incomplete run: " + record.stopped + "\n");
   for (const std::string& note : record.notes) result.notes.push_back(note);
-  const Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
+  Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
+  trajectory.scene.photo = photo;
   writeFileAtomically(options.outputDir / "trajectory.json",
                       io::trajectoryToJson(trajectory, record).dump() + "\n");
   {
@@ -191,6 +198,12 @@ AnimateResult runAnimate(const AnimateOptions& options,
     renderOptions.height = std::max(1, static_cast<int>(std::lround(scene.height * k)));
   }
   renderOptions.fps = scene.fps;
+  // The MP4 is encoded from memory while the frames render (raw pixels piped to ffmpeg),
+  // through a temporary file renamed when complete (render/sequence.h).
+  // An incomplete run gets its frames and no video: the previous video stays (see INCOMPLETE).
+  renderOptions.png = options.frames || !record.complete;
+  const bool encode = canEncode && record.complete;
+  if (encode) renderOptions.video = options.outputDir / "animation.mp4";
   const SequenceResult frames =
       renderSequence(trajectory, renderOptions, options.outputDir, [&](int done, int total) {
         if (progress) progress(done, total);
@@ -199,24 +212,17 @@ AnimateResult runAnimate(const AnimateOptions& options,
   {
     std::ostringstream os;
     os << frames.frames << " frames " << frames.width << "x" << frames.height << " ("
-       << options.backend << ")";
+       << options.backend << (options.frames ? "" : ", no frame files") << ")";
     report({"render", since(renderStart), os.str()});
   }
-
-  if (options.video && !record.complete) {
+  if (options.video && !record.complete)
     report(
         {"video", 0.0, "skipped: the run is incomplete (see " + incompleteMarker.string() + ")"});
-  } else if (options.video) {
-    const auto videoStart = Clock::now();
-    const std::filesystem::path video = options.outputDir / "animation.mp4";
-    if (!ffmpegAvailable()) {
-      report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
-    } else {
-      const VideoStatus status = encodeVideo(options.outputDir, frames.fps, video);
-      if (!status) throw std::runtime_error("video: " + status.message);
-      result.video = video;
-      report({"video", since(videoStart), video.string()});
-    }
+  else if (options.video && !encode)
+    report({"video", 0.0, "skipped: ffmpeg is not installed (frames are in the folder)"});
+  if (encode) {
+    result.video = frames.video;
+    report({"video", frames.videoSeconds, frames.video.string() + " (encoded while rendering)"});
   }
   return result;
 }
