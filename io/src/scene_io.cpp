@@ -306,9 +306,17 @@ void readSettings(const JsonView& root, SceneDef& scene,
 
 RodKeys readRodProperties(const JsonView& v, RodDef& rod,
                           std::initializer_list<std::string_view> extraKeys) {
-  std::vector<std::string_view> known = {
-      "name",  "material", "rest",  "left_end", "initial_velocity", "initial_angular_velocity",
-      "color", "width",    "paint", "order"};
+  std::vector<std::string_view> known = {"name",
+                                         "material",
+                                         "rest",
+                                         "left_end",
+                                         "initial_velocity",
+                                         "initial_angular_velocity",
+                                         "color",
+                                         "width",
+                                         "paint",
+                                         "order",
+                                         "group"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   v.requireKeys(known);
   RodKeys given;
@@ -359,6 +367,7 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
   }
   if (const auto p = v.find("paint")) rod.paint = detail::parsePaint(*p);
   if (const auto o = v.find("order")) rod.order = detail::orderOf(*o);
+  if (const auto g = v.find("group")) rod.collisionGroup = g->string();  // contact: DESIGN.md 6
   return given;
 }
 
@@ -458,11 +467,15 @@ void readInteractions(const JsonView& root, SceneDef& scene) {
   if (const auto os = root.find("obstacles"))
     for (const JsonView& o : os->elements()) scene.obstacles.push_back(detail::parseObstacle(o));
   if (const auto c = root.find("contact")) {
-    c->requireKeys({"radius", "margin", "self", "rods", "friction"});
+    c->requireKeys({"radius", "margin", "self", "rods", "friction", "restitution"});
     ContactOptions& opt = scene.contact;
     if (const auto r = c->find("radius")) opt.radius = r->nonNegativeNumber();
     if (const auto m = c->find("margin")) opt.margin = m->positiveNumber();
     if (const auto f = c->find("friction")) opt.rodFriction = f->nonNegativeNumber();
+    if (const auto e = c->find("restitution")) {
+      opt.restitution = e->nonNegativeNumber();
+      if (opt.restitution > 1.0) e->fail("expected a restitution in [0, 1]");
+    }
     opt.selfContact = c->boolean("self", false);
     opt.rodContact = c->boolean("rods", false);
     if (const std::string why = opt.validate(); !why.empty()) c->fail(why);
@@ -554,6 +567,7 @@ json sceneToJson(const SceneDef& scene) {
     if (rod.width > 0.0) r["width"] = rod.width;
     if (rod.paint) r["paint"] = detail::paintToJson(*rod.paint);
     if (rod.order) r["order"] = *rod.order;
+    if (!rod.collisionGroup.empty()) r["group"] = rod.collisionGroup;
     rods.push_back(std::move(r));
   }
   out["rods"] = std::move(rods);
@@ -621,12 +635,10 @@ json sceneToJson(const SceneDef& scene) {
   const ContactOptions& c = scene.contact;
   const ContactOptions defaults;
   if (c.radius != defaults.radius || c.margin != defaults.margin || c.selfContact || c.rodContact ||
-      c.rodFriction != defaults.rodFriction)
-    out["contact"] = {{"radius", c.radius},
-                      {"margin", c.margin},
-                      {"self", c.selfContact},
-                      {"rods", c.rodContact},
-                      {"friction", c.rodFriction}};
+      c.rodFriction != defaults.rodFriction || c.restitution != defaults.restitution)
+    out["contact"] = {{"radius", c.radius},        {"margin", c.margin},
+                      {"self", c.selfContact},     {"rods", c.rodContact},
+                      {"friction", c.rodFriction}, {"restitution", c.restitution}};
   json render = json::object();
   if (scene.render.background) render["background"] = *scene.render.background;
   if (!scene.render.style.empty()) {

@@ -11,6 +11,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "superclothoid/physics/broad_phase.h"
+
 namespace sc::physics {
 using namespace sc::geometry;
 
@@ -27,6 +29,9 @@ std::string ContactOptions::validate() const {
   if (!nonNegative(constraintCorrection)) return "constraintCorrection must be >= 0";
   if (projectionIterations < 0) return "projectionIterations must be >= 0";
   if (!nonNegative(rodFriction)) return "friction between rods must be >= 0";
+  if (!(restitution >= 0.0 && restitution <= 1.0)) return "restitution must be in [0, 1]";
+  if (!positive(maxAcceptedResidual)) return "maxAcceptedResidual must be > 0 (m/s)";
+  if (!positive(solver.maxGaussSeidelWork)) return "the solver's work bound must be > 0";
   if (solver.maxNewtonIterations < 0 || solver.maxGaussSeidelSweeps < 0)
     return "solver iteration caps must be >= 0";
   if (!positive(solver.tolerance) || !positive(solver.gaussSeidelTolerance))
@@ -77,6 +82,7 @@ struct Contact {
   double s = 0.0;
   std::optional<std::size_t> otherRod;  // rod-rod contact: the normal points from other to rod
   double otherS = 0.0;
+  int obstacle = -1;  // obstacle contact: its index
   Vec2 normal{0.0, 1.0};
   double gap = 0.0;  // m, minus the rod radius
   double friction = 0.0;
@@ -99,6 +105,63 @@ std::vector<double> candidateAbscissae(const AngleBasisCurve& curve, const Conta
   }
   s.back() = curve.length();
   return s;
+}
+
+// A rod's candidates now and after the step, their largest spacing, and the box of both
+// (the chords between candidates lie in it; the curve within the sag tolerance of them).
+struct RodSamples {
+  std::vector<double> s;
+  std::vector<Vec2> now, next;
+  double spacing = 0.0;
+  BoundingBox box;
+};
+
+RodSamples samplesOf(const AngleBasisCurve& now, const AngleBasisCurve& next,
+                     const ContactOptions& opt) {
+  RodSamples r;
+  r.s = candidateAbscissae(now, opt);
+  r.now.resize(r.s.size());
+  r.next.resize(r.s.size());
+  for (std::size_t j = 0; j < r.s.size(); ++j) {
+    r.now[j] = now.position(r.s[j]);
+    r.next[j] = next.position(r.s[j]);
+  }
+  for (std::size_t j = 1; j < r.s.size(); ++j) r.spacing = std::max(r.spacing, r.s[j] - r.s[j - 1]);
+  r.box = BoundingBox{r.now[0], r.now[0]};
+  for (std::size_t j = 0; j < r.s.size(); ++j) r.box.extend(r.now[j]), r.box.extend(r.next[j]);
+  const Vec2 pad = Vec2::Constant(opt.sagTolerance);
+  r.box.min -= pad;
+  r.box.max += pad;
+  return r;
+}
+
+// A lower bound of the gap between any point of `box` and the obstacle.
+double boxGapLowerBound(const BoundingBox& box, const Obstacle& o) {
+  switch (o.kind) {
+    case Obstacle::Kind::HalfPlane: {
+      double g = 1e300;
+      for (const Vec2& c :
+           {box.min, box.max, Vec2(box.min.x(), box.max.y()), Vec2(box.max.x(), box.min.y())})
+        g = std::min(g, obstacleGap(o, c, nullptr));
+      return g;
+    }
+    case Obstacle::Kind::Circle: {
+      const Vec2 nearest = o.a.cwiseMax(box.min).cwiseMin(box.max);
+      return (nearest - o.a).norm() - o.radius;
+    }
+    case Obstacle::Kind::Segment: {
+      const Vec2 lo = o.a.cwiseMin(o.b), hi = o.a.cwiseMax(o.b);
+      const Vec2 d = (lo - box.max).cwiseMax(box.min - hi).cwiseMax(Vec2::Zero());
+      return d.norm();
+    }
+  }
+  return 0.0;
+}
+
+bool insideAny(const std::vector<std::pair<double, double>>& intervals, double s) {
+  for (const auto& [a, b] : intervals)
+    if (s >= a && s <= b) return true;
+  return false;
 }
 
 // Golden-section search of the minimum gap on [lo, hi].
@@ -126,20 +189,22 @@ double nearestAbscissa(const AngleBasisCurve& curve, const Obstacle& o, double l
   return 0.5 * (a + b);
 }
 
+// `inside` (per obstacle): the abscissa intervals of this rod that ignore the obstacle.
 void detectObstacleContacts(std::size_t rodIndex, const AngleBasisCurve& now,
-                            const AngleBasisCurve& predicted,
-                            const std::vector<Obstacle>& obstacles, const ContactOptions& opt,
-                            std::vector<Contact>& out) {
+                            const RodSamples& samples, const std::vector<Obstacle>& obstacles,
+                            const std::vector<std::pair<double, double>>* inside,
+                            const ContactOptions& opt, std::vector<Contact>& out) {
   if (obstacles.empty()) return;
-  const std::vector<double> s = candidateAbscissae(now, opt);
-  std::vector<Vec2> pNow(s.size()), pNext(s.size());
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    pNow[j] = now.position(s[j]);
-    pNext[j] = predicted.position(s[j]);
-  }
+  const std::vector<double>& s = samples.s;
+  const std::vector<Vec2>& pNow = samples.now;
+  const std::vector<Vec2>& pNext = samples.next;
   const double reach = opt.radius + opt.margin;
   std::vector<double> g(s.size());
-  for (const Obstacle& o : obstacles) {
+  for (std::size_t oi = 0; oi < obstacles.size(); ++oi) {
+    const Obstacle& o = obstacles[oi];
+    if (boxGapLowerBound(samples.box, o) > reach + samples.spacing) continue;  // broad phase
+    const std::vector<std::pair<double, double>>* skip =
+        inside && !inside[oi].empty() ? &inside[oi] : nullptr;
     std::vector<char> taken(s.size(), 0);
     for (std::size_t j = 0; j < s.size(); ++j) {
       g[j] = obstacleGap(o, pNow[j], nullptr);
@@ -161,30 +226,22 @@ void detectObstacleContacts(std::size_t rodIndex, const AngleBasisCurve& now,
       const double tol = 0.25 * std::min(s[j + 1] - s[j], s[j] - s[j - 1]);
       std::size_t nearest = std::abs(s[j - 1] - best) < std::abs(s[j] - best) ? j - 1 : j;
       if (std::abs(s[j + 1] - best) < std::abs(s[nearest] - best)) nearest = j + 1;
-      if (std::abs(s[nearest] - best) < tol) {
-        taken[nearest] = 2;
-        extra.push_back(best);
-      } else {
-        extra.push_back(best);
-      }
+      if (std::abs(s[nearest] - best) < tol) taken[nearest] = 2;
+      extra.push_back(best);
     }
-    for (std::size_t j = 0; j < s.size(); ++j) {
-      if (taken[j] != 1) continue;
-      Contact c;
-      c.rod = rodIndex;
-      c.s = s[j];
-      c.gap = obstacleGap(o, pNow[j], &c.normal) - opt.radius;
-      c.friction = o.friction;
-      out.push_back(c);
-    }
-    for (double sx : extra) {
+    auto add = [&](double sx, const Vec2& p) {
+      if (skip && insideAny(*skip, sx)) return;
       Contact c;
       c.rod = rodIndex;
       c.s = sx;
-      c.gap = obstacleGap(o, now.position(sx), &c.normal) - opt.radius;
+      c.obstacle = static_cast<int>(oi);
+      c.gap = obstacleGap(o, p, &c.normal) - opt.radius;
       c.friction = o.friction;
       out.push_back(c);
-    }
+    };
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (taken[j] == 1) add(s[j], pNow[j]);
+    for (double sx : extra) add(sx, now.position(sx));
   }
 }
 
@@ -193,27 +250,16 @@ void detectObstacleContacts(std::size_t rodIndex, const AngleBasisCurve& now,
 // of the curve), the nearest chord per point; a contact when the gap |r_A - r_B| - 2 radius,
 // now or after the step, is below the margin. For one rod, places closer than `exclusion`
 // along the rod are neighbours, not contacts, and only s_A < s_B is kept.
-void detectRodContacts(std::size_t ia, std::size_t ib, const AngleBasisCurve& nowA,
-                       const AngleBasisCurve& nextA, const AngleBasisCurve& nowB,
-                       const AngleBasisCurve& nextB, const ContactOptions& opt,
+void detectRodContacts(std::size_t ia, std::size_t ib, const RodSamples& A, const RodSamples& B,
+                       const AngleBasisCurve& nowB, const ContactOptions& opt,
                        std::vector<Contact>& out) {
-  const std::vector<double> sa = candidateAbscissae(nowA, opt);
-  const std::vector<double> sb = ia == ib ? sa : candidateAbscissae(nowB, opt);
-  auto positions = [](const AngleBasisCurve& c, const std::vector<double>& s) {
-    std::vector<Vec2> p(s.size());
-    for (std::size_t j = 0; j < s.size(); ++j) p[j] = c.position(s[j]);
-    return p;
-  };
-  const std::vector<Vec2> pa = positions(nowA, sa), qa = positions(nextA, sa);
-  const std::vector<Vec2> pb = ia == ib ? pa : positions(nowB, sb);
-  const std::vector<Vec2> qb = ia == ib ? qa : positions(nextB, sb);
+  const std::vector<double>& sa = A.s;
+  const std::vector<double>& sb = B.s;
+  const std::vector<Vec2>&pa = A.now, &qa = A.next, &pb = B.now, &qb = B.next;
   const double reach = 2.0 * opt.radius + opt.margin;
-  double spacing = 0.0;
-  for (std::size_t j = 1; j < sb.size(); ++j) spacing = std::max(spacing, sb[j] - sb[j - 1]);
+  const double spacing = B.spacing;
   const double exclusion = std::max(3.0 * spacing, 10.0 * reach);
-  // Bounding boxes of both shapes (now and next) to skip far pairs quickly.
-  BoundingBox boxB{pb[0], pb[0]};
-  for (std::size_t k = 0; k < pb.size(); ++k) boxB.extend(pb[k]), boxB.extend(qb[k]);
+  const BoundingBox& boxB = B.box;
   for (std::size_t j = 0; j < sa.size(); ++j) {
     const Vec2& p = pa[j];
     const double far = reach + spacing;
@@ -245,6 +291,47 @@ void detectRodContacts(std::size_t ia, std::size_t ib, const AngleBasisCurve& no
     out.push_back(c);
   }
 }
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Distance between segments p0-p1 and q0-q1 (0 when they cross).
+double segmentDistance(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
+  const Vec2 d1 = p1 - p0, d2 = q1 - q0;
+  const double denom = cross2(d1, d2);
+  if (denom != 0.0) {
+    const double t = cross2(q0 - p0, d2) / denom, u = cross2(q0 - p0, d1) / denom;
+    if (t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) return 0.0;
+  }
+  auto pointSegment = [](const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+    return (p - (a + t * d)).norm();
+  };
+  return std::min({pointSegment(p0, q0, q1), pointSegment(p1, q0, q1), pointSegment(q0, p0, p1),
+                   pointSegment(q1, p0, p1)});
+}
+
+// Closest distance between the chord polylines of two rods' candidates (now).
+double polylineDistance(const RodSamples& a, const RodSamples& b) {
+  double best = 1e300;
+  for (std::size_t j = 0; j + 1 < a.now.size(); ++j)
+    for (std::size_t k = 0; k + 1 < b.now.size(); ++k)
+      best = std::min(best, segmentDistance(a.now[j], a.now[j + 1], b.now[k], b.now[k + 1]));
+  return best;
+}
+
+// Union-find over rods (islands of coupled contacts).
+struct Islands {
+  std::vector<std::size_t> parent;
+  explicit Islands(std::size_t n) : parent(n) {
+    for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  }
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void join(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
+};
 
 // X = A^-1 B with the block-diagonal A (one Cholesky factor per rod).
 Eigen::MatrixXd solveBlocks(const std::vector<RodStep>& steps, const std::vector<Eigen::Index>& off,
@@ -295,6 +382,70 @@ void ConstraintContactHook::validate(const World& world) const {
   }
   if (!(options_.radius >= 0.0) || !(options_.margin > 0.0))
     throw std::invalid_argument("contact: radius must be >= 0 and margin > 0");
+}
+
+bool ConstraintContactHook::mayTouch(std::size_t a, std::size_t b) const {
+  if (a < groups_.size() && b < groups_.size() && groups_[a] != groups_[b]) return false;
+  const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+  return !std::binary_search(drawnOverlaps_.begin(), drawnOverlaps_.end(), key);
+}
+
+// The drawn exclusions (docs/DESIGN.md, 6), from the rods as they are at the first step.
+void ConstraintContactHook::prepareExclusions(const World& world) {
+  exclusionsReady_ = true;
+  if (!options_.drawnExclusions) return;
+  const std::vector<Rod>& rods = world.rods();
+  std::vector<RodSamples> samples;
+  samples.reserve(rods.size());
+  for (const Rod& r : rods) samples.push_back(samplesOf(r.curve(), r.curve(), options_));
+  // Rods overlapping as drawn: their chords come closer than two radii (or cross).
+  if (options_.rodContact) {
+    std::vector<BoundingBox> boxes;
+    for (const RodSamples& rs : samples) {
+      BoundingBox b = rs.box;
+      b.min -= Vec2::Constant(options_.radius);
+      b.max += Vec2::Constant(options_.radius);
+      boxes.push_back(b);
+    }
+    for (const auto& [a, b] : overlappingPairs(boxes)) {
+      if (a < groups_.size() && b < groups_.size() && groups_[a] != groups_[b]) continue;
+      if (polylineDistance(samples[a], samples[b]) <= 2.0 * options_.radius)
+        drawnOverlaps_.emplace_back(a, b);
+    }
+    std::sort(drawnOverlaps_.begin(), drawnOverlaps_.end());
+  }
+  // Parts inside an obstacle: each run of candidates deeper than 0 (minus the radius) that
+  // reaches deeper than the margin, widened to the neighbouring candidates still within the
+  // margin (where the rod leaves the obstacle's surface) and one more.
+  const std::size_t no = obstacles_.size();
+  inside_.assign(rods.size() * no, {});
+  for (std::size_t i = 0; i < rods.size(); ++i) {
+    const RodSamples& rs = samples[i];
+    const std::size_t n = rs.s.size();
+    for (std::size_t o = 0; o < no; ++o) {
+      std::vector<double> g(n);
+      for (std::size_t j = 0; j < n; ++j)
+        g[j] = obstacleGap(obstacles_[o], rs.now[j], nullptr) - options_.radius;
+      for (std::size_t j = 0; j < n;) {
+        if (!(g[j] < 0.0)) {
+          ++j;
+          continue;
+        }
+        std::size_t k = j;
+        double deepest = 0.0;
+        while (k < n && g[k] < 0.0) deepest = std::min(deepest, g[k]), ++k;
+        if (deepest < -options_.margin) {
+          std::size_t lo = j, hi = k - 1;
+          while (lo > 0 && g[lo - 1] < options_.margin) --lo;
+          while (hi + 1 < n && g[hi + 1] < options_.margin) ++hi;
+          lo = lo > 0 ? lo - 1 : 0;
+          hi = std::min(hi + 1, n - 1);
+          inside_[i * no + o].emplace_back(rs.s[lo], rs.s[hi]);
+        }
+        j = k;
+      }
+    }
+  }
 }
 
 bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<RodStep>& steps,
@@ -359,23 +510,38 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
     v0 = vf + Y * Sfactor.solve(e - G * vf);
   }
 
-  // 2. Contact detection on the current shape and the shape after the constrained step.
+  // 2. Contact detection on the current shape and the shape after the constrained step:
+  // per rod its candidates (now and next) and their box; obstacles skip far boxes; rod pairs
+  // come from the broad phase over the boxes, filtered by group and the drawn exclusions.
+  if (!exclusionsReady_) prepareExclusions(world);
   std::vector<Contact> contacts;
   const bool rodPairs = options_.rodContact || options_.selfContact;
   if (!obstacles_.empty() || rodPairs) {
     std::vector<AngleBasisCurve> predicted;
+    std::vector<RodSamples> samples;
     predicted.reserve(rods.size());
+    samples.reserve(rods.size());
+    const std::size_t no = obstacles_.size();
     for (std::size_t i = 0; i < rods.size(); ++i) {
       const Eigen::VectorXd qp = predictedCoordinates(rods[i], steps[i], v0, off[i], h);
       predicted.push_back(curveAt(rods[i], qp));
-      detectObstacleContacts(i, *curves[i], predicted.back(), obstacles_, options_, contacts);
+      samples.push_back(samplesOf(*curves[i], predicted.back(), options_));
+      const std::vector<std::pair<double, double>>* inside =
+          inside_.size() == rods.size() * no && no > 0 ? &inside_[i * no] : nullptr;
+      detectObstacleContacts(i, *curves[i], samples.back(), obstacles_, inside, options_, contacts);
     }
-    for (std::size_t a = 0; a < rods.size() && rodPairs; ++a)
-      for (std::size_t b = a; b < rods.size(); ++b) {
-        if ((a == b && !options_.selfContact) || (a != b && !options_.rodContact)) continue;
-        detectRodContacts(a, b, *curves[a], predicted[a], *curves[b], predicted[b], options_,
-                          contacts);
-      }
+    if (options_.selfContact)
+      for (std::size_t a = 0; a < rods.size(); ++a)
+        detectRodContacts(a, a, samples[a], samples[a], *curves[a], options_, contacts);
+    if (options_.rodContact && rods.size() > 1) {
+      std::vector<BoundingBox> boxes;
+      boxes.reserve(rods.size());
+      const Vec2 pad = Vec2::Constant(options_.radius + options_.margin);
+      for (const RodSamples& rs : samples) boxes.push_back({rs.box.min - pad, rs.box.max + pad});
+      for (const auto& [a, b] : overlappingPairs(boxes))
+        if (mayTouch(a, b))
+          detectRodContacts(a, b, samples[a], samples[b], *curves[b], options_, contacts);
+    }
   }
   st.contacts = static_cast<int>(contacts.size());
   for (const Contact& c : contacts) {
@@ -384,57 +550,170 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
   }
 
   Eigen::VectorXd v = v0;
+  std::vector<Remembered> remember;
   if (!contacts.empty()) {
-    // 3. Contact rows (n^T J, t^T J), Delassus operator and free relative velocity.
-    const auto nc = static_cast<Eigen::Index>(contacts.size());
-    Eigen::MatrixXd Hc = Eigen::MatrixXd::Zero(2 * nc, nv);
-    Eigen::VectorXd uShift(2 * nc);
-    Eigen::VectorXd mu(nc);
-    for (Eigen::Index i = 0; i < nc; ++i) {
-      const Contact& c = contacts[static_cast<std::size_t>(i)];
-      const AngleBasisCurve::Jacobian J = curves[c.rod]->positionJacobian(c.s);
-      const Vec2 tangent = -perp(c.normal);
-      const Eigen::RowVectorXd jn = c.normal.transpose() * J;
-      const Eigen::RowVectorXd jt = tangent.transpose() * J;
-      uShift[2 * i] = scatterRow(jn, steps[c.rod], off[c.rod], Hc.row(2 * i));
-      uShift[2 * i + 1] = scatterRow(jt, steps[c.rod], off[c.rod], Hc.row(2 * i + 1));
-      if (c.otherRod) {  // relative velocity: minus the other rod's point velocity
-        const AngleBasisCurve::Jacobian JB = curves[*c.otherRod]->positionJacobian(c.otherS);
-        const Eigen::RowVectorXd bn = -(c.normal.transpose() * JB);
-        const Eigen::RowVectorXd bt = -(tangent.transpose() * JB);
-        const std::size_t ob = *c.otherRod;
-        uShift[2 * i] += scatterRow(bn, steps[ob], off[ob], Hc.row(2 * i));
-        uShift[2 * i + 1] += scatterRow(bt, steps[ob], off[ob], Hc.row(2 * i + 1));
+    // 3. Islands: rods linked by contacts between them or by constraint rows; each island's
+    // contacts are one problem (W is block-diagonal over islands).
+    Islands isl(rods.size());
+    for (const Contact& c : contacts)
+      if (c.otherRod) isl.join(c.rod, *c.otherRod);
+    for (const std::size_t k : kept)
+      if (rows[k].rodB) isl.join(rows[k].rodA, *rows[k].rodB);
+    std::vector<std::vector<std::size_t>> byIsland(rods.size());
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      byIsland[isl.find(contacts[k].rod)].push_back(k);
+    // The warm start: the force (impulse / h) of the previous solve at the same place.
+    auto warm = [&](const Contact& c, double& rn, double& rt) {
+      if (!options_.warmStart) return false;
+      const long long other = c.otherRod ? static_cast<long long>(*c.otherRod) : -1 - c.obstacle;
+      const auto lo =
+          std::lower_bound(remembered_.begin(), remembered_.end(), c.rod,
+                           [](const Remembered& m, std::size_t rod) { return m.rod < rod; });
+      const double tol = 0.5 * std::max(1e-9, rods[c.rod].length() * 1e-3);
+      double best = 1e300;
+      for (auto it = lo; it != remembered_.end() && it->rod == c.rod; ++it)
+        if (it->other == other && std::abs(it->s - c.s) < std::min(best, tol)) {
+          best = std::abs(it->s - c.s);
+          rn = it->rn * h;
+          rt = it->rt * h;
+        }
+      return best < 1e300;
+    };
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(nv);  // sum over islands of A^-1 H_c^T r
+    const Vec2 g = world.gravity();
+    for (std::size_t root = 0; root < rods.size(); ++root) {
+      const std::vector<std::size_t>& members = byIsland[root];
+      if (members.empty()) continue;
+      ++st.islands;
+      // The island's rods and their free coordinates, in local columns.
+      std::vector<std::size_t> islandRods;
+      for (std::size_t i = 0; i < rods.size(); ++i)
+        if (isl.find(i) == root && off[i + 1] > off[i]) islandRods.push_back(i);
+      std::vector<Eigen::Index> loff(rods.size(), -1);
+      Eigen::Index nl = 0;
+      for (const std::size_t i : islandRods) loff[i] = nl, nl += off[i + 1] - off[i];
+      const auto nc = static_cast<Eigen::Index>(members.size());
+      Eigen::MatrixXd Hc = Eigen::MatrixXd::Zero(2 * nc, nl);
+      Eigen::VectorXd uShift(2 * nc), mu(nc), r0(2 * nc);
+      bool anyWarm = false;
+      for (Eigen::Index ci = 0; ci < nc; ++ci) {
+        const Contact& c = contacts[members[static_cast<std::size_t>(ci)]];
+        const AngleBasisCurve::Jacobian J = curves[c.rod]->positionJacobian(c.s);
+        const Vec2 tangent = -perp(c.normal);
+        const Eigen::RowVectorXd jn = c.normal.transpose() * J;
+        const Eigen::RowVectorXd jt = tangent.transpose() * J;
+        // A rod without free coordinates (fully driven) has no columns: its rows only shift.
+        auto scatter = [&](const Eigen::RowVectorXd& grad, std::size_t rod, Eigen::Index row) {
+          if (loff[rod] < 0) return grad.dot(steps[rod].prescribedVelocityNext);
+          return scatterRow(grad, steps[rod], loff[rod], Hc.row(row));
+        };
+        uShift[2 * ci] = scatter(jn, c.rod, 2 * ci);
+        uShift[2 * ci + 1] = scatter(jt, c.rod, 2 * ci + 1);
+        double approach = jn.dot(rods[c.rod].velocities());  // u_n at the start of the step
+        if (c.otherRod) {  // relative velocity: minus the other rod's point velocity
+          const AngleBasisCurve::Jacobian JB = curves[*c.otherRod]->positionJacobian(c.otherS);
+          const Eigen::RowVectorXd bn = -(c.normal.transpose() * JB);
+          const Eigen::RowVectorXd bt = -(tangent.transpose() * JB);
+          uShift[2 * ci] += scatter(bn, *c.otherRod, 2 * ci);
+          uShift[2 * ci + 1] += scatter(bt, *c.otherRod, 2 * ci + 1);
+          approach += bn.dot(rods[*c.otherRod].velocities());
+        }
+        // u_n + g/h >= 0: an open gap may close within the step; a penetration is pushed out
+        // by a fraction of it per step. Newton's impact law for a contact that closes within
+        // the step at more than twice gravity's velocity gain per step (a resting contact
+        // does not chatter): u_n >= -e u_n(start).
+        double shift = c.gap >= 0.0 ? c.gap : options_.penetrationCorrection * c.gap;
+        shift /= h;
+        if (options_.restitution > 0.0 && approach < -2.0 * g.norm() * h &&
+            c.gap + h * approach < 0.0)
+          shift = options_.restitution * approach;
+        uShift[2 * ci] += shift;
+        mu[ci] = c.friction;
+        double rn = 0.0, rt = 0.0;
+        if (warm(c, rn, rt)) anyWarm = true, ++st.warmStarted;
+        r0[2 * ci] = rn;
+        r0[2 * ci + 1] = rt;
       }
-      // u_n + g/h >= 0: an open gap may close within the step; a penetration is pushed out
-      // by a fraction of it per step.
-      const double g = c.gap >= 0.0 ? c.gap : options_.penetrationCorrection * c.gap;
-      uShift[2 * i] += g / h;
-      mu[i] = c.friction;
+      Eigen::MatrixXd AinvHt(nl, 2 * nc);
+      for (const std::size_t i : islandRods) {
+        const Eigen::Index nf = off[i + 1] - off[i];
+        AinvHt.middleRows(loff[i], nf) =
+            steps[i].factor.solve(Hc.middleCols(loff[i], nf).transpose());
+      }
+      Eigen::MatrixXd PHt = AinvHt;
+      if (nb > 0) {
+        Eigen::MatrixXd Gl(nb, nl), Yl(nl, nb);
+        for (const std::size_t i : islandRods) {
+          const Eigen::Index nf = off[i + 1] - off[i];
+          Gl.middleCols(loff[i], nf) = G.middleCols(off[i], nf);
+          Yl.middleRows(loff[i], nf) = Y.middleRows(off[i], nf);
+        }
+        PHt -= Yl * Sfactor.solve(Gl * AinvHt);
+      }
+      Eigen::MatrixXd W = Hc * PHt;
+      W = 0.5 * (W + W.transpose()).eval();
+      // Redundant contacts (a rod lying flat, several candidates at a ball's bottom) make W
+      // singular and the impulses non-unique; a tiny compliance makes them unique and keeps
+      // the Newton Jacobian invertible. It changes u by compliance * r: ~1e-9 of the velocities.
+      const double wMax = W.size() ? W.diagonal().maxCoeff() : 0.0;
+      if (options_.compliance > 0.0)
+        W.diagonal().array() += options_.compliance * (wMax > 0.0 ? wMax : 1.0);
+      Eigen::VectorXd v0l(nl);
+      for (const std::size_t i : islandRods)
+        v0l.segment(loff[i], off[i + 1] - off[i]) = v0.segment(off[i], off[i + 1] - off[i]);
+      const Eigen::VectorXd uFree = Hc * v0l + uShift;
+      // 4. Exact Coulomb friction.
+      const ContactSolution sol =
+          solveFrictionalContact(W, uFree, mu, options_.solver, anyWarm ? &r0 : nullptr);
+      st.iterations += sol.newtonIterations + sol.gaussSeidelSweeps;
+      st.residual = std::max(st.residual, std::isfinite(sol.residual) ? sol.residual : 1e300);
+      st.fellBack = st.fellBack || sol.fellBack;
+      if (st.solver != ContactSolver::GaussSeidel) st.solver = sol.solver;
+      st.converged = st.converged && sol.converged;
+      const bool finite = sol.impulses.allFinite() && std::isfinite(sol.residual);
+      if (!finite || (!sol.converged && sol.residual > options_.maxAcceptedResidual)) {
+        if (why) {
+          std::ostringstream os;
+          os << "the contact solve of " << nc << " contact" << (nc == 1 ? "" : "s") << " on rod";
+          os << (islandRods.size() == 1 ? " " : "s ");
+          for (std::size_t k = 0; k < islandRods.size() && k < 6; ++k)
+            os << (k ? ", '" : "'") << rods[islandRods[k]].name() << "'";
+          if (islandRods.size() > 6) os << " and " << islandRods.size() - 6 << " more";
+          if (!finite) {
+            os << " produced non-finite impulses";
+          } else {
+            os << " did not converge: residual " << sol.residual << " m/s after "
+               << sol.newtonIterations << " Newton iterations and " << sol.gaussSeidelSweeps
+               << " Gauss-Seidel sweeps";
+          }
+          *why = os.str();
+        }
+        ++stats_.rejected;
+        if (external_) ++external_->rejected;
+        return false;
+      }
+      const Eigen::VectorXd xl = AinvHt * sol.impulses;
+      for (const std::size_t i : islandRods)
+        x.segment(off[i], off[i + 1] - off[i]) += xl.segment(loff[i], off[i + 1] - off[i]);
+      for (Eigen::Index ci = 0; ci < nc; ++ci) {
+        const Contact& c = contacts[members[static_cast<std::size_t>(ci)]];
+        const long long other = c.otherRod ? static_cast<long long>(*c.otherRod) : -1 - c.obstacle;
+        remember.push_back(
+            {c.rod, other, c.s, sol.impulses[2 * ci] / h, sol.impulses[2 * ci + 1] / h});
+      }
     }
-    Eigen::MatrixXd PHt = solveBlocks(steps, off, Hc.transpose());
-    if (nb > 0) PHt -= Y * Sfactor.solve(G * PHt);
-    Eigen::MatrixXd W = Hc * PHt;
-    W = 0.5 * (W + W.transpose()).eval();
-    // Redundant contacts (a rod lying flat, several candidates at a ball's bottom) make W
-    // singular and the impulses non-unique; a tiny compliance makes them unique and keeps the
-    // Newton Jacobian invertible. It changes u by compliance * r: ~1e-9 of the velocities.
-    if (options_.compliance > 0.0 && nc > 0)
-      W.diagonal().array() += options_.compliance * W.diagonal().maxCoeff();
-    const Eigen::VectorXd uFree = Hc * v0 + uShift;
-    // 4. Exact Coulomb friction.
-    const ContactSolution sol = solveFrictionalContact(W, uFree, mu, options_.solver);
-    st.solver = sol.solver;
-    st.iterations = sol.newtonIterations + sol.gaussSeidelSweeps;
-    st.residual = sol.residual;
-    st.fellBack = sol.fellBack;
-    st.converged = sol.converged;
-    if (!sol.impulses.allFinite()) {
-      if (why) *why = "the contact solver produced non-finite impulses";
-      return false;
-    }
-    v = v0 + PHt * sol.impulses;
+    v = v0 + x;
+    if (nb > 0) v -= Y * Sfactor.solve(G * x);
   }
+  if (!v.allFinite()) {
+    if (why) *why = "the constrained velocities are not finite";
+    ++stats_.rejected;
+    if (external_) ++external_->rejected;
+    return false;
+  }
+  std::sort(remember.begin(), remember.end(),
+            [](const Remembered& a, const Remembered& b) { return a.rod < b.rod; });
+  remembered_ = std::move(remember);
 
   // 5. Project the predicted positions onto C = 0 (chord Newton with the step's S).
   if (nb > 0) {

@@ -182,7 +182,8 @@ double alartCurnierResidual(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFr
 
 ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                                        const Eigen::VectorXd& friction,
-                                       const ContactSolverOptions& options) {
+                                       const ContactSolverOptions& options,
+                                       const Eigen::VectorXd* initial) {
   ContactSolution sol;
   const Eigen::Index n = uFree.size();
   sol.impulses = Eigen::VectorXd::Zero(n);
@@ -192,10 +193,29 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
   }
   const Eigen::VectorXd rho = rhoOf(W);
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+  bool warm = false;
+  if (initial && initial->size() == n && initial->allFinite()) {
+    // The warm start, projected onto the cones; kept only when it beats r = 0.
+    Eigen::VectorXd w = *initial;
+    for (Eigen::Index i = 0; i < n / 2; ++i) {
+      w[2 * i] = std::max(0.0, w[2 * i]);
+      w[2 * i + 1] = std::clamp(w[2 * i + 1], -friction[i] * w[2 * i], friction[i] * w[2 * i]);
+    }
+    if (alartCurnierResidual(W, uFree, friction, w) < alartCurnierResidual(W, uFree, friction, r)) {
+      r = w;
+      warm = true;
+    }
+  }
   double residual = 0.0;
   bool stalled = false;
   sol.solver = ContactSolver::Newton;
   sol.newtonIterations = newton(W, uFree, friction, rho, options, r, residual, stalled);
+  if (stalled && warm) {
+    // A warm start can hold a stale active set that Newton's line search cannot leave: once
+    // more from zero (the cold solve) before the fallback.
+    r.setZero();
+    sol.newtonIterations += newton(W, uFree, friction, rho, options, r, residual, stalled);
+  }
   if (!stalled) {
     sol.impulses = r;
     sol.residual = residual;
@@ -211,8 +231,11 @@ ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::Ve
     r[2 * i + 1] = std::clamp(r[2 * i + 1], -friction[i] * r[2 * i], friction[i] * r[2 * i]);
     if (!std::isfinite(r[2 * i]) || !std::isfinite(r[2 * i + 1])) r[2 * i] = r[2 * i + 1] = 0.0;
   }
-  sol.gaussSeidelSweeps += gaussSeidel(W, uFree, friction, options.maxGaussSeidelSweeps,
-                                       options.gaussSeidelTolerance, r);
+  // The sweep cap bounded by the work budget (each sweep costs ~ (2 nc)^2 multiply-adds).
+  const double perSweep = 4.0 * static_cast<double>(nc) * static_cast<double>(nc);
+  const int sweeps = static_cast<int>(std::min<double>(
+      options.maxGaussSeidelSweeps, std::max(20.0, options.maxGaussSeidelWork / perSweep)));
+  sol.gaussSeidelSweeps += gaussSeidel(W, uFree, friction, sweeps, options.gaussSeidelTolerance, r);
   residual = alartCurnierResidual(W, uFree, friction, r);
   // A Newton polish from the Gauss-Seidel point often finds the exact active set.
   Eigen::VectorXd polished = r;

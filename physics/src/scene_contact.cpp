@@ -106,6 +106,15 @@ std::shared_ptr<ConstraintContactHook> installConstraintsAndContact(World& world
         scene.ground->y, scene.ground->friction,
         scene.ground->normal ? Vec2(scene.ground->normal->normalized()) : Vec2(0.0, 1.0)));
   for (const Obstacle& o : scene.obstacles) hook->addObstacle(o);
+  // Collision groups by name, numbered in order of appearance (docs/DESIGN.md, 6).
+  std::vector<std::string> names;
+  std::vector<int> groups;
+  for (const RodDef& r : scene.rods) {
+    const auto it = std::find(names.begin(), names.end(), r.collisionGroup);
+    groups.push_back(static_cast<int>(it - names.begin()));
+    if (it == names.end()) names.push_back(r.collisionGroup);
+  }
+  if (names.size() > 1) hook->setCollisionGroups(std::move(groups));
   if (hook->constraints().empty() && hook->obstacles().empty() && !hook->options().selfContact &&
       !hook->options().rodContact)
     return nullptr;

@@ -237,6 +237,8 @@ class StrokeRodBuilder {
       if (!given.width && stroke.width) rod.width = *stroke.width;
       rod.paint = stroke.paint;
       rod.order = stroke.order;
+      // Contact: rods of one SVG layer collide with each other only (docs/DESIGN.md, 6).
+      if (!spec.has("group")) rod.collisionGroup = stroke.origin.layer;
       if (loop) {
         EndSpec free;
         free.end.mode = EndMode::Free;

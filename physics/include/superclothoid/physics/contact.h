@@ -21,11 +21,18 @@
 //      a projected Gauss-Seidel with exact 2D local solves takes over (reported);
 //   5. sets v+ = v0 + P H_c^T r and projects the predicted positions q + h v+ back onto the
 //      position constraints (chord Newton with the same S).
-// Contacts are inelastic (no restitution): a ball bounces by its own elasticity.
+// Who touches whom (docs/DESIGN.md, 6): rods collide with rods of their collision group only;
+// two rods that overlap as drawn (at the first step) never touch each other; the parts of a
+// rod that start inside an obstacle ignore it. A broad phase (broad_phase.h) over the rods'
+// boxes picks the candidate pairs; contacts split into islands (rods linked by contacts or
+// constraints) solved apart; impulses are warm-started from the previous step. Newton's
+// impact law (restitution e) applies to contacts that close within the step; e = 0 is
+// inelastic.
 
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +49,9 @@ struct ContactSolverOptions {
   double tolerance = 1e-12;  // m/s: converged when max_i |Phi_i| / rho_i <= tolerance
   int maxGaussSeidelSweeps = 5000;
   double gaussSeidelTolerance = 1e-10;  // m/s, the fallback's acceptance
+  // Bound on the fallback's work: sweeps x (2 contacts)^2 <= this (multiply-adds), so that a
+  // large island costs at most ~0.1 s per solve; at least 20 sweeps always run.
+  double maxGaussSeidelWork = 2e8;
 };
 
 enum class ContactSolver { None, Newton, GaussSeidel };
@@ -59,9 +69,12 @@ struct ContactSolution {
 
 // Solve with Alart-Curnier Newton, then projected Gauss-Seidel if Newton stalls. `friction`
 // has one mu per contact. W must be symmetric positive semi-definite.
+// `initial` (optional, same size as uFree): the warm start, projected onto the cones; the
+// solve starts from zero when it is worse than zero.
 ContactSolution solveFrictionalContact(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                                        const Eigen::VectorXd& friction,
-                                       const ContactSolverOptions& options = {});
+                                       const ContactSolverOptions& options = {},
+                                       const Eigen::VectorXd* initial = nullptr);
 // The Alart-Curnier residual max_i |Phi_i(r)| / rho_i of any r (rho_i = 1 / W_ii).
 double alartCurnierResidual(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                             const Eigen::VectorXd& friction, const Eigen::VectorXd& r);
@@ -79,6 +92,16 @@ struct ContactOptions {
   bool selfContact = false;            // contact between distant parts of one rod
   bool rodContact = false;             // contact between different rods
   double rodFriction = 0.0;            // mu between rods
+  // Newton's impact law: a contact whose gap closes within the step leaves with normal
+  // velocity >= -e x its approach velocity (docs/DESIGN.md, 6). 0: inelastic.
+  double restitution = 0.0;
+  // The drawing decides (docs/DESIGN.md, 6): rods that overlap at the first step never touch
+  // each other, and the parts of a rod inside an obstacle at the first step ignore it.
+  bool drawnExclusions = true;
+  // An unconverged solve whose residual exceeds this (m/s), or is not finite, fails the step
+  // (the driver retries with a smaller step); below it the solve is accepted and counted.
+  double maxAcceptedResidual = 1e-4;
+  bool warmStart = true;  // start each solve from the impulses of the previous step
   ContactSolverOptions solver;
 
   // Empty when valid, else the first problem, naming the field.
@@ -92,6 +115,8 @@ struct ContactStepStats {
   int contacts = 0;
   int constraintRows = 0;
   ContactSolver solver = ContactSolver::None;
+  int islands = 0;        // independent contact problems solved
+  int warmStarted = 0;    // contacts that started from the previous step's impulse
   int iterations = 0;     // Newton iterations + Gauss-Seidel sweeps
   double residual = 0.0;  // m/s, Alart-Curnier
   bool fellBack = false;
@@ -110,6 +135,7 @@ struct ContactStatsSink {
   long long unconverged = 0;
   long long newtonIterations = 0;
   long long gaussSeidelSweeps = 0;
+  long long rejected = 0;  // hook invocations that failed the step (residual, non-finite)
   int maxContacts = 0;
   double maxResidual = 0.0;
   double maxConstraintError = 0.0;
@@ -132,6 +158,15 @@ class ConstraintContactHook : public StepHook {
   const ContactStatsSink& stats() const { return stats_; }
   ContactStatsSink& stats() { return stats_; }
   void setExternalSink(ContactStatsSink* sink) { external_ = sink; }
+  // Collision group per rod (rods collide with rods of the same group); empty: one group.
+  void setCollisionGroups(std::vector<int> groups) { groups_ = std::move(groups); }
+  const std::vector<int>& collisionGroups() const { return groups_; }
+  // Whether rods a and b may touch (groups, and the drawn overlaps once the first step ran).
+  bool mayTouch(std::size_t a, std::size_t b) const;
+  // The rod pairs that overlapped as drawn and never touch (set at the first step).
+  const std::vector<std::pair<std::size_t, std::size_t>>& drawnOverlaps() const {
+    return drawnOverlaps_;
+  }
 
   // Throws std::invalid_argument for bad constraints or obstacles.
   void validate(const World& world) const;
@@ -145,6 +180,20 @@ class ConstraintContactHook : public StepHook {
   std::vector<Obstacle> obstacles_;
   ContactStatsSink stats_;
   ContactStatsSink* external_ = nullptr;
+  std::vector<int> groups_;
+  // Drawn exclusions, found at the first step (docs/DESIGN.md, 6).
+  bool exclusionsReady_ = false;
+  std::vector<std::pair<std::size_t, std::size_t>> drawnOverlaps_;  // sorted
+  // Per rod and obstacle (rod * obstacles + o): abscissa intervals inside it as drawn.
+  std::vector<std::vector<std::pair<double, double>>> inside_;
+  void prepareExclusions(const World& world);
+  // Warm start: the impulses of the last accepted step, per contact key.
+  struct Remembered {
+    std::size_t rod = 0;
+    long long other = 0;  // obstacle o: -1 - o; rod b: b
+    double s = 0.0, rn = 0.0, rt = 0.0;
+  };
+  std::vector<Remembered> remembered_;
 };
 
 // Max |C| over a set of constraints at the world's current state (m, rad, 1/m).

@@ -65,6 +65,8 @@ struct RodDef {
   double width = 0.0;                   // px, 0 = unset
   std::optional<Paint> paint;           // render hint: the drawn element's look
   std::optional<int> order;             // render hint: z order among the drawing's shapes
+  // Contact: rods collide only with rods of the same group (docs/DESIGN.md, 6); "" is a group.
+  std::string collisionGroup;
 };
 
 // An abscissa on a rod: metres, or the rod's end (resolved against its length).
