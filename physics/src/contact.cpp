@@ -30,7 +30,7 @@ std::string ContactOptions::validate() const {
   if (projectionIterations < 0) return "projectionIterations must be >= 0";
   if (!nonNegative(rodFriction)) return "friction between rods must be >= 0";
   if (!(restitution >= 0.0 && restitution <= 1.0)) return "restitution must be in [0, 1]";
-  if (!positive(maxAcceptedResidual)) return "maxAcceptedResidual must be > 0 (m/s)";
+  if (!nonNegative(maxAcceptedResidual)) return "maxAcceptedResidual must be >= 0 (m/s)";
   if (!positive(solver.maxGaussSeidelWork)) return "the solver's work bound must be > 0";
   if (solver.maxNewtonIterations < 0 || solver.maxGaussSeidelSweeps < 0)
     return "solver iteration caps must be >= 0";
@@ -671,7 +671,8 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       if (st.solver != ContactSolver::GaussSeidel) st.solver = sol.solver;
       st.converged = st.converged && sol.converged;
       const bool finite = sol.impulses.allFinite() && std::isfinite(sol.residual);
-      if (!finite || (!sol.converged && sol.residual > options_.maxAcceptedResidual)) {
+      if (!finite || (!sol.converged && options_.maxAcceptedResidual > 0.0 &&
+                      sol.residual > options_.maxAcceptedResidual)) {
         if (why) {
           std::ostringstream os;
           os << "the contact solve of " << nc << " contact" << (nc == 1 ? "" : "s") << " on rod";

@@ -227,8 +227,8 @@ TEST(Restitution, DroppedRodReboundsToESquaredH) {
   }
 }
 
-// A contact solve that cannot converge within its caps and above the accepted residual
-// fails the step with a reason naming the rods and what did not converge.
+// With a residual bound set, a contact solve that cannot converge within its caps fails the
+// step with a reason naming the rods and what did not converge.
 TEST(BoundedContact, UnconvergedSolveFailsWithAClearReason) {
   Scene s;
   s.world.addRod(Rod("bar", RodModel::SuperClothoid,

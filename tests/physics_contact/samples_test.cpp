@@ -52,6 +52,30 @@ TEST_P(ContactSample, RunsWithoutPenetrationOrDrift) {
       world.stats().steps, world.stats().cpuSeconds);
 }
 
+// hair_on_table does what its comment says: the strand lands on the table top and friction
+// holds it there: at 3 s the half of it from its free end is still on the top (x in
+// [0, 0.45] m, y in [0.35, 0.40] m) and it has stopped (< 1 mm/s).
+TEST(ContactSampleStory, HairStaysOnTheTable) {
+  const std::filesystem::path file =
+      std::filesystem::path(SUPERCLOTHOID_SOURCE_DIR) / "samples" / "hair_on_table" / "scene.json";
+  const SceneDef scene = io::loadScene(file);
+  World world = buildWorld(scene);
+  const auto hook = installConstraintsAndContact(world, scene);
+  ASSERT_TRUE(hook);
+  world.options().maxStep = scene.dt;
+  world.options().adaptive = scene.adaptive;
+  world.advanceTo(scene.duration);
+  const Rod& hair = world.rod(0);
+  for (int j = 0; j <= 50; ++j) {  // its first half lies on the top (it is wavy: up to 5 cm)
+    const Vec2 p = hair.position(0.5 * hair.length() * j / 50.0);
+    EXPECT_GE(p.x(), 0.0);
+    EXPECT_LE(p.x(), 0.45);
+    EXPECT_GE(p.y(), 0.35);
+    EXPECT_LE(p.y(), 0.40);
+  }
+  EXPECT_LT(test::pointVelocity(hair, 0.0).norm(), 1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(Samples, ContactSample,
                          ::testing::Values(SampleCase{"ball/scene.json", 1.5},
                                            SampleCase{"ball/slippery.json", 1.0},

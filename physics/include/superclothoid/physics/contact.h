@@ -98,9 +98,11 @@ struct ContactOptions {
   // The drawing decides (docs/DESIGN.md, 6): rods that overlap at the first step never touch
   // each other, and the parts of a rod inside an obstacle at the first step ignore it.
   bool drawnExclusions = true;
-  // An unconverged solve whose residual exceeds this (m/s), or is not finite, fails the step
-  // (the driver retries with a smaller step); below it the solve is accepted and counted.
-  double maxAcceptedResidual = 1e-4;
+  // An unconverged solve is accepted and counted (ContactStatsSink::unconverged); one with
+  // non-finite impulses, or (when this is > 0) a residual above it (m/s), fails the step (the
+  // driver retries with a smaller step). 0: no residual bound (a penetration correction of
+  // g/h that a clamp prevents grows as h shrinks, so an absolute bound can fail every retry).
+  double maxAcceptedResidual = 0.0;
   bool warmStart = true;  // start each solve from the impulses of the previous step
   ContactSolverOptions solver;
 
