@@ -16,6 +16,9 @@
 namespace sc::physics {
 using namespace sc::geometry;
 
+// The exact solution of one contact's 2D problem u = W r + q (contact_solver.cpp).
+Eigen::Vector2d localContactSolve(const Eigen::Matrix2d& W, const Eigen::Vector2d& q, double mu);
+
 std::string ContactOptions::validate() const {
   auto nonNegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
@@ -320,6 +323,12 @@ double polylineDistance(const RodSamples& a, const RodSamples& b) {
   return best;
 }
 
+// Islands with more contacts than this (and no bilateral constraints) are solved by the
+// matrix-free Gauss-Seidel: Newton's dense O(contacts^3) step would dominate the run. Below
+// it Newton wins: Gauss-Seidel converges slowly on redundant contacts (a rod lying flat on
+// the ground with 73 contacts needs thousands of sweeps where Newton needs a few steps).
+constexpr Eigen::Index kDenseContacts = 160;
+
 // Union-find over rods (islands of coupled contacts).
 struct Islands {
   std::vector<std::size_t> parent;
@@ -360,6 +369,71 @@ double scatterRow(const Eigen::RowVectorXd& grad, const RodStep& step, Eigen::In
     }
   }
   return prescribed;
+}
+
+// Projected Gauss-Seidel without the Delassus matrix, for large islands without bilateral
+// constraints (docs/DESIGN.md, 6): per contact the rows h = [n^T; t^T] J over its one or two
+// rods and the columns A^-1 h^T; a local exact solve per contact updates the rods' velocities
+// v += A^-1 h^T dr, so a sweep costs O(contacts x coordinates per rod) instead of
+// O(contacts^2), and Newton's O(contacts^3) never runs. Returns the residual (m/s, the
+// Alart-Curnier measure of solveFrictionalContact) and the sweeps done.
+struct SparseContact {
+  struct Side {
+    Eigen::Index offset = 0;  // into the island's local velocity
+    Eigen::MatrixXd rows;     // 2 x nf: n^T J, t^T J over the rod's free coordinates
+    Eigen::MatrixXd cols;     // nf x 2: A^-1 rows^T
+  };
+  std::vector<Side> sides;
+  Eigen::Matrix2d W = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+  double mu = 0.0;
+};
+
+Eigen::Vector2d sparseVelocity(const SparseContact& c, const Eigen::VectorXd& v) {
+  Eigen::Vector2d u = c.shift;
+  for (const SparseContact::Side& side : c.sides)
+    u += side.rows * v.segment(side.offset, side.rows.cols());
+  return u;
+}
+
+double sparseResidual(const std::vector<SparseContact>& cs, const Eigen::VectorXd& v,
+                      const Eigen::VectorXd& r) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const Eigen::Vector2d u = sparseVelocity(cs[i], v);
+    const double d = std::max(cs[i].W(0, 0), cs[i].W(1, 1));
+    const double rho = d > 0.0 ? 1.0 / d : 1.0;
+    const double rn = r[2 * static_cast<Eigen::Index>(i)],
+                 rt = r[2 * static_cast<Eigen::Index>(i) + 1];
+    const double zn = rn - rho * u[0], zt = rt - rho * u[1];
+    const double bound = cs[i].mu * std::max(0.0, zn);
+    worst = std::max({worst, std::abs(rn - std::max(0.0, zn)) / rho,
+                      std::abs(rt - std::clamp(zt, -bound, bound)) / rho});
+  }
+  return worst;
+}
+
+int sparseGaussSeidel(const std::vector<SparseContact>& cs, int sweeps, double tolerance,
+                      Eigen::VectorXd& v, Eigen::VectorXd& r, double& residual) {
+  int done = 0;
+  residual = sparseResidual(cs, v, r);
+  // The residual costs about one sweep: checked every 10 sweeps.
+  for (; done < sweeps && residual > tolerance; ++done) {
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const auto k = 2 * static_cast<Eigen::Index>(i);
+      const SparseContact& c = cs[i];
+      const Eigen::Vector2d ri = r.segment<2>(k);
+      const Eigen::Vector2d q = sparseVelocity(c, v) - c.W * ri;
+      const Eigen::Vector2d rn = localContactSolve(c.W, q, c.mu);
+      const Eigen::Vector2d d = rn - ri;
+      if (d[0] == 0.0 && d[1] == 0.0) continue;
+      for (const SparseContact::Side& side : c.sides)
+        v.segment(side.offset, side.cols.rows()) += side.cols * d;
+      r.segment<2>(k) = rn;
+    }
+    if (done % 10 == 9 || done + 1 == sweeps) residual = sparseResidual(cs, v, r);
+  }
+  return done;
 }
 
 }  // namespace
@@ -634,43 +708,99 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         r0[2 * ci] = rn;
         r0[2 * ci + 1] = rt;
       }
-      Eigen::MatrixXd AinvHt(nl, 2 * nc);
-      for (const std::size_t i : islandRods) {
-        const Eigen::Index nf = off[i + 1] - off[i];
-        AinvHt.middleRows(loff[i], nf) =
-            steps[i].factor.solve(Hc.middleCols(loff[i], nf).transpose());
-      }
-      Eigen::MatrixXd PHt = AinvHt;
-      if (nb > 0) {
-        Eigen::MatrixXd Gl(nb, nl), Yl(nl, nb);
-        for (const std::size_t i : islandRods) {
-          const Eigen::Index nf = off[i + 1] - off[i];
-          Gl.middleCols(loff[i], nf) = G.middleCols(off[i], nf);
-          Yl.middleRows(loff[i], nf) = Y.middleRows(off[i], nf);
-        }
-        PHt -= Yl * Sfactor.solve(Gl * AinvHt);
-      }
-      Eigen::MatrixXd W = Hc * PHt;
-      W = 0.5 * (W + W.transpose()).eval();
-      // Redundant contacts (a rod lying flat, several candidates at a ball's bottom) make W
-      // singular and the impulses non-unique; a tiny compliance makes them unique and keeps
-      // the Newton Jacobian invertible. It changes u by compliance * r: ~1e-9 of the velocities.
-      const double wMax = W.size() ? W.diagonal().maxCoeff() : 0.0;
-      if (options_.compliance > 0.0)
-        W.diagonal().array() += options_.compliance * (wMax > 0.0 ? wMax : 1.0);
       Eigen::VectorXd v0l(nl);
       for (const std::size_t i : islandRods)
         v0l.segment(loff[i], off[i + 1] - off[i]) = v0.segment(off[i], off[i + 1] - off[i]);
-      const Eigen::VectorXd uFree = Hc * v0l + uShift;
-      // 4. Exact Coulomb friction.
-      const ContactSolution sol =
-          solveFrictionalContact(W, uFree, mu, options_.solver, anyWarm ? &r0 : nullptr);
+      ContactSolution sol;
+      Eigen::VectorXd xl;  // A^-1 H_c^T r over the island's coordinates
+      if (nb == 0 && nc > kDenseContacts) {
+        // 4'. A large island: the matrix-free projected Gauss-Seidel (sparseGaussSeidel).
+        std::vector<SparseContact> sparse(static_cast<std::size_t>(nc));
+        double wMax = 0.0;
+        for (Eigen::Index ci = 0; ci < nc; ++ci) {
+          const Contact& c = contacts[members[static_cast<std::size_t>(ci)]];
+          SparseContact& sc = sparse[static_cast<std::size_t>(ci)];
+          for (const std::optional<std::size_t> rod :
+               {std::optional<std::size_t>(c.rod), c.otherRod}) {
+            if (!rod || loff[*rod] < 0 || (rod == c.otherRod && *rod == c.rod)) continue;
+            const Eigen::Index nf = off[*rod + 1] - off[*rod];
+            SparseContact::Side side;
+            side.offset = loff[*rod];
+            side.rows = Hc.block(2 * ci, loff[*rod], 2, nf);
+            side.cols = steps[*rod].factor.solve(side.rows.transpose());
+            sc.W += side.rows * side.cols;
+            sc.sides.push_back(std::move(side));
+          }
+          sc.W = 0.5 * (sc.W + sc.W.transpose()).eval();
+          sc.shift = uShift.segment<2>(2 * ci);
+          sc.mu = mu[ci];
+          wMax = std::max({wMax, sc.W(0, 0), sc.W(1, 1)});
+        }
+        Eigen::VectorXd r = Eigen::VectorXd::Zero(2 * nc);
+        Eigen::VectorXd vl = v0l;
+        for (Eigen::Index ci = 0; ci < nc; ++ci) {
+          SparseContact& sc = sparse[static_cast<std::size_t>(ci)];
+          if (options_.compliance > 0.0)
+            sc.W.diagonal().array() += options_.compliance * (wMax > 0.0 ? wMax : 1.0);
+          if (!anyWarm) continue;
+          const double rn = std::max(0.0, r0[2 * ci]);
+          const Eigen::Vector2d w(rn, std::clamp(r0[2 * ci + 1], -sc.mu * rn, sc.mu * rn));
+          if (!w.allFinite()) continue;
+          r.segment<2>(2 * ci) = w;
+          for (const SparseContact::Side& side : sc.sides)
+            vl.segment(side.offset, side.cols.rows()) += side.cols * w;
+        }
+        // Work bound as for the dense fallback: sweeps x contacts x (2 x coordinates per rod).
+        const double perSweep = static_cast<double>(nc) * 4.0 * static_cast<double>(nl) /
+                                static_cast<double>(std::max<std::size_t>(1, islandRods.size()));
+        const int sweeps = static_cast<int>(
+            std::min<double>(options_.solver.maxGaussSeidelSweeps,
+                             std::max(20.0, options_.solver.maxGaussSeidelWork / perSweep)));
+        double residual = 0.0;
+        sol.gaussSeidelSweeps = sparseGaussSeidel(
+            sparse, sweeps, options_.solver.gaussSeidelTolerance, vl, r, residual);
+        sol.solver = ContactSolver::GaussSeidel;
+        sol.impulses = r;
+        sol.residual = residual;
+        sol.converged = residual <= options_.solver.gaussSeidelTolerance;
+        xl = vl - v0l;
+      } else {
+        Eigen::MatrixXd AinvHt(nl, 2 * nc);
+        for (const std::size_t i : islandRods) {
+          const Eigen::Index nf = off[i + 1] - off[i];
+          AinvHt.middleRows(loff[i], nf) =
+              steps[i].factor.solve(Hc.middleCols(loff[i], nf).transpose());
+        }
+        Eigen::MatrixXd PHt = AinvHt;
+        if (nb > 0) {
+          Eigen::MatrixXd Gl(nb, nl), Yl(nl, nb);
+          for (const std::size_t i : islandRods) {
+            const Eigen::Index nf = off[i + 1] - off[i];
+            Gl.middleCols(loff[i], nf) = G.middleCols(off[i], nf);
+            Yl.middleRows(loff[i], nf) = Y.middleRows(off[i], nf);
+          }
+          PHt -= Yl * Sfactor.solve(Gl * AinvHt);
+        }
+        Eigen::MatrixXd W = Hc * PHt;
+        W = 0.5 * (W + W.transpose()).eval();
+        // Redundant contacts (a rod lying flat, several candidates at a ball's bottom) make W
+        // singular and the impulses non-unique; a tiny compliance makes them unique and keeps
+        // the Newton Jacobian invertible. It changes u by compliance * r: ~1e-9 of the
+        // velocities.
+        const double wMax = W.size() ? W.diagonal().maxCoeff() : 0.0;
+        if (options_.compliance > 0.0)
+          W.diagonal().array() += options_.compliance * (wMax > 0.0 ? wMax : 1.0);
+        const Eigen::VectorXd uFree = Hc * v0l + uShift;
+        // 4. Exact Coulomb friction.
+        sol = solveFrictionalContact(W, uFree, mu, options_.solver, anyWarm ? &r0 : nullptr);
+        if (sol.impulses.allFinite()) xl = AinvHt * sol.impulses;
+      }
       st.iterations += sol.newtonIterations + sol.gaussSeidelSweeps;
       st.residual = std::max(st.residual, std::isfinite(sol.residual) ? sol.residual : 1e300);
       st.fellBack = st.fellBack || sol.fellBack;
       if (st.solver != ContactSolver::GaussSeidel) st.solver = sol.solver;
       st.converged = st.converged && sol.converged;
-      const bool finite = sol.impulses.allFinite() && std::isfinite(sol.residual);
+      const bool finite = sol.impulses.allFinite() && std::isfinite(sol.residual) && xl.allFinite();
       if (!finite || (!sol.converged && options_.maxAcceptedResidual > 0.0 &&
                       sol.residual > options_.maxAcceptedResidual)) {
         if (why) {
@@ -693,7 +823,6 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         if (external_) ++external_->rejected;
         return false;
       }
-      const Eigen::VectorXd xl = AinvHt * sol.impulses;
       for (const std::size_t i : islandRods)
         x.segment(off[i], off[i + 1] - off[i]) += xl.segment(loff[i], off[i + 1] - off[i]);
       for (Eigen::Index ci = 0; ci < nc; ++ci) {

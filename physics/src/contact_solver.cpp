@@ -23,6 +23,7 @@ using namespace sc::geometry;
 
 int gaussSeidel(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree,
                 const Eigen::VectorXd& friction, int sweeps, double tolerance, Eigen::VectorXd& r);
+Eigen::Vector2d localContactSolve(const Eigen::Matrix2d& W, const Eigen::Vector2d& q, double mu);
 
 namespace {
 
@@ -147,6 +148,10 @@ int newton(const Eigen::MatrixXd& W, const Eigen::VectorXd& uFree, const Eigen::
 }
 
 }  // namespace
+
+Eigen::Vector2d localContactSolve(const Eigen::Matrix2d& W, const Eigen::Vector2d& q, double mu) {
+  return localSolve(W, q, mu);
+}
 
 // Projected Gauss-Seidel with exact local solves; stops when the residual <= tolerance (checked
 // after each sweep; tolerance < 0: run all sweeps). Returns the sweeps done.

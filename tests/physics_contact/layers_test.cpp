@@ -227,6 +227,31 @@ TEST(Restitution, DroppedRodReboundsToESquaredH) {
   }
 }
 
+// Many contacts in one island (a long rod lying on the ground, 16 elements, ~70 redundant
+// contacts) keep exact Coulomb friction: the rod launched along the ground at v0 = 2 m/s with
+// mu = 0.3 stops after v0^2 / (2 mu g) (2%), every solve converged.
+TEST(BoundedContact, ManyContactsKeepCoulombFriction) {
+  const double v0 = 2.0, mu = 0.3;
+  Scene s;
+  Material m = strandMaterial();
+  m.bendingStiffness = 0.05;
+  Rod rod("rod", RodModel::SuperClothoid,
+          test::straightShape(RodModel::SuperClothoid, 16, 1.0, 0.0, Vec2(0, 0)), m,
+          test::freeEnd());
+  test::setRigidVelocity(rod, Vec2(v0, 0.0), 0.0, Vec2(0, 0));
+  s.world.addRod(std::move(rod));
+  s.hook->addObstacle(Obstacle::ground(0.0, mu));
+  s.install();
+  s.world.advanceTo(1.0);
+  const double expected = v0 * v0 / (2.0 * mu * kG);
+  EXPECT_GT(s.hook->stats().maxContacts, 48);
+  EXPECT_NEAR(s.world.rod(0).position(0.0).x() / expected, 1.0, 0.02);
+  EXPECT_LT(test::pointVelocity(s.world.rod(0), 0.5).norm(), 1e-3);
+  EXPECT_EQ(s.hook->stats().unconverged, 0);
+  std::printf("many contacts: %d contacts, stopped at %.4f m (closed form %.4f)\n",
+              s.hook->stats().maxContacts, s.world.rod(0).position(0.0).x(), expected);
+}
+
 // With a residual bound set, a contact solve that cannot converge within its caps fails the
 // step with a reason naming the rods and what did not converge.
 TEST(BoundedContact, UnconvergedSolveFailsWithAClearReason) {
