@@ -328,6 +328,8 @@ double polylineDistance(const RodSamples& a, const RodSamples& b) {
 // it Newton wins: Gauss-Seidel converges slowly on redundant contacts (a rod lying flat on
 // the ground with 73 contacts needs thousands of sweeps where Newton needs a few steps).
 constexpr Eigen::Index kDenseContacts = 160;
+// m/s: the fastest a penetration is pushed out (docs/DESIGN.md, 6).
+constexpr double kMaxPushOut = 0.1;
 
 // Union-find over rods (islands of coupled contacts).
 struct Islands {
@@ -696,8 +698,12 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         // by a fraction of it per step. Newton's impact law for a contact that closes within
         // the step at more than twice gravity's velocity gain per step (a resting contact
         // does not chatter): u_n >= -e u_n(start).
-        double shift = c.gap >= 0.0 ? c.gap : options_.penetrationCorrection * c.gap;
-        shift /= h;
+        // The push-out of a penetration is at most kMaxPushOut: as g/h it would grow without
+        // bound as the driver halves h (a rod held in an obstacle by a clamp), and every
+        // retry would fail the velocity-change test again.
+        double shift = c.gap >= 0.0
+                           ? c.gap / h
+                           : std::max(options_.penetrationCorrection * c.gap / h, -kMaxPushOut);
         if (options_.restitution > 0.0 && approach < -2.0 * g.norm() * h &&
             c.gap + h * approach < 0.0)
           shift = options_.restitution * approach;
