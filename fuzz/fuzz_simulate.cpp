@@ -312,7 +312,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   sc::SimulationRecord record;
   try {
-    record = sc::simulateScene(scene, sc::TrajectoryOptions{.samples = 8});
+    sc::TrajectoryOptions options;
+    options.samples = 8;
+    record = sc::simulateScene(scene, options);
   } catch (const sc::InputError&) {
     return 0;
   } catch (const std::runtime_error& e) {
