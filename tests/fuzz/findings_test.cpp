@@ -68,7 +68,7 @@ TEST(FuzzFindings, RestCurvaturesOfTheWrongCountAreAnInputError) {
   const std::string text = R"({"rods": [{"elements": 2,
       "curve": {"model": "clothoid", "r0": [0, 0.5], "theta0": 0, "lengths": [0.1, 0.1, 0.1],
                 "kappa": [0, 1, 2, 3]},
-      "rest": [0, 0, 0, 0]}]})";
+      "material": {"EI": 0.001, "rhoS": 0.01}, "rest": [0, 0, 0, 0]}]})";
   const auto doc = sc::JsonView::parseString(text, "scene.json");
   const std::string why = buildError(sc::parseScene(doc.root()));
   EXPECT_NE(why.find("$.rods[0].rest"), std::string::npos) << why;
