@@ -146,6 +146,7 @@ json contactStatsToJson(const ContactStatsSink& stats) {
   j["gauss_seidel_sweeps"] = stats.gaussSeidelSweeps;
   j["fallbacks"] = stats.fallbacks;
   j["unconverged"] = stats.unconverged;
+  j["rejected"] = stats.rejected;
   // JSON has no inf or nan (nlohmann writes null): a residual that was not finite is said so.
   if (std::isfinite(stats.maxResidual)) j["max_residual"] = stats.maxResidual;
   else j["max_residual"] = "not finite";
