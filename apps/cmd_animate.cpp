@@ -80,11 +80,15 @@ const CommandRegistration kAnimate{
     "animate", "The whole pipeline: a sketch (SVG/JSON) or scene becomes frames and a video", 50,
     [](CLI::App& sub) -> CommandRun {
       auto o = std::make_shared<AnimateCommandOptions>();
-      sub.add_option("input", o->pipeline.input, "Sketch (.svg, .json) or scene (.json)")
+      sub.add_option("input", o->pipeline.input,
+                     "Sketch (.svg, .json), scene (.json), or photograph (.png, .jpg) with --trace")
           ->required()
           ->check(CLI::ExistingFile);
       sub.add_option("-o,--output", o->pipeline.outputDir, "Output folder (frames, video)")
           ->required();
+      sub.add_option("--trace", o->pipeline.trace,
+                     "With a photograph as input: the SVG of the strokes traced over it")
+          ->check(CLI::ExistingFile);
       sub.add_option("--tolerance", o->pipeline.tolerance, "Fit tolerance, px")
           ->capture_default_str()
           ->check(positive())

@@ -745,7 +745,28 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   bool bareSketch = false;
   JsonView::Document doc{nlohmann::json::object(), input.string()};
   std::string sketchSource = input.string();
-  if (ext == ".svg") {
+  if (!options.trace.empty() && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw InputError("--trace", "",
+                     "traces go over a photograph (.png, .jpg); " + input.string() +
+                         " is not one (an SVG holds its own <image>)");
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+    // `animate photo.png --trace strokes.svg`: the same as an SVG whose <image> is the photo,
+    // fitted to the tracing's page (docs/DESIGN.md 9, a drawing with a photograph).
+    if (options.trace.empty())
+      throw InputError(input.string(), "",
+                       "a photograph needs the strokes traced over it: --trace strokes.svg");
+    sketch = readSketch(options.trace);
+    sketchSource = options.trace.string();
+    bareSketch = true;
+    if (!(sketch->width > 0.0 && sketch->height > 0.0))
+      throw InputError(options.trace.string(), "svg",
+                       "the tracing needs a page size (width and height, or a viewBox): the "
+                       "photo is fitted to it");
+    SketchImage photo;
+    photo.href = std::filesystem::absolute(input).string();
+    photo.max = {sketch->width, sketch->height};
+    sketch->images.assign(1, photo);  // the photo given replaces any <image> of the tracing
+  } else if (ext == ".svg") {
     sketch = readSketch(input);
     bareSketch = true;
   } else if (ext == ".json") {
@@ -761,7 +782,9 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
       sketchSource = (baseDir / s->string()).string();
     }
   } else {
-    throw InputError(input.string(), "", "expected a sketch (.svg, .json) or a scene (.json)");
+    throw InputError(input.string(), "",
+                     "expected a sketch (.svg, .json), a scene (.json) or a photograph (.png, "
+                     ".jpg) with --trace");
   }
   const JsonView root = doc.root();
 

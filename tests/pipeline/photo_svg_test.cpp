@@ -81,6 +81,44 @@ TEST(PhotoSvg, FrameOneIsThePhotoAndTheTracedStrokeIsNotDrawn) {
   EXPECT_GE(psnr(photo, frame), kMinPsnr);
 }
 
+// `animate photo.png --trace strokes.svg` is the SVG with the <image> fitted to its page:
+// the same notes, and frame 1 the same picture (both the photo, the traced stroke not drawn).
+TEST(PhotoSvg, APhotographWithATracingIsTheSvgWithItsImage) {
+  const fs::path dir = tempDir("trace");
+  writePng(dir / "photo.png", stripes());
+  std::ofstream(dir / "photo.svg") << photoSvg("photo.png");
+  std::ofstream(dir / "trace.svg")
+      << R"(<svg xmlns="http://www.w3.org/2000/svg" width="120" height="80" viewBox="0 0 120 80">
+  <path id="tail" d="M 20 40 C 50 35 80 30 100 20" fill="none" stroke="#ff0000" stroke-width="4"/>
+</svg>)";
+  AnimateOptions options;
+  options.duration = 0.1;
+  options.video = false;
+  options.width = 120;
+  options.height = 80;
+  options.input = dir / "photo.svg";
+  options.outputDir = dir / "svg";
+  const AnimateResult fromSvg = runAnimate(options);
+  options.input = dir / "photo.png";
+  options.trace = dir / "trace.svg";
+  options.outputDir = dir / "png";
+  const AnimateResult fromPhoto = runAnimate(options);
+  EXPECT_TRUE(std::any_of(fromPhoto.notes.begin(), fromPhoto.notes.end(), [](const std::string& n) {
+    return n.find("photo 120x80 px with 1 traced parts") != std::string::npos;
+  }));
+  EXPECT_EQ(fromPhoto.frames, fromSvg.frames);
+  // The same scene, the same photo: the same pixels up to the rasteriser's rounding.
+  constexpr double kMinPsnr = 60.0;  // dB
+  for (const char* frame : {"frame_0001.png", "frame_0004.png"})
+    EXPECT_GE(psnr(readPng(dir / "svg" / frame), readPng(dir / "png" / frame)), kMinPsnr) << frame;
+  // A photograph without a tracing, and a tracing over something else, are refused by name.
+  options.trace.clear();
+  EXPECT_THROW(runAnimate(options), InputError);
+  options.input = dir / "photo.svg";
+  options.trace = dir / "trace.svg";
+  EXPECT_THROW(runAnimate(options), InputError);
+}
+
 TEST(PhotoSvg, DataUriPhotoAndMissingFileNamed) {
   const fs::path dir = tempDir("data");
   // The PNG as a base64 data: URI.

@@ -31,7 +31,10 @@ using namespace sc::physics;
 using namespace sc::render;
 
 struct AnimateOptions {
-  std::filesystem::path input;           // sketch (.svg/.json with "strokes") or scene (.json)
+  std::filesystem::path input;           // sketch (.svg/.json with "strokes"), scene (.json) or
+                                         // a photograph (.png/.jpg) with `trace`
+  std::filesystem::path trace;           // with a photograph: the SVG of the strokes traced
+                                         // over it (its page is the photo's frame)
   std::filesystem::path outputDir;       // frames, trajectory.json, scene.json, animation.mp4
   double tolerance = 1.0;                // px, fit tolerance (a scene's "fit" wins)
   std::optional<double> duration;        // s (default: the scene's, 4 s for sketches)
