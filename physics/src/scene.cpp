@@ -257,9 +257,12 @@ SimulationRecord simulateScene(const SceneDef& def, const TrajectoryOptions& opt
   if (out.stats.semiImplicitFallbacks > 0) {
     // Also in the stats object (semi_implicit_fallbacks, energy_fallbacks); said in words.
     std::ostringstream os;
-    os << "implicit midpoint: " << out.stats.semiImplicitFallbacks << " of " << out.stats.steps
-       << " steps taken with the semi-implicit scheme (" << out.stats.energyFallbacks
-       << " by the energy guard, " << out.stats.energyProjections
+    // Attempts, not accepted steps: a redone attempt that is then rejected and retried
+    // smaller counts again, so the count can exceed the steps.
+    os << "implicit midpoint: " << out.stats.semiImplicitFallbacks
+       << " step attempts redone with the semi-implicit scheme, over " << out.stats.steps
+       << " accepted steps (" << out.stats.energyFallbacks << " by the energy guard, "
+       << out.stats.energyProjections
        << " of them with their velocities scaled onto its budget; the others for contact or a "
           "Newton failure at a fixed step); "
        << out.stats.newtonIterations << " Newton iterations";
