@@ -221,7 +221,10 @@ Image rasterizeText(const TextDrawing& text, int canvasWidth, int canvasHeight, 
   return image;
 }
 
-cairo_surface_t* imageToSurface(const Image& image) {
+namespace {
+// An RGBA image as a Cairo ARGB32 surface (premultiplied, native-endian words); `premultiply`
+// false: the image's colours are premultiplied already.
+cairo_surface_t* toSurface(const Image& image, bool premultiply) {
   cairo_surface_t* surface =
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
   cairo_surface_flush(surface);
@@ -232,13 +235,17 @@ cairo_surface_t* imageToSurface(const Image& image) {
     for (int x = 0; x < image.width; ++x) {
       const std::uint8_t* p = image.pixel(x, y);
       const std::uint32_t a = p[3];
-      const std::uint32_t r = p[0] * a / 255, g = p[1] * a / 255, b = p[2] * a / 255;
+      std::uint32_t r = p[0], g = p[1], b = p[2];
+      if (premultiply) r = r * a / 255, g = g * a / 255, b = b * a / 255;
       row[x] = (a << 24) | (r << 16) | (g << 8) | b;
     }
   }
   cairo_surface_mark_dirty(surface);
   return surface;
 }
+}  // namespace
+
+cairo_surface_t* imageToSurface(const Image& image) { return toSurface(image, true); }
 
 Image surfaceToImage(cairo_surface_t* surface) {
   cairo_surface_flush(surface);
@@ -270,23 +277,7 @@ Image surfaceToImage(cairo_surface_t* surface) {
   return image;
 }
 
-cairo_surface_t* premultipliedToSurface(const Image& image) {
-  cairo_surface_t* surface =
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
-  cairo_surface_flush(surface);
-  unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
-  for (int y = 0; y < image.height; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint8_t* p = image.pixel(x, y);
-      row[x] = (std::uint32_t{p[3]} << 24) | (std::uint32_t{p[0]} << 16) |
-               (std::uint32_t{p[1]} << 8) | p[2];
-    }
-  }
-  cairo_surface_mark_dirty(surface);
-  return surface;
-}
+cairo_surface_t* premultipliedToSurface(const Image& image) { return toSurface(image, false); }
 
 TextureCache::~TextureCache() {
   for (auto& [key, entry] : surfaces) cairo_surface_destroy(entry.second);
