@@ -23,15 +23,20 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SuperclothoidHelpers)
 
 # ASan + UBSan on every target, compile and link; undefined behaviour aborts instead of printing
-# and going on. -O1 -g after the build type's flags: usable stacks at a tolerable speed.
+# and going on. -O1 -g1 after the build type's flags: stacks with file and line (-g1 is line
+# tables only) at a tolerable speed. UBSan's null and alignment checks are left out: a null
+# dereference faults and ASan reports it with its stack anyway, a misaligned access does not
+# fault on x86-64, and checking both on every access more than doubled the compile time of the
+# Eigen-heavy sources (physics/src/contact.cpp: 79 s of CPU with them, 33 s without).
 # The libFuzzer targets are built separately (fuzz/, scripts/fuzz).
 if(SUPERCLOTHOID_SANITIZE)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     message(FATAL_ERROR "SUPERCLOTHOID_SANITIZE needs GCC or Clang")
   endif()
   set(SUPERCLOTHOID_SANITIZE_FLAGS
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_compile_options(${SUPERCLOTHOID_SANITIZE_FLAGS} -O1 -g)
+    -fsanitize=address,undefined -fno-sanitize=alignment,null -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_compile_options(${SUPERCLOTHOID_SANITIZE_FLAGS} -O1 -g1)
   add_link_options(${SUPERCLOTHOID_SANITIZE_FLAGS})
 endif()
 
