@@ -52,3 +52,6 @@ if(SUPERCLOTHOID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The studio engine's native side (the reference of its WebAssembly build) and its tests.
+add_subdirectory(studio/engine)

@@ -1,0 +1,75 @@
+# The studio engine (docs/DESIGN.md, 14). Two ways in:
+# - from the project's CMakeLists.txt (native): the engine as a library, the native probe the
+#   node tests compare against (engine_probe) and the CTest tests of label `studio`;
+# - as its own project under emscripten (scripts/build: emcmake cmake -S studio/engine):
+#   engine.js + engine.wasm from the same library sources (geometry, fitting without the SVG
+#   reader, physics, io's scene reader/writer), nothing else.
+cmake_minimum_required(VERSION 3.22)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(superclothoid_engine VERSION 0.1.0 LANGUAGES CXX)
+  if(NOT EMSCRIPTEN)
+    message(FATAL_ERROR "studio/engine on its own is the WebAssembly build: "
+                        "configure it with emcmake (scripts/build does)")
+  endif()
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+
+  # Header search path: Eigen, and copies of the two other header-only dependencies, never
+  # /usr/include as a whole (its glibc and libstdc++ headers would shadow emscripten's).
+  set(SUPERCLOTHOID_EIGEN_DIR /usr/include/eigen3 CACHE PATH "Eigen's headers")
+  set(SUPERCLOTHOID_CERES_TINY_SOLVER /usr/include/ceres/tiny_solver.h CACHE FILEPATH
+      "Ceres' header-only TinySolver")
+  set(SUPERCLOTHOID_NLOHMANN_DIR /usr/include/nlohmann CACHE PATH "nlohmann-json's headers")
+  set(thirdparty ${CMAKE_BINARY_DIR}/thirdparty)
+  file(COPY ${SUPERCLOTHOID_CERES_TINY_SOLVER} DESTINATION ${thirdparty}/ceres)
+  file(COPY ${SUPERCLOTHOID_NLOHMANN_DIR} DESTINATION ${thirdparty})
+
+  # Every source of the libraries the engine needs, from their folders (no list to keep in
+  # step): fitting without its SVG reader (svg*.cpp, pugixml), io without the trajectory
+  # file (render's types).
+  file(GLOB geometry_sources CONFIGURE_DEPENDS ${root}/geometry/src/*.cpp)
+  file(GLOB fitting_sources CONFIGURE_DEPENDS ${root}/fitting/src/*.cpp)
+  list(FILTER fitting_sources EXCLUDE REGEX "/svg[^/]*\\.cpp$")
+  file(GLOB physics_sources CONFIGURE_DEPENDS ${root}/physics/src/*.cpp)
+  set(io_sources ${root}/io/src/scene_io.cpp)
+
+  add_executable(engine
+    ${geometry_sources} ${fitting_sources} ${physics_sources} ${io_sources}
+    engine.cpp bindings.cpp svg_absent.cpp)
+  target_include_directories(engine PRIVATE
+    ${root}/geometry/include ${root}/fitting/include ${root}/fitting/src
+    ${root}/physics/include ${root}/io/include
+    ${SUPERCLOTHOID_EIGEN_DIR} ${thirdparty})
+  target_compile_definitions(engine PRIVATE SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
+  target_compile_options(engine PRIVATE -O2 -fexceptions -Wall -Wextra -Wpedantic
+                                        -Wno-deprecated-declarations)
+  if(SUPERCLOTHOID_WERROR)
+    target_compile_options(engine PRIVATE -Werror)
+  endif()
+  target_link_options(engine PRIVATE
+    -O2 -fexceptions --bind
+    -sMODULARIZE=1 -sEXPORT_NAME=createSuperclothoid
+    -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,worker,node
+    -sDISABLE_EXCEPTION_CATCHING=0)
+  set_target_properties(engine PROPERTIES SUFFIX ".js")
+  return()
+endif()
+
+# Native: the same engine code, for the probe the node tests and the benchmark run.
+add_library(superclothoid_studio_engine STATIC engine.cpp)
+target_include_directories(superclothoid_studio_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(superclothoid_studio_engine PUBLIC
+  superclothoid::fitting superclothoid::physics superclothoid::io)
+target_compile_definitions(superclothoid_studio_engine PRIVATE
+  SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
+superclothoid_warnings(superclothoid_studio_engine)
+
+add_executable(engine_probe engine_probe.cpp)
+target_link_libraries(engine_probe PRIVATE superclothoid_studio_engine)
+superclothoid_warnings(engine_probe)
