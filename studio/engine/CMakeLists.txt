@@ -39,6 +39,17 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   file(GLOB physics_sources CONFIGURE_DEPENDS ${root}/physics/src/*.cpp)
   set(io_sources ${root}/io/src/scene_io.cpp)
 
+  # C++ exceptions (every InputError): emscripten's JavaScript-based catching by default,
+  # or WebAssembly exception handling (SUPERCLOTHOID_WASM_EH=ON).
+  option(SUPERCLOTHOID_WASM_EH "WebAssembly exception handling (-fwasm-exceptions)" OFF)
+  if(SUPERCLOTHOID_WASM_EH)
+    set(eh_compile -fwasm-exceptions)
+    set(eh_link -fwasm-exceptions)
+  else()
+    set(eh_compile -fexceptions)
+    set(eh_link -sDISABLE_EXCEPTION_CATCHING=0)
+  endif()
+
   add_executable(engine
     ${geometry_sources} ${fitting_sources} ${physics_sources} ${io_sources}
     engine.cpp bindings.cpp svg_absent.cpp)
@@ -47,16 +58,16 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     ${root}/physics/include ${root}/io/include
     ${SUPERCLOTHOID_EIGEN_DIR} ${thirdparty})
   target_compile_definitions(engine PRIVATE SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
-  target_compile_options(engine PRIVATE -O2 -fexceptions -Wall -Wextra -Wpedantic
+  target_compile_options(engine PRIVATE -O2 ${eh_compile} -Wall -Wextra -Wpedantic
                                         -Wno-deprecated-declarations)
   if(SUPERCLOTHOID_WERROR)
     target_compile_options(engine PRIVATE -Werror)
   endif()
   target_link_options(engine PRIVATE
-    -O2 -fexceptions --bind
+    -O2 ${eh_compile} --bind
     -sMODULARIZE=1 -sEXPORT_NAME=createSuperclothoid
     -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,worker,node
-    -sDISABLE_EXCEPTION_CATCHING=0)
+    ${eh_link})
   set_target_properties(engine PROPERTIES SUFFIX ".js")
   return()
 endif()
@@ -73,3 +84,20 @@ superclothoid_warnings(superclothoid_studio_engine)
 add_executable(engine_probe engine_probe.cpp)
 target_link_libraries(engine_probe PRIVATE superclothoid_studio_engine)
 superclothoid_warnings(engine_probe)
+
+# The node tests of the WebAssembly engine against this native one (label `studio`): skipped
+# (exit 77) when node or the WebAssembly build (scripts/build, with emcc) is missing.
+if(SUPERCLOTHOID_BUILD_TESTS)
+  find_program(SUPERCLOTHOID_NODE node)
+  foreach(name engine_compare engine_behaviour)
+    if(SUPERCLOTHOID_NODE)
+      add_test(NAME studio_${name}
+               COMMAND ${SUPERCLOTHOID_NODE} --no-experimental-fetch
+                       ${PROJECT_SOURCE_DIR}/tests/studio/${name}.js ${CMAKE_BINARY_DIR})
+    else()
+      add_test(NAME studio_${name}
+               COMMAND sh -c "echo 'skipped: node not found (scripts/setup installs emscripten, which brings it)'; exit 77")
+    endif()
+    set_tests_properties(studio_${name} PROPERTIES LABELS studio SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
