@@ -3,7 +3,7 @@
 #   node tests compare against (engine_probe) and the CTest tests of label `studio`;
 # - as its own project under emscripten (scripts/build: emcmake cmake -S studio/engine):
 #   engine.js + engine.wasm from the same library sources (geometry, fitting without the SVG
-#   reader, physics, io's scene reader/writer), nothing else.
+#   reader, physics, io's scene reader/writer, pipeline's drawing assembly), nothing else.
 cmake_minimum_required(VERSION 3.22)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
@@ -38,6 +38,20 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   list(FILTER fitting_sources EXCLUDE REGEX "/svg[^/]*\\.cpp$")
   file(GLOB physics_sources CONFIGURE_DEPENDS ${root}/physics/src/*.cpp)
   set(io_sources ${root}/io/src/scene_io.cpp)
+  # The whole-drawing assembly of `animate` (assembleScene: the drawing rules and the model
+  # choice) without the renderer: photo.cpp (picture decoding) is replaced by photo_absent.cpp.
+  set(pipeline_sources ${root}/pipeline/src/assemble.cpp ${root}/pipeline/src/drawing.cpp
+                       ${root}/pipeline/src/model_choice.cpp)
+  # The model-choice table, generated as the native build does (pipeline/CMakeLists.txt).
+  set(model_front ${root}/docs/results/model_choice.json)
+  set(model_table ${CMAKE_BINARY_DIR}/generated/model_choice_table.inc)
+  add_custom_command(
+    OUTPUT ${model_table}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${model_front} -DOUTPUT=${model_table}
+            -P ${root}/cmake/model_choice_table.cmake
+    DEPENDS ${model_front} ${root}/cmake/model_choice_table.cmake
+    COMMENT "Generating the model-choice table from ${model_front}"
+    VERBATIM)
 
   # C++ exceptions (every InputError): emscripten's JavaScript-based catching by default,
   # or WebAssembly exception handling (SUPERCLOTHOID_WASM_EH=ON).
@@ -52,10 +66,12 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
 
   add_executable(engine
     ${geometry_sources} ${fitting_sources} ${physics_sources} ${io_sources}
-    engine.cpp bindings.cpp svg_absent.cpp)
+    ${pipeline_sources} ${model_table}
+    engine.cpp bindings.cpp svg_absent.cpp photo_absent.cpp)
   target_include_directories(engine PRIVATE
     ${root}/geometry/include ${root}/fitting/include ${root}/fitting/src
-    ${root}/physics/include ${root}/io/include
+    ${root}/physics/include ${root}/io/include ${root}/render/include
+    ${root}/pipeline/include ${root}/pipeline/src ${CMAKE_BINARY_DIR}/generated
     ${SUPERCLOTHOID_EIGEN_DIR} ${thirdparty})
   target_compile_definitions(engine PRIVATE SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
   target_compile_options(engine PRIVATE -O2 ${eh_compile} -Wall -Wextra -Wpedantic
@@ -76,7 +92,7 @@ endif()
 add_library(superclothoid_studio_engine STATIC engine.cpp)
 target_include_directories(superclothoid_studio_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(superclothoid_studio_engine PUBLIC
-  superclothoid::fitting superclothoid::physics superclothoid::io)
+  superclothoid::fitting superclothoid::physics superclothoid::io superclothoid::pipeline)
 target_compile_definitions(superclothoid_studio_engine PRIVATE
   SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
 superclothoid_warnings(superclothoid_studio_engine)

@@ -22,6 +22,7 @@ EMSCRIPTEN_BINDINGS(superclothoid) {
   using sc::studio::Simulation;
   emscripten::function("version", &sc::studio::version);
   emscripten::function("fitStroke", &sc::studio::fitStrokeJson);
+  emscripten::function("sceneFromSketch", &sc::studio::sceneFromSketchJson);
   emscripten::class_<Simulation>("Simulation")
       .constructor<>()
       .function("load", &Simulation::load)

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/physics/limits.h"
+#include "superclothoid/pipeline/animate.h"
 
 #ifndef SUPERCLOTHOID_VERSION
 #define SUPERCLOTHOID_VERSION "0.1.0"
@@ -96,6 +99,57 @@ std::string fitStrokeJson(const std::string& pointsJson, const std::string& opti
         .dump();
   } catch (const std::exception& e) {
     return errorJson(e.what());
+  }
+}
+
+std::string sceneFromSketchJson(const std::string& sketchJson, const std::string& optionsJson) {
+  // assembleScene reads a file (its extension says what it is): the sketch goes through one,
+  // in the temporary folder (emscripten's in-memory file system in the WebAssembly build), and
+  // messages name it "sketch" as the studio knows it.
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "superclothoid-studio-sketch.json";
+  const std::string source = file.string();
+  try {
+    pipeline::AnimateOptions options;
+    const JsonView::Document optionsDoc =
+        JsonView::parseString(optionsJson.empty() ? std::string("{}") : optionsJson, "options");
+    const JsonView o = optionsDoc.root();
+    o.requireObject();
+    o.requireKeys({"tolerance", "gust", "gust_strength", "duration", "fps", "world_height",
+                   "integrator", "accuracy", "strict", "safety"});
+    if (const auto v = o.find("tolerance")) options.tolerance = v->positiveNumber();
+    options.gust = o.boolean("gust", options.gust);
+    if (const auto v = o.find("gust_strength")) options.gustStrength = v->nonNegativeNumber();
+    if (const auto v = o.find("duration")) options.duration = v->positiveNumber();
+    if (const auto v = o.find("fps")) options.fps = v->positiveNumber();
+    if (const auto v = o.find("world_height")) options.worldHeight = v->positiveNumber();
+    if (const auto v = o.find("accuracy")) options.accuracy = v->positiveNumber();
+    if (const auto v = o.find("integrator")) {
+      options.integrator = parseIntegrator(v->string());
+      if (!options.integrator)
+        throw InputError(
+            "options", v->path(),
+            "expected \"semi-implicit\" or \"implicit-midpoint\", got \"" + v->string() + "\"");
+    }
+    options.strict = o.boolean("strict", options.strict);
+    if (const auto v = o.find("safety")) options.safety = v->positiveNumber();
+    {
+      std::ofstream out(file, std::ios::binary | std::ios::trunc);
+      out << sketchJson;
+      if (!out) throw InputError("sketch", "", "cannot write " + source);
+    }
+    options.input = file;
+    std::vector<std::string> notes;
+    std::vector<pipeline::StageReport> stages;
+    const SceneDef scene = pipeline::assembleScene(options, notes, stages);
+    std::filesystem::remove(file);
+    return json{{"ok", true}, {"scene", io::sceneToJson(scene)}, {"notes", notes}}.dump();
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+    std::string message = e.what();
+    if (message.rfind(source, 0) == 0) message = "sketch" + message.substr(source.size());
+    return errorJson(message);
   }
 }
 

@@ -26,6 +26,14 @@ std::string version();
 // or {"ok": false, "error": "..."}.
 std::string fitStrokeJson(const std::string& pointsJson, const std::string& optionsJson);
 
+// The scene `superclothoid animate` assembles from a sketch (the same code: pipeline's
+// assembleScene; docs/DESIGN.md, 9 and 14). sketchJson: the JSON sketch format (docs/FORMATS.md,
+// Sketches); optionsJson: {"tolerance": px, "gust": bool, "gust_strength", "duration", "fps",
+// "world_height": m, "integrator", "accuracy", "strict": bool, "safety"} (all optional, the
+// command line's defaults). Returns {"ok": true, "scene": {scene.json as animate writes it},
+// "notes": [...]} or {"ok": false, "error": "..."}.
+std::string sceneFromSketchJson(const std::string& sketchJson, const std::string& optionsJson);
+
 // A scene being simulated (docs/DESIGN.md, 14: stepping, the grab spring).
 class Simulation {
  public:

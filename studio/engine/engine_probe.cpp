@@ -3,6 +3,7 @@
 // (tests/studio/engine_bench.js). The same calls as the JavaScript API, output as JSON.
 //
 //   engine_probe fit POINTS.json [OPTIONS.json]      fitStroke's JSON
+//   engine_probe scene SKETCH.json [OPTIONS.json]    sceneFromSketch's JSON
 //   engine_probe run SCENE.json SECONDS STEP SPE     advance by STEP until SECONDS; the
 //                                                    centrelines (SPE samples per element)
 //   engine_probe bench SCENE.json SECONDS            steps per second of advance(SECONDS)
@@ -28,7 +29,8 @@ std::string readFile(const std::string& path) {
 }
 
 int usage() {
-  std::cerr << "usage: engine_probe fit POINTS.json [OPTIONS.json] | run SCENE.json SECONDS STEP "
+  std::cerr << "usage: engine_probe fit POINTS.json [OPTIONS.json] | scene SKETCH.json "
+               "[OPTIONS.json] | run SCENE.json SECONDS STEP "
                "SPE | bench SCENE.json SECONDS | fitbench POINTS.json REPEATS\n";
   return 2;
 }
@@ -43,6 +45,11 @@ int main(int argc, char** argv) {
     if (command == "fit") {
       const std::string options = argc > 3 ? readFile(argv[3]) : std::string("{}");
       std::cout << sc::studio::fitStrokeJson(readFile(argv[2]), options) << "\n";
+      return 0;
+    }
+    if (command == "scene") {
+      const std::string options = argc > 3 ? readFile(argv[3]) : std::string("{}");
+      std::cout << sc::studio::sceneFromSketchJson(readFile(argv[2]), options) << "\n";
       return 0;
     }
     if (command == "fitbench" && argc == 4) {

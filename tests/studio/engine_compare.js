@@ -39,6 +39,27 @@ function compareCurves(wasm, native, label) {
   return worst;
 }
 
+// Two JSON values equal in structure, strings and booleans, numbers within `relative` of
+// `scale(path)`; returns the worst relative difference.
+function compareJson(a, b, where, scale, relative) {
+  if (typeof b === 'number') {
+    assert.strictEqual(typeof a, 'number', where);
+    const r = Math.abs(a - b) / scale;
+    assert.ok(r <= relative, where + ': ' + a + ' vs ' + b);
+    return r;
+  }
+  if (Array.isArray(b)) {
+    assert.ok(Array.isArray(a) && a.length === b.length, where + ': array length');
+    return Math.max(0, ...b.map((v, i) => compareJson(a[i], v, where + '[' + i + ']', scale, relative)));
+  }
+  if (b !== null && typeof b === 'object') {
+    assert.deepStrictEqual(Object.keys(a).sort(), Object.keys(b).sort(), where + ': keys');
+    return Math.max(0, ...Object.keys(b).map((k) => compareJson(a[k], b[k], where + '.' + k, scale, relative)));
+  }
+  assert.strictEqual(a, b, where);
+  return 0;
+}
+
 async function main() {
   const build = c.buildDir();
   const M = await c.loadEngine(build);
@@ -63,7 +84,36 @@ async function main() {
         worst.toExponential(2));
     }
 
-  // 2. The same scene, 1 s, advanced frame by frame (1/30 s) in both.
+  // 2. The scene `animate` assembles from a sketch (assembleScene in both): the same scene
+  // file, every number within 1e-9 of the drawing's size in metres (its fitted curves, mapped
+  // to the world) -- or of 1 for dimensionless and small values.
+  {
+    const sketch = JSON.stringify({
+      width: 500, height: 400,
+      strokes: [
+        { name: 'stem', points: c.wavyStroke(60).map(([x, y]) => [250 + (y - 200) * 0.3, 390 - x * 0.8]) },
+        { name: 'leaf', points: c.wavyStroke(40).map(([x, y]) => [250 + x * 0.3, 200 + (y - 200) * 0.5]) },
+      ],
+    });
+    const options = JSON.stringify({ tolerance: 1 });
+    const wasm = JSON.parse(M.sceneFromSketch(sketch, options));
+    const native = c.probe(build, ['scene', c.tempFile('sketch.json', sketch), c.tempFile('options.json', options)]);
+    assert.ok(wasm.ok && native.ok, 'sceneFromSketch: ' + (wasm.error || native.error));
+    assert.ok(wasm.scene.rods.length >= 2, 'two strokes, ' + wasm.scene.rods.length + ' rods');
+    const worst = compareJson(wasm.scene, native.scene, 'scene', 1, kFitRelative);
+    assert.deepStrictEqual(wasm.notes, native.notes);
+    const bad = JSON.parse(M.sceneFromSketch('{"strokes": 3}', '{}'));
+    assert.deepStrictEqual(bad, { ok: false, error: 'sketch: $.strokes: expected an array, got 3' });
+    console.log('sceneFromSketch: ' + wasm.scene.rods.length + ' rods, worst difference ' + worst.toExponential(2) +
+      '; ' + wasm.notes.length + ' notes as natively');
+    // The assembled scene runs (what the studio does next).
+    const sim = new M.Simulation();
+    assert.strictEqual(sim.load(JSON.stringify(wasm.scene)), '');
+    assert.strictEqual(sim.advance(0.1), '');
+    sim.delete();
+  }
+
+  // 3. The same scene, 1 s, advanced frame by frame (1/30 s) in both.
   for (const integrator of ['implicit-midpoint', 'semi-implicit']) {
     const scene = JSON.stringify(c.rowScene(4, 4, integrator));
     const sceneFile = c.tempFile('scene.json', scene);
