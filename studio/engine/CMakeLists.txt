@@ -53,9 +53,11 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     COMMENT "Generating the model-choice table from ${model_front}"
     VERBATIM)
 
-  # C++ exceptions (every InputError): emscripten's JavaScript-based catching by default,
-  # or WebAssembly exception handling (SUPERCLOTHOID_WASM_EH=ON).
-  option(SUPERCLOTHOID_WASM_EH "WebAssembly exception handling (-fwasm-exceptions)" OFF)
+  # C++ exceptions (every InputError): WebAssembly exception handling by default (Debian ships
+  # libc++ built for it, libc++-except.a; node >= 17 and Chromium >= 95 run it), or
+  # emscripten's JavaScript-based catching (SUPERCLOTHOID_WASM_EH=OFF), which wraps every call
+  # that may unwind in a JavaScript trampoline: 1.2-1.4x slower here (docs/PERFORMANCE.md).
+  option(SUPERCLOTHOID_WASM_EH "WebAssembly exception handling (-fwasm-exceptions)" ON)
   if(SUPERCLOTHOID_WASM_EH)
     set(eh_compile -fwasm-exceptions)
     set(eh_link -fwasm-exceptions)
@@ -74,6 +76,8 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     ${root}/pipeline/include ${root}/pipeline/src ${CMAKE_BINARY_DIR}/generated
     ${SUPERCLOTHOID_EIGEN_DIR} ${thirdparty})
   target_compile_definitions(engine PRIVATE SUPERCLOTHOID_VERSION="${PROJECT_VERSION}")
+  # The project's warning set (superclothoid_warnings); -Wno-deprecated-declarations is a
+  # precaution for the third-party headers under clang 14 (the native build is GCC's).
   target_compile_options(engine PRIVATE -O2 ${eh_compile} -Wall -Wextra -Wpedantic
                                         -Wno-deprecated-declarations)
   if(SUPERCLOTHOID_WERROR)

@@ -6,9 +6,12 @@
 //   engine_probe scene SKETCH.json [OPTIONS.json]    sceneFromSketch's JSON
 //   engine_probe run SCENE.json SECONDS STEP SPE     advance by STEP until SECONDS; the
 //                                                    centrelines (SPE samples per element)
-//   engine_probe bench SCENE.json SECONDS            steps per second of advance(SECONDS)
-//   engine_probe fitbench POINTS.json REPEATS        ms per fitStroke (clothoid, 1 px)
+//   engine_probe bench SCENE.json SECONDS            steps per (CPU and wall) second, advanced
+//                                                    frame by frame (1/30 s) for SECONDS
+//   engine_probe fitbench POINTS.json REPEATS        ms (CPU and wall) per fitStroke (clothoid, 1 px)
 #include <chrono>
+#include <cmath>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -56,11 +59,17 @@ int main(int argc, char** argv) {
       const std::string points = readFile(argv[2]);
       const int repeats = std::stoi(argv[3]);
       const auto start = std::chrono::steady_clock::now();
+      const std::clock_t cpuStart = std::clock();
       for (int k = 0; k < repeats; ++k) sc::studio::fitStrokeJson(points, "{}");
+      const double cpu = 1e3 * double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
               .count();
-      std::cout << nlohmann::json{{"msPerFit", ms / repeats}, {"repeats", repeats}}.dump() << "\n";
+      std::cout << nlohmann::json{{"msPerFit", ms / repeats},
+                                  {"cpuMsPerFit", cpu / repeats},
+                                  {"repeats", repeats}}
+                       .dump()
+                << "\n";
       return 0;
     }
     if (command == "run" && argc == 6) {
@@ -84,14 +93,21 @@ int main(int argc, char** argv) {
       Simulation sim;
       const std::string error = sim.load(readFile(argv[2]));
       if (!error.empty()) throw std::runtime_error(error);
+      // Frame by frame (1/30 s), as the page and the node benchmark advance it.
+      const double seconds = std::stod(argv[3]);
       const auto start = std::chrono::steady_clock::now();
-      const std::string why = sim.advance(std::stod(argv[3]));
+      const std::clock_t cpuStart = std::clock();
+      for (int k = 0; k < static_cast<int>(std::lround(30.0 * seconds)); ++k)
+        if (const std::string why = sim.advance(1.0 / 30.0); !why.empty())
+          throw std::runtime_error(why);
+      const double cpu = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
       const double s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!why.empty()) throw std::runtime_error(why);
       std::cout << nlohmann::json{{"steps", sim.steps()},
                                   {"seconds", s},
+                                  {"cpuSeconds", cpu},
                                   {"stepsPerSecond", sim.steps() / s},
+                                  {"stepsPerCpuSecond", sim.steps() / cpu},
                                   {"time", sim.time()}}
                        .dump()
                 << "\n";

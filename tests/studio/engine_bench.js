@@ -6,6 +6,10 @@
 //   node --no-experimental-fetch tests/studio/engine_bench.js BUILD_DIR [--build]
 //
 // Not a test: no bound is asserted (the machine is shared); the targets are in the table.
+// Rates are per CPU second of the process (node's process.cpuUsage, the probe's std::clock):
+// on a shared machine wall time measures the other users' load. Node's CPU time includes its
+// background threads (the optimizing compiler, the collector), the WebAssembly side's honest
+// cost; the wall-clock real-time factor is shown beside it.
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -16,6 +20,11 @@ const c = require('./engine_common.js');
 const kRuns = 3;         // timed runs per row (after one warm-up run); the best is reported
 const kSeconds = 2;      // simulated seconds per run
 const kFitRepeats = 20;  // fits per timed fit run
+
+function cpuSeconds() {
+  const u = process.cpuUsage();
+  return (u.user + u.system) / 1e6;
+}
 
 function best(values) {
   return Math.max(...values);
@@ -31,49 +40,62 @@ async function main() {
     const scene = JSON.stringify(c.rowScene(20, 4, integrator));
     const file = c.tempFile('scene.json', scene);
     const wasm = [];
+    const wasmWall = [];
     let steps = 0;
     let cold = 0;
     for (let r = 0; r <= kRuns; ++r) {
       const sim = new M.Simulation();
       sim.load(scene);
       const t0 = performance.now();
+      const cpu0 = cpuSeconds();
       for (let k = 0; k < 30 * kSeconds; ++k) {
         const e = sim.advance(1 / 30);
         if (e) throw new Error(e);
       }
+      const cpu = cpuSeconds() - cpu0;
       const s = (performance.now() - t0) / 1000;
       steps = sim.steps();
-      if (r === 0) cold = steps / s;  // the first run compiles (the engine's tiers warm up)
-      else wasm.push(steps / s);
+      if (r === 0) cold = steps / cpu;  // the first run compiles (the engine's tiers warm up)
+      else {
+        wasm.push(steps / cpu);
+        wasmWall.push(steps / s);
+      }
       sim.delete();
     }
     const native = [];
-    for (let r = 0; r < kRuns; ++r) native.push(c.probe(build, ['bench', file, String(kSeconds)]).stepsPerSecond);
+    const nativeWall = [];
+    for (let r = 0; r < kRuns; ++r) {
+      const b = c.probe(build, ['bench', file, String(kSeconds)]);
+      native.push(b.stepsPerCpuSecond);
+      nativeWall.push(b.stepsPerSecond);
+    }
     const w = best(wasm), n = best(native);
-    rows.push(['steps/s, 20 rods N = 4, ' + integrator + ' (' + steps + ' steps / ' + kSeconds + ' s)',
+    rows.push(['steps per CPU s, 20 rods N = 4, ' + integrator + ' (' + steps + ' steps / ' + kSeconds + ' s)',
       w.toFixed(0) + ' (first run ' + cold.toFixed(0) + ')', n.toFixed(0), (n / w).toFixed(2) + 'x',
       'within 2x']);
-    rows.push(['  real time factor (simulated s per wall s)', (w * kSeconds / steps).toFixed(2),
-      (n * kSeconds / steps).toFixed(2), '', '>= 1']);
+    rows.push(['  real-time factor, CPU (wall, best run)',
+      (w * kSeconds / steps).toFixed(2) + ' (' + (best(wasmWall) * kSeconds / steps).toFixed(2) + ')',
+      (n * kSeconds / steps).toFixed(2) + ' (' + (best(nativeWall) * kSeconds / steps).toFixed(2) + ')', '',
+      '>= 1']);
   }
 
   // Fitting one stroke of 100 points (clothoid, 1 px), as on pointer-up.
   {
     const points = JSON.stringify(c.wavyStroke(100));
     const file = c.tempFile('points.json', points);
-    for (let k = 0; k < 5; ++k) M.fitStroke(points, '{}');  // warm-up
+    for (let k = 0; k < 50; ++k) M.fitStroke(points, '{}');  // warm-up (the tiers)
     const wasm = [];
     for (let r = 0; r < kRuns; ++r) {
-      const t0 = performance.now();
+      const cpu0 = cpuSeconds();
       for (let k = 0; k < kFitRepeats; ++k) M.fitStroke(points, '{}');
-      wasm.push(kFitRepeats / (performance.now() - t0));
+      wasm.push(kFitRepeats / (1000 * (cpuSeconds() - cpu0)));
     }
     const first = JSON.parse(M.fitStroke(points, '{}'));
     const native = [];
     for (let r = 0; r < kRuns; ++r)
-      native.push(1 / c.probe(build, ['fitbench', file, String(kFitRepeats)]).msPerFit);
+      native.push(1 / c.probe(build, ['fitbench', file, String(kFitRepeats)]).cpuMsPerFit);
     const w = 1 / best(wasm), n = 1 / best(native);
-    rows.push(['fit one stroke, 100 points, clothoid 1 px (' + first.segments + ' segments), ms',
+    rows.push(['fit one stroke, 100 points, clothoid 1 px (' + first.segments + ' segments), CPU ms',
       w.toFixed(2), n.toFixed(2), (w / n).toFixed(2) + 'x', '< 5 ms']);
   }
 
