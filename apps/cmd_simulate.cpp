@@ -53,7 +53,11 @@ int runSimulate(const SimulateOptions& options) {
   const SimulationRecord record = simulateScene(scene, trajectoryOptions);
   const Trajectory trajectory =
       pipeline::trajectoryOf(scene, record, std::filesystem::path(options.scene).parent_path());
-  writeFileAtomically(options.output, io::trajectoryToJson(trajectory, record).dump() + "\n");
+  // The photo's files are named relative to the trajectory's folder (docs/FORMATS.md).
+  std::filesystem::path outputDir = std::filesystem::path(options.output).parent_path();
+  if (outputDir.empty()) outputDir = ".";
+  writeFileAtomically(options.output,
+                      io::trajectoryToJson(trajectory, record, outputDir).dump() + "\n");
   if (!options.quiet) {
     bar.finish();
     std::cerr << "simulated " << scene.rods.size() << " rod(s), " << scene.duration

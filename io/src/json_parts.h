@@ -9,6 +9,7 @@
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/geometry/paint.h"
+#include "superclothoid/geometry/render_hints.h"
 #include "superclothoid/geometry/shape.h"
 
 namespace sc::io::detail {
@@ -39,5 +40,11 @@ Shape parseShape(const JsonView& view);
 nlohmann::json shapeToJson(const Shape& shape);
 // A non-zero [x, y], normalized.
 Vec2 unitNormalOf(const JsonView& view);
+// "render.photo" of a scene or a trajectory (geometry::PhotoHint; docs/FORMATS.md): {"image",
+// "clean_plate", "min", "max", "falloff", "parts": [{"rod", "width"}]}. Checks the keys, the
+// rectangle (min < max) and the numbers; the files and the rods' names are the caller's
+// (implemented in trajectory_io.cpp).
+PhotoHint parsePhotoHint(const JsonView& view);
+nlohmann::json photoHintToJson(const PhotoHint& hint);
 
 }  // namespace sc::io::detail

@@ -275,9 +275,10 @@ InverseStaticsOptions parseInverseStatics(const JsonView& v, InverseStaticsOptio
 }
 
 RenderHints parseRenderHints(const JsonView& v) {
-  v.requireKeys({"background", "style", "shapes", "page_color"});
+  v.requireKeys({"background", "style", "shapes", "page_color", "photo"});
   RenderHints hints;
   if (const auto bg = v.find("background")) hints.background = bg->string();
+  if (const auto photo = v.find("photo")) hints.photo = detail::parsePhotoHint(*photo);
   if (const auto shapes = v.find("shapes"))
     for (const JsonView& shape : shapes->elements())
       hints.shapes.push_back(detail::parseShape(shape));
@@ -594,6 +595,23 @@ SceneDef parseScene(const JsonView& root) {
           .at("attachment")
           .at("rod")
           .fail("no rod named \"" + a->rod + "\"");
+  if (const auto& photo = scene.render.photo) {
+    // The photo's traced parts name rods; its files are resolved against the scene's folder
+    // (as pipeline::trajectoryOf reads them) and must exist.
+    const JsonView view = root.at("render").at("photo");
+    for (std::size_t i = 0; i < photo->parts.size(); ++i)
+      if (!scene.rodIndex(photo->parts[i].rod))
+        view.at("parts").at(i).at("rod").fail("no rod named \"" + photo->parts[i].rod + "\"");
+    std::vector<std::pair<const char*, std::string>> files = {{"image", photo->image}};
+    if (photo->cleanPlate) files.emplace_back("clean_plate", *photo->cleanPlate);
+    for (const auto& [key, name] : files) {
+      std::filesystem::path file = name;
+      if (file.is_relative()) file = baseDir / file;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec))
+        view.at(key).fail("the picture \"" + file.string() + "\" does not exist");
+    }
+  }
   return scene;
 }
 
@@ -737,6 +755,7 @@ json sceneToJson(const SceneDef& scene) {
     render["shapes"] = std::move(shapes);
   }
   if (scene.render.pageColor) render["page_color"] = *scene.render.pageColor;
+  if (scene.render.photo) render["photo"] = detail::photoHintToJson(*scene.render.photo);
   if (!render.empty()) out["render"] = std::move(render);
   return out;
 }

@@ -3,9 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "json_parts.h"
 #include "superclothoid/geometry/curves_file.h"
+#include "superclothoid/geometry/input_error.h"
+#include "superclothoid/geometry/limits.h"
+#include "superclothoid/render/image.h"
 
 namespace sc::io {
 using namespace sc::geometry;
@@ -115,6 +120,15 @@ Trajectory parseTrajectory(const JsonView& root, const std::filesystem::path& ba
         else if (item.value().is_number()) s.style[item.key()] = item.value().get<double>();
       }
     }
+    if (auto ph = render->find("photo")) {
+      const PhotoHint hint = detail::parsePhotoHint(*ph);
+      const JsonView parts = ph->at("parts");
+      for (std::size_t i = 0; i < hint.parts.size(); ++i)
+        if (std::none_of(s.rods.begin(), s.rods.end(),
+                         [&](const RodStyle& r) { return r.name == hint.parts[i].rod; }))
+          parts.at(i).at("rod").fail("no rod named \"" + hint.parts[i].rod + "\" in $.scene.rods");
+      s.photo = loadPhoto(hint, baseDir, root.source(), ph->path());
+    }
   }
 
   const JsonView frames = root.at("frames");
@@ -154,7 +168,8 @@ json contactStatsToJson(const ContactStatsSink& stats) {
   return j;
 }
 
-json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run) {
+json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run,
+                      const std::filesystem::path& fileDir) {
   const TrajectoryScene& s = trajectory.scene;
   json rods = json::array();
   for (const RodStyle& r : s.rods) {
@@ -189,9 +204,12 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
     for (const Obstacle& o : s.obstacles) obstacles.push_back(detail::obstacleToJson(o));
     scene["obstacles"] = std::move(obstacles);
   }
-  if (s.backgroundName || !s.style.empty()) {
+  // A photo not read from a file (a data: URI the pipeline has not written out) is left out.
+  const bool photo = s.photo && !s.photo->photoFile.empty();
+  if (s.backgroundName || !s.style.empty() || photo) {
     json render = json::object();
     if (s.backgroundName) render["background"] = *s.backgroundName;
+    if (photo) render["photo"] = detail::photoHintToJson(photoHintOf(*s.photo, fileDir));
     if (!s.style.empty()) {
       json style = json::object();
       for (const auto& [key, value] : s.style)
@@ -241,5 +259,112 @@ json trajectoryToJson(const Trajectory& trajectory, const SimulationRecord& run)
   if (!run.complete) stats["stopped"] = run.stopped;
   return {{"scene", std::move(scene)}, {"frames", std::move(frames)}, {"stats", std::move(stats)}};
 }
+
+std::string pathFrom(const std::filesystem::path& file, const std::filesystem::path& fileDir) {
+  const std::filesystem::path absolute = std::filesystem::absolute(file).lexically_normal();
+  if (fileDir.empty()) return absolute.string();
+  const std::filesystem::path relative =
+      absolute.lexically_relative(std::filesystem::absolute(fileDir).lexically_normal());
+  return relative.empty() ? absolute.string() : relative.string();
+}
+
+PhotoHint photoHintOf(const PhotoLayer& layer, const std::filesystem::path& fileDir) {
+  PhotoHint hint;
+  hint.image = pathFrom(layer.photoFile, fileDir);
+  if (layer.cleanPlate && !layer.cleanPlateFile.empty())
+    hint.cleanPlate = pathFrom(layer.cleanPlateFile, fileDir);
+  hint.min = layer.min;
+  hint.max = layer.max;
+  hint.falloff = layer.falloff;
+  for (const TracedPart& p : layer.parts) hint.parts.push_back({p.rod, p.width});
+  return hint;
+}
+
+std::shared_ptr<const PhotoLayer> loadPhoto(const PhotoHint& hint,
+                                            const std::filesystem::path& baseDir,
+                                            const std::string& source, const std::string& where) {
+  auto layer = std::make_shared<PhotoLayer>();
+  auto read = [&](const std::string& name, const std::string& key) {
+    std::filesystem::path file = name;
+    if (file.is_relative()) file = baseDir / file;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+      throw InputError(source, where + "." + key,
+                       "the picture \"" + file.string() + "\" does not exist");
+    try {
+      return std::make_pair(std::filesystem::absolute(file).lexically_normal(),
+                            std::make_shared<const Image>(readImage(file)));
+    } catch (const InputError& e) {
+      throw InputError(source, where + "." + key, e.what());
+    }
+  };
+  std::tie(layer->photoFile, layer->photo) = read(hint.image, "image");
+  if (layer->photo->width <= 0 || layer->photo->height <= 0)
+    throw InputError(source, where + ".image", "the picture is empty");
+  if (hint.cleanPlate) {
+    std::tie(layer->cleanPlateFile, layer->cleanPlate) = read(*hint.cleanPlate, "clean_plate");
+    if (layer->cleanPlate->width != layer->photo->width ||
+        layer->cleanPlate->height != layer->photo->height)
+      throw InputError(source, where + ".clean_plate",
+                       "the clean plate must have the photo's size (" +
+                           std::to_string(layer->photo->width) + "x" +
+                           std::to_string(layer->photo->height) + " px)");
+  }
+  layer->min = hint.min;
+  layer->max = hint.max;
+  layer->falloff = hint.falloff;
+  for (const PhotoHint::Part& p : hint.parts) layer->parts.push_back({p.rod, p.width});
+  return layer;
+}
+
+namespace detail {
+
+PhotoHint parsePhotoHint(const JsonView& v) {
+  v.requireObject();
+  v.requireKeys({"image", "clean_plate", "min", "max", "falloff", "parts"});
+  PhotoHint hint;
+  hint.image = v.at("image").string();
+  if (hint.image.empty()) v.at("image").fail("expected the photo's file name");
+  if (auto c = v.find("clean_plate")) hint.cleanPlate = c->string();
+  auto corner = [&](const char* key) {
+    const JsonView c = v.at(key);
+    const Vec2 p = c.vec2();
+    for (const double x : {p.x(), p.y()})
+      if (std::abs(x) > sc::limits::kFittingMaxCoordinate)
+        c.fail("expected coordinates within +-" +
+               readableNumber(sc::limits::kFittingMaxCoordinate) + " px");
+    return p;
+  };
+  hint.min = corner("min");
+  hint.max = corner("max");
+  if (!(hint.max.x() > hint.min.x() && hint.max.y() > hint.min.y()))
+    v.at("max").fail("the photo's rectangle is empty (max must exceed min in x and y)");
+  if (auto f = v.find("falloff")) hint.falloff = f->numberIn(0.0, 1e4, "px");
+  const JsonView parts = v.at("parts");
+  for (const JsonView& p : parts.elements()) {
+    p.requireObject();
+    p.requireKeys({"rod", "width"});
+    hint.parts.push_back(
+        {p.at("rod").string(),
+         p.find("width") ? p.at("width").numberIn(1e-6, sc::limits::kFittingMaxCoordinate, "px")
+                         : 4.0});
+    if (!(hint.parts.back().width > 0.0)) p.at("width").fail("expected a width > 0 px");
+  }
+  return hint;
+}
+
+json photoHintToJson(const PhotoHint& hint) {
+  json parts = json::array();
+  for (const PhotoHint::Part& p : hint.parts) parts.push_back({{"rod", p.rod}, {"width", p.width}});
+  json j = {{"image", hint.image},
+            {"min", vec(hint.min)},
+            {"max", vec(hint.max)},
+            {"falloff", hint.falloff},
+            {"parts", std::move(parts)}};
+  if (hint.cleanPlate) j["clean_plate"] = *hint.cleanPlate;
+  return j;
+}
+
+}  // namespace detail
 
 }  // namespace sc::io

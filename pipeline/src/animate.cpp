@@ -11,6 +11,7 @@
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/io/trajectory_io.h"
+#include "superclothoid/render/image.h"
 #include "superclothoid/render/render_options.h"
 #include "superclothoid/render/sequence.h"
 
@@ -26,7 +27,8 @@ using detail::since;
 }  // namespace
 
 Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
-                        const std::filesystem::path& baseDir) {
+                        const std::filesystem::path& baseDir,
+                        std::shared_ptr<const PhotoLayer> photo) {
   Trajectory tr;
   tr.source = scene.source;
   TrajectoryScene& s = tr.scene;
@@ -75,6 +77,9 @@ Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
   s.style = scene.render.style;
   s.shapes = scene.render.shapes;
   s.pageColor = scene.render.pageColor;
+  if (photo) s.photo = std::move(photo);
+  else if (scene.render.photo)
+    s.photo = io::loadPhoto(*scene.render.photo, baseDir, scene.source, "$.render.photo");
   for (const FrameRecord& frame : run.frames) {
     TrajectoryFrame f;
     f.t = frame.t;
@@ -113,7 +118,7 @@ AnimateResult runAnimate(const AnimateOptions& options,
   };
   std::vector<StageReport> fitStages;
   std::shared_ptr<const PhotoLayer> photo;  // a drawing with a photograph (docs/DESIGN.md 9)
-  const SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details, &photo);
+  SceneDef scene = assembleScene(options, result.notes, fitStages, &result.details, &photo);
   const bool drawing = !fitStages.empty();  // a sketch was fitted
   for (const StageReport& s : fitStages) report(s);
 
@@ -138,9 +143,27 @@ AnimateResult runAnimate(const AnimateOptions& options,
   }
   const std::filesystem::path incompleteMarker = options.outputDir / "INCOMPLETE";
   std::filesystem::remove(incompleteMarker);  // of an earlier run
+  if (!photo && scene.render.photo)           // a scene that names its photo (render.photo)
+    photo = io::loadPhoto(*scene.render.photo, options.input.parent_path(), scene.source,
+                          "$.render.photo");
+  if (photo && photo->photoFile.empty()) {
+    // A photo from a data: URI: its pictures are written beside scene.json, so that the scene
+    // and trajectory files can name them (docs/FORMATS.md, render.photo).
+    auto layer = std::make_shared<PhotoLayer>(*photo);
+    layer->photoFile = std::filesystem::absolute(options.outputDir / "photo.png");
+    writePng(layer->photoFile, *layer->photo);
+    if (layer->cleanPlate && layer->cleanPlateFile.empty()) {
+      layer->cleanPlateFile = std::filesystem::absolute(options.outputDir / "clean_plate.png");
+      writePng(layer->cleanPlateFile, *layer->cleanPlate);
+    }
+    scene.render.photo = io::photoHintOf(*layer, {});
+    photo = std::move(layer);
+  }
   {
-    // scene.json lives in the output folder: a relative picture is written as an absolute path.
+    // scene.json lives in the output folder: a relative picture is written as an absolute path;
+    // the photo's files relative to the folder.
     SceneDef written = scene;
+    if (photo) written.render.photo = io::photoHintOf(*photo, options.outputDir);
     if (written.render.background &&
         std::filesystem::path(*written.render.background).is_relative())
       written.render.background =
@@ -164,10 +187,9 @@ AnimateResult runAnimate(const AnimateOptions& options,
     writeFileAtomically(incompleteMarker,
                         "This folder holds an incomplete run: " + record.stopped + "\n");
   for (const std::string& note : record.notes) result.notes.push_back(note);
-  Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path());
-  trajectory.scene.photo = photo;
+  Trajectory trajectory = trajectoryOf(scene, record, options.input.parent_path(), photo);
   writeFileAtomically(options.outputDir / "trajectory.json",
-                      io::trajectoryToJson(trajectory, record).dump() + "\n");
+                      io::trajectoryToJson(trajectory, record, options.outputDir).dump() + "\n");
   {
     std::ostringstream os;
     os << scene.rods.size() << " rods, " << scene.duration << " s: " << record.stats.steps

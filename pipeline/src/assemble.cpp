@@ -20,6 +20,7 @@
 #include "superclothoid/geometry/json_view.h"
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/io/scene_io.h"
+#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/physics/inverse_statics.h"
 #include "superclothoid/pipeline/animate.h"
 #include "superclothoid/pipeline/drawing.h"
@@ -723,6 +724,10 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
                       std::to_string(layer->photo->height) + " px with " +
                       std::to_string(layer->parts.size()) +
                       " traced parts (moved with their rods, not drawn as strokes)");
+      // The scene carries it too (render.photo, docs/FORMATS.md), so that DIR/scene.json
+      // simulated and rendered draws the photo; a data: URI picture has no file yet (runAnimate
+      // writes it beside scene.json).
+      if (!layer->photoFile.empty()) scene.render.photo = io::photoHintOf(*layer, {});
       if (photo) *photo = std::move(layer);
     }
   }

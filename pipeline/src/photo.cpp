@@ -36,7 +36,9 @@ std::vector<std::uint8_t> decodeBase64(const std::string& text, const std::strin
 }
 
 render::Image loadSketchImage(const fitting::SketchImage& image,
-                              const std::filesystem::path& baseDir, const std::string& source) {
+                              const std::filesystem::path& baseDir, const std::string& source,
+                              std::filesystem::path* file) {
+  if (file) file->clear();
   const std::string where = image.origin.describe() + " attribute href";
   const std::string& href = image.href;
   if (href.rfind("data:", 0) == 0) {
@@ -66,12 +68,14 @@ render::Image loadSketchImage(const fitting::SketchImage& image,
   }
   std::string path = href;
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
-  const std::filesystem::path file =
+  const std::filesystem::path picture =
       std::filesystem::path(path).is_relative() ? baseDir / path : std::filesystem::path(path);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw InputError(source, where, "the picture \"" + file.string() + "\" does not exist");
-  return render::readImage(file);
+  if (!std::filesystem::is_regular_file(picture, ec))
+    throw InputError(source, where, "the picture \"" + picture.string() + "\" does not exist");
+  render::Image decoded = render::readImage(picture);
+  if (file) *file = std::filesystem::absolute(picture).lexically_normal();
+  return decoded;
 }
 
 std::shared_ptr<render::PhotoLayer> photoLayerOf(const fitting::Sketch& sketch,
@@ -89,7 +93,8 @@ std::shared_ptr<render::PhotoLayer> photoLayerOf(const fitting::Sketch& sketch,
   }
   if (!photo) return nullptr;
   auto layer = std::make_shared<render::PhotoLayer>();
-  auto picture = std::make_shared<render::Image>(loadSketchImage(*photo, baseDir, source));
+  auto picture =
+      std::make_shared<render::Image>(loadSketchImage(*photo, baseDir, source, &layer->photoFile));
   if (picture->width <= 0 || picture->height <= 0)
     throw InputError(source, photo->origin.describe(), "the picture is empty");
   layer->min = photo->min;
@@ -105,7 +110,8 @@ std::shared_ptr<render::PhotoLayer> photoLayerOf(const fitting::Sketch& sketch,
   }
   layer->photo = picture;
   if (plate) {
-    auto clean = std::make_shared<render::Image>(loadSketchImage(*plate, baseDir, source));
+    auto clean = std::make_shared<render::Image>(
+        loadSketchImage(*plate, baseDir, source, &layer->cleanPlateFile));
     if (clean->width != picture->width || clean->height != picture->height)
       throw InputError(source, plate->origin.describe(),
                        "the clean plate must have the photo's size (" +

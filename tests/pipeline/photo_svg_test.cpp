@@ -6,14 +6,20 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <tuple>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "superclothoid/geometry/input_error.h"
+#include "superclothoid/io/scene_io.h"
+#include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/pipeline/animate.h"
 #include "superclothoid/render/frame_renderer.h"
 #include "superclothoid/render/image.h"
 #include "superclothoid/render/photo.h"
+#include "superclothoid/render/sequence.h"
 
 namespace sc {
 using namespace sc::geometry;
@@ -119,6 +125,122 @@ TEST(PhotoSvg, APhotographWithATracingIsTheSvgWithItsImage) {
   EXPECT_THROW(runAnimate(options), InputError);
 }
 
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// The photo carried in the files (docs/FORMATS.md, render.photo): the scene.json that animate
+// writes, simulated and rendered (`superclothoid simulate` + `render`), and animate's own
+// trajectory.json rendered (`superclothoid render`), give animate's frames.
+TEST(PhotoSvg, SceneAndTrajectoryFilesCarryThePhoto) {
+  const fs::path dir = tempDir("files");
+  writePng(dir / "photo.png", stripes());
+  Image plate = stripes();  // a clean plate: the photo with a darker top half
+  for (int y = 0; y < plate.height / 2; ++y)
+    for (int x = 0; x < plate.width; ++x) plate.pixel(x, y)[2] = 40;
+  writePng(dir / "plate.png", plate);
+  std::string svg = photoSvg("photo.png");
+  svg.insert(svg.find("  <path"),
+             R"(  <image data-role="clean-plate" x="0" y="0" width="120" height="80" )"
+             R"(preserveAspectRatio="none" xlink:href="plate.png"/>
+)");
+  std::ofstream(dir / "photo.svg") << svg;
+  // A gust across the tail (3 x its weight per length) so that it moves visibly.
+  std::ofstream(dir / "scene.json") << R"({"sketch": "photo.svg", "duration": 0.8,
+    "gust": {"strength": 3.0, "direction": [0.0, 1.0], "from": 0.05, "to": 0.6}})";
+  AnimateOptions options;
+  options.input = dir / "scene.json";
+  options.outputDir = dir / "animate";
+  options.video = false;
+  options.width = 240;
+  options.height = 160;
+  const AnimateResult animated = runAnimate(options);
+  ASSERT_GT(animated.frames, 20);
+
+  // Both files name the pictures relative to their folder, and the part with its width.
+  for (const char* file : {"scene.json", "trajectory.json"}) {
+    const nlohmann::json j = readJson(options.outputDir / file);
+    const nlohmann::json& photo =
+        file[0] == 's' ? j.at("render").at("photo") : j.at("scene").at("render").at("photo");
+    EXPECT_EQ(photo.at("image"), "../photo.png") << file;
+    EXPECT_EQ(photo.at("clean_plate"), "../plate.png") << file;
+    ASSERT_EQ(photo.at("parts").size(), 1u) << file;
+    EXPECT_EQ(photo.at("parts")[0].at("width"), 4.0) << file;
+    EXPECT_EQ(photo.at("max"), nlohmann::json::array({120.0, 80.0})) << file;
+  }
+
+  // simulate DIR/scene.json -o SIM/trajectory.json; render it.
+  const SceneDef scene = io::loadScene(options.outputDir / "scene.json");
+  TrajectoryOptions trajectoryOptions;
+  trajectoryOptions.samples = options.samples;
+  const SimulationRecord record = simulateScene(scene, trajectoryOptions);
+  const Trajectory simulated = trajectoryOf(scene, record, options.outputDir);
+  fs::create_directories(dir / "sim");
+  writeFileAtomically(dir / "sim" / "trajectory.json",
+                      io::trajectoryToJson(simulated, record, dir / "sim").dump() + "\n");
+  EXPECT_EQ(readJson(dir / "sim" / "trajectory.json")["scene"]["render"]["photo"]["image"],
+            "../photo.png");
+  RenderOptions render;
+  render.width = options.width;
+  render.height = options.height;
+  const SequenceResult fromScene =
+      renderSequence(io::readTrajectoryFile(dir / "sim" / "trajectory.json"), render, dir / "r1");
+  // render DIR/trajectory.json.
+  const SequenceResult fromTrajectory = renderSequence(
+      io::readTrajectoryFile(options.outputDir / "trajectory.json"), render, dir / "r2");
+  ASSERT_EQ(fromScene.frames, animated.frames);
+  ASSERT_EQ(fromTrajectory.frames, animated.frames);
+  // The same run of the same scene (the files carry every number to round-trip precision) and
+  // the same photo: the same pixels but for rounding; 50 dB is an RMS error of 0.8 levels.
+  constexpr double kMinPsnr = 50.0;  // dB
+  const Image first = readPng(options.outputDir / "frame_0001.png");
+  int moved = 0;  // the largest change of a channel against frame 1, levels
+  for (int i = 0; i < animated.frames; i += 4) {
+    const std::string name = frameFileName(i, "png");
+    const Image a = readPng(options.outputDir / name);
+    EXPECT_GE(psnr(a, readPng(dir / "r1" / name)), kMinPsnr) << name;
+    EXPECT_GE(psnr(a, readPng(dir / "r2" / name)), kMinPsnr) << name;
+    for (std::size_t k = 0; k < a.rgba.size(); ++k)
+      moved = std::max(moved, std::abs(int(a.rgba[k]) - int(first.rgba[k])));
+  }
+  // Not vacuous: the tail moved (the clean plate's blue differs from the photo's by 88 levels
+  // where the tail was; the stripes by up to 180 across a few px).
+  constexpr int kMovedLevels = 40;
+  EXPECT_GE(moved, kMovedLevels);
+}
+
+// A trajectory whose photo names a rod it does not have, or a file that is not there, is
+// refused with the JSON path.
+TEST(PhotoSvg, ATrajectorysPhotoIsChecked) {
+  const fs::path dir = tempDir("bad");
+  writePng(dir / "photo.png", stripes());
+  const std::string base = R"({"scene": {"rods": [{"name": "tail"}], "render": {"photo": {
+      "image": "IMAGE", "min": [0, 0], "max": [120, 80], "parts": [{"rod": "ROD", "width": 4}]}}},
+    "frames": [{"t": 0, "rods": [{"name": "tail", "points": [[0, 0], [0.1, 0]]}]}]})";
+  auto parse = [&](const std::string& image, const std::string& rod) {
+    std::string text = base;
+    text.replace(text.find("IMAGE"), 5, image);
+    text.replace(text.find("ROD"), 3, rod);
+    const JsonView::Document doc = JsonView::parseString(text, "t.json");
+    return io::parseTrajectory(doc.root(), dir);
+  };
+  const Trajectory ok = parse("photo.png", "tail");
+  ASSERT_TRUE(ok.scene.photo);
+  EXPECT_EQ(ok.scene.photo->photo->width, 120);
+  EXPECT_EQ(ok.scene.photo->parts.at(0).width, 4.0);
+  for (const auto& [image, rod, what] :
+       {std::tuple<std::string, std::string, std::string>{"photo.png", "tip", "parts[0].rod"},
+        {"nowhere.png", "tail", "photo.image"}}) {
+    try {
+      parse(image, rod);
+      ADD_FAILURE() << "refused: " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(PhotoSvg, DataUriPhotoAndMissingFileNamed) {
   const fs::path dir = tempDir("data");
   // The PNG as a base64 data: URI.
@@ -145,6 +267,10 @@ TEST(PhotoSvg, DataUriPhotoAndMissingFileNamed) {
   options.video = false;
   const AnimateResult result = runAnimate(options);
   EXPECT_GT(result.frames, 0);
+  // The decoded picture is written beside scene.json, which names it (docs/FORMATS.md).
+  EXPECT_EQ(readJson(options.outputDir / "scene.json")["render"]["photo"]["image"], "photo.png");
+  EXPECT_EQ(psnr(readPng(options.outputDir / "photo.png"), stripes()),
+            std::numeric_limits<double>::infinity());
 
   std::ofstream(dir / "missing.svg") << photoSvg("nowhere.png");
   options.input = dir / "missing.svg";

@@ -39,7 +39,8 @@ ANIMATE_SAMPLES = ("cat/cat.svg", "drawings/flower.svg", "drawings/tree.svg", "d
                    "sketches/strokes.json", "ball/scene.json", "ball/slippery.json",
                    "cantilever/scene.json", "cat/scene.json", "flowers/scene.json",
                    "grass/scene.json", "hair_on_table/scene.json", "pendulum/scene.json",
-                   "rope/scene.json", "slope/scene.json", "statuette/scene.json")
+                   "rope/scene.json", "slope/scene.json", "statuette/scene.json",
+                   "photos/chelsea.json")
 
 
 def load_schemas(schema_dir):
@@ -139,6 +140,18 @@ def max_point_difference(a, b):
     return worst
 
 
+def resolved_photo(trajectory, folder):
+    """The trajectory with its photo's files (named relative to its folder) as absolute paths,
+    so that two trajectories in different folders compare equal."""
+    photo = trajectory.get("scene", {}).get("render", {}) or {}
+    photo = photo.get("photo")
+    if photo:
+        for key in ("image", "clean_plate"):
+            if key in photo:
+                photo[key] = str((folder / photo[key]).resolve())
+    return trajectory
+
+
 def check_written_scenes(tool, checker, samples, work):
     """animate on each sample writes scene.json: it validates, simulate on it reproduces the
     run, and animate on it writes the same scene again (write -> read -> write)."""
@@ -155,8 +168,8 @@ def check_written_scenes(tool, checker, samples, work):
         except RuntimeError as e:
             checker.failures.append(str(e))
             continue
-        first = json.loads((out / "trajectory.json").read_text())
-        second = json.loads(rerun.read_text())
+        first = resolved_photo(json.loads((out / "trajectory.json").read_text()), out)
+        second = resolved_photo(json.loads(rerun.read_text()), rerun.parent)
         difference = max_point_difference(first, second)
         if difference > REPRODUCE_TOL or first["scene"] != second["scene"]:
             checker.failures.append(f"{sample}: simulate on the scene.json animate wrote does not "

@@ -90,9 +90,11 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
                        std::shared_ptr<const PhotoLayer>* photo = nullptr);
 
 // The recorded run as the renderer draws it; `baseDir` resolves a relative background
-// picture (not checked here: the renderer reads it).
+// picture (not checked here: the renderer reads it) and the photo's files (render.photo,
+// read and decoded here unless `photo` gives it already decoded).
 Trajectory trajectoryOf(const SceneDef& scene, const SimulationRecord& run,
-                        const std::filesystem::path& baseDir);
+                        const std::filesystem::path& baseDir,
+                        std::shared_ptr<const PhotoLayer> photo = nullptr);
 
 // Runs every stage; `log` receives one line per stage as it finishes; `progress` the frames
 // rendered so far. Throws InputError for bad input (before any work for a run past its

@@ -14,6 +14,7 @@
 // triangle mesh whose texture coordinates are the rest vertices and whose positions are the
 // same vertices on the current centreline and normal.
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,11 +36,16 @@ struct TracedPart {
   double width = 4.0;  // scene px (the page's px), the painted stroke width
 };
 
-// The photo of a trajectory (in memory: the pipeline fills it from a drawing's <image>).
+// The photo of a trajectory, its pictures decoded: from a drawing's <image> (the pipeline), a
+// scene's or a trajectory's "render.photo" (geometry::PhotoHint; docs/FORMATS.md).
 struct PhotoLayer {
   std::shared_ptr<const Image> photo;       // RGBA as decoded
   std::shared_ptr<const Image> cleanPlate;  // optional: the scene without the parts, same size
-  Vec2 min{0.0, 0.0}, max{0.0, 0.0};        // scene px (y down): the photo's rectangle
+  // The files they were read from (absolute), so that a trajectory file can name them; empty
+  // when the picture came from elsewhere (a data: URI not yet written to a file): such a
+  // photo is not written into a file.
+  std::filesystem::path photoFile, cleanPlateFile;
+  Vec2 min{0.0, 0.0}, max{0.0, 0.0};  // scene px (y down): the photo's rectangle
   std::vector<TracedPart> parts;
   // Fall-off beyond the painted width on each side and past each end, photo px: at least
   // this, or half the width when that is larger (a wide part fades over a wider band).
