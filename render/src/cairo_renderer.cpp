@@ -447,22 +447,26 @@ void CairoRenderer::renderPng(const FrameDrawing& drawing, const std::filesystem
 }
 
 void CairoRenderer::renderTo(const FrameDrawing& drawing, const std::filesystem::path* png,
-                             int compression, std::vector<std::uint8_t>* bgra) {
+                             int compression, std::vector<std::uint8_t>* frame, bool yuv420) {
   cairo_surface_t* s = impl_->draw(drawing);
-  if (bgra) {
-    const int stride = cairo_image_surface_get_stride(s);
-    const unsigned char* data = cairo_image_surface_get_data(s);
-    const std::size_t row = static_cast<std::size_t>(drawing.width) * 4;
-    bgra->resize(row * drawing.height);
-    for (int y = 0; y < drawing.height; ++y)
-      std::memcpy(bgra->data() + row * y, data + static_cast<std::ptrdiff_t>(y) * stride, row);
-  }
-  if (!png) return;
-  const std::filesystem::path& file = *png;
   const bool littleEndian = [] {
     const std::uint32_t one = 1;
     return *reinterpret_cast<const unsigned char*>(&one) == 1;
   }();
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  if (frame && yuv420) {
+    // ARGB32 is a native-endian word: B, G, R, A bytes on a little-endian machine.
+    toYuv420(data, stride, drawing.width, drawing.height,
+             littleEndian ? PixelOrder{2, 1, 0} : PixelOrder{1, 2, 3}, *frame);
+  } else if (frame) {
+    const std::size_t row = static_cast<std::size_t>(drawing.width) * 4;
+    frame->resize(row * drawing.height);
+    for (int y = 0; y < drawing.height; ++y)
+      std::memcpy(frame->data() + row * y, data + static_cast<std::ptrdiff_t>(y) * stride, row);
+  }
+  if (!png) return;
+  const std::filesystem::path& file = *png;
   if (drawing.background.a >= 1.0 && littleEndian) {
     // Opaque: premultiplied equals straight colour; write B, G, R, X rows as RGB.
     detail::writePngBgrx(file, cairo_image_surface_get_data(s), cairo_image_surface_get_stride(s),

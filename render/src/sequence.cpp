@@ -78,14 +78,24 @@ std::string logTail(const std::filesystem::path& log) {
   return tail;
 }
 
+// An H.264 container (the frames go to the encoder as yuv420p).
+bool isH264(const std::filesystem::path& output) {
+  const std::string ext = output.extension().string();
+  return ext == ".mp4" || ext == ".mov" || ext == ".mkv";
+}
+
 // The output options of ffmpeg for a video file, or "" for an unknown extension.
 std::string encoderOutputOptions(const std::filesystem::path& output) {
   const std::string ext = output.extension().string();
-  if (ext == ".mp4" || ext == ".mov" || ext == ".mkv") {
+  if (isH264(output)) {
     // H.264 in yuv420p (plays everywhere) needs even width and height: pad by one pixel.
+    // The frames come as yuv420p of even size (toYuv420: BT.709, limited range, tagged so).
+    // x264's fastest preset, tuned for flat areas and sharp edges (line art, a photo's still
+    // background): 4x less encoder CPU than veryfast at CRF 20, with a higher PSNR against the
+    // frames (62 against 53 dB on the flowers demo) and files ~5x larger (docs/PERFORMANCE.md).
     return std::string(
-               "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white' -c:v libx264 -pix_fmt "
-               "yuv420p -preset veryfast -crf 20 ") +
+               "-c:v libx264 -pix_fmt yuv420p -preset ultrafast -tune animation -crf 20 "
+               "-colorspace bt709 -color_primaries bt709 -color_trc bt709 -color_range tv ") +
            (ext == ".mp4"   ? "-movflags +faststart -f mp4 "
             : ext == ".mov" ? "-f mov "
                             : "-f matroska ");
@@ -131,13 +141,21 @@ void removeStale(const std::filesystem::path& dir, int total, const RenderOption
 // a bounded window (workers wait when they run too far ahead), written by one thread.
 class VideoPipe {
  public:
+  // Frames of width x height px: for H.264 as toYuv420 makes them (the sides rounded up to
+  // even), else 4-byte pixels (BGRA from Cairo's surface, `bgra`, or RGBA from GL).
   VideoPipe(const RenderOptions& options, const std::filesystem::path& output, int width,
             int height, double fps, bool bgra)
-      : output_(output), temp_(videoTempFile(output)), log_(output.string() + ".ffmpeg.log") {
+      : output_(output),
+        temp_(videoTempFile(output)),
+        log_(output.string() + ".ffmpeg.log"),
+        yuv_(isH264(output)) {
     std::ostringstream cmd;
-    cmd << shellQuote(options.ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt "
-        << (bgra ? (littleEndian() ? "bgra" : "argb") : "rgba") << " -s " << width << "x" << height
-        << " -framerate " << fps << " -i - " << encoderOutputOptions(output)
+    cmd << shellQuote(options.ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt ";
+    if (yuv_) cmd << "yuv420p -s " << width + (width & 1) << "x" << height + (height & 1);
+    else
+      cmd << (bgra ? (littleEndian() ? "bgra" : "argb") : "rgba") << " -s " << width << "x"
+          << height;
+    cmd << " -framerate " << fps << " -i - " << encoderOutputOptions(output)
         << shellQuote(temp_.string()) << " 2>" << shellQuote(log_.string());
     // The encoder's stdin is our pipe; a broken pipe (the encoder died) must be an error
     // here, not a SIGPIPE that kills the process: blocked in the writer thread only.
@@ -145,6 +163,17 @@ class VideoPipe {
     if (!pipe_)
       throw std::runtime_error("cannot start " + options.ffmpeg + " for " + output.string());
     writer_ = std::thread([this] { writeLoop(); });
+  }
+  // Whether frames are pushed as yuv420p (toYuv420) rather than 4-byte pixels.
+  bool yuv() const { return yuv_; }
+  // A frame buffer written before (its size kept, so that filling it neither allocates nor
+  // clears), or an empty one.
+  std::vector<std::uint8_t> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (spare_.empty()) return {};
+    std::vector<std::uint8_t> buffer = std::move(spare_.back());
+    spare_.pop_back();
+    return buffer;
   }
   VideoPipe(const VideoPipe&) = delete;
   VideoPipe& operator=(const VideoPipe&) = delete;
@@ -250,6 +279,7 @@ class VideoPipe {
         break;
       }
       ++written_;
+      spare_.push_back(std::move(pixels));
       room_.notify_all();
     }
     // A SIGPIPE raised by a write above is pending on this thread: take it before unblocking.
@@ -260,11 +290,13 @@ class VideoPipe {
   }
 
   std::filesystem::path output_, temp_, log_;
+  bool yuv_ = false;
   FILE* pipe_ = nullptr;
   std::thread writer_;
   std::mutex mutex_;
   std::condition_variable ready_, room_;
   std::map<int, std::vector<std::uint8_t>> pending_;
+  std::vector<std::vector<std::uint8_t>> spare_;  // written buffers, for take()
   int written_ = 0;
   int expected_ = std::numeric_limits<int>::max();
   bool failed_ = false, closing_ = false;
@@ -341,15 +373,17 @@ SequenceResult renderSequence(const Trajectory& trajectory, const RenderOptions&
           addPhotoMeshes(drawing, *photo, frame, mapping);
         }
         const std::filesystem::path png = outputDir / frameFileName(i, "png");
-        std::vector<std::uint8_t> pixels;
+        std::vector<std::uint8_t> pixels = video ? video->take() : std::vector<std::uint8_t>();
         if (options.backend == RenderBackend::Cairo) {
           if (raster)
             cairo.renderTo(drawing, options.png ? &png : nullptr, options.pngCompression,
-                           video ? &pixels : nullptr);
+                           video ? &pixels : nullptr, video && video->yuv());
         } else if (raster) {
           Image image = renderer->render(drawing);
           if (options.png) writePng(png, image, options.pngCompression);
-          if (video) pixels = std::move(image.rgba);
+          if (video && video->yuv())
+            toYuv420(image.rgba.data(), 4 * image.width, image.width, image.height, {}, pixels);
+          else if (video) pixels = std::move(image.rgba);
         }
         if (video) video->push(i, std::move(pixels));
         if (options.svg) cairo.renderSvg(drawing, outputDir / frameFileName(i, "svg"));
@@ -418,7 +452,14 @@ VideoStatus encodeVideo(const std::filesystem::path& framesDir, double fps,
                      " does not exist";
     return status;
   }
-  const std::string outputOptions = encoderOutputOptions(output);
+  std::string outputOptions = encoderOutputOptions(output);
+  // From PNG files: padded to even sides with white, converted to BT.709 limited range as the
+  // piped frames are (toYuv420), so that the tags the options write are true.
+  if (isH264(output))
+    outputOptions =
+        "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white,"
+        "scale=out_color_matrix=bt709:out_range=tv' " +
+        outputOptions;
   if (outputOptions.empty()) {
     status.message =
         "unknown video format \"" + output.extension().string() + "\" (expected .mp4 or .gif)";

@@ -20,3 +20,4 @@ target_compile_definitions(drawing_pictures_tests PRIVATE
 add_dependencies(drawing_pictures_tests superclothoid)
 # Drawings with a photograph (docs/DESIGN.md 9.3): the <image> and its traced parts.
 superclothoid_test(photo_svg_tests SOURCES photo_svg_test.cpp LIBS superclothoid::pipeline)
+target_compile_definitions(photo_svg_tests PRIVATE SUPERCLOTHOID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

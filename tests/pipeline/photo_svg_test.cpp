@@ -283,5 +283,46 @@ TEST(PhotoSvg, DataUriPhotoAndMissingFileNamed) {
   }
 }
 
+// The bundled photographs (samples/README.md): each animates with its traced parts held where
+// the tracing starts, and frame 1 is the photo.
+TEST(PhotoSvg, TheBundledPhotoSamplesAnimate) {
+  struct Sample {
+    const char* scene;
+    const char* picture;
+    int parts, width, height;
+  };
+  for (const Sample& sample : {Sample{"chelsea.json", "chelsea.png", 5, 451, 300},
+                               Sample{"astronaut.json", "astronaut.png", 2, 512, 512}}) {
+    const fs::path dir = fs::path(SUPERCLOTHOID_SOURCE_DIR) / "samples" / "photos";
+    AnimateOptions options;
+    options.input = dir / sample.scene;
+    options.outputDir = tempDir(std::string("sample_") + sample.scene);
+    options.duration = 0.1;
+    options.video = false;
+    options.width = sample.width;  // the photo's own size
+    options.height = sample.height;
+    const AnimateResult result = runAnimate(options);
+    const std::string note = "photo " + std::to_string(sample.width) + "x" +
+                             std::to_string(sample.height) + " px with " +
+                             std::to_string(sample.parts) + " traced parts";
+    EXPECT_TRUE(std::any_of(result.notes.begin(), result.notes.end(), [&](const std::string& n) {
+      return n.find(note) != std::string::npos;
+    })) << sample.scene;
+    const auto held = std::count_if(result.notes.begin(), result.notes.end(), [](const auto& n) {
+      return n.find("traced over the photo: held where the tracing starts") != std::string::npos;
+    });
+    EXPECT_EQ(held, sample.parts) << sample.scene;
+    FrameDrawing d;
+    d.width = sample.width;
+    d.height = sample.height;
+    d.picture = std::make_shared<Image>(readImage(dir / sample.picture));
+    d.pictureMax = {double(sample.width), double(sample.height)};
+    CairoRenderer cairo;
+    constexpr double kMinPsnr = 40.0;  // dB, issue 17: frame 1 equals the photo
+    EXPECT_GE(psnr(cairo.render(d), readPng(options.outputDir / "frame_0001.png")), kMinPsnr)
+        << sample.scene;
+  }
+}
+
 }  // namespace
 }  // namespace sc

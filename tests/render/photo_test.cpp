@@ -12,6 +12,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -145,6 +148,8 @@ TEST(Photo, FrameOneEqualsThePhotoAtOutputSize) {
     const Image photo = plainPhoto(scale);
     const double db = psnr(photo, frame);
     EXPECT_GE(db, kMinPsnr) << "scale " << scale;
+    // The measured value, for the report (gtest's XML output; issue 17's closing note).
+    ::testing::Test::RecordProperty("psnr_db_scale_" + std::to_string(scale), std::to_string(db));
     // And within the ribbon alone (where the matting and the mesh act): the same bar.
     std::vector<std::uint8_t> ribbon(static_cast<std::size_t>(frame.width) * frame.height, 0);
     for (int y = 0; y < frame.height; ++y)
@@ -193,6 +198,7 @@ TEST(Photo, AwayFromTheRibbonsEveryFrameIsThePhoto) {
     }
   ASSERT_GT(count, away.size() / 2);
   EXPECT_GE(psnr(photo, frame, &away), kMinPsnr);
+  ::testing::Test::RecordProperty("psnr_db_away", std::to_string(psnr(photo, frame, &away)));
   // The part did move: where it was, the frame is no longer the photo (the hole is filled).
   std::vector<std::uint8_t> rest(away.size(), 0);
   for (int y = 0; y < frame.height; ++y)
@@ -244,6 +250,8 @@ TEST(Photo, PixelsMoveWithThePart) {
     constexpr double kWorst = 6.0, kMean = 1.5;  // levels of 255
     EXPECT_LE(worst, kWorst) << "scale " << scale;
     EXPECT_LE(sum / count, kMean) << "scale " << scale;
+    ::testing::Test::RecordProperty("levels_worst_mean_scale_" + std::to_string(scale),
+                                    std::to_string(worst) + " " + std::to_string(sum / count));
   }
 }
 
@@ -371,6 +379,33 @@ TEST(PhotoVideo, FramesArePipedToFfmpegInOrder) {
   const SequenceResult r = renderSequence(tr, options, dir);
   EXPECT_EQ(r.video, dir / "animation.mp4");
   EXPECT_TRUE(r.firstFrame.empty());
+  // The first frame decoded from the MP4 (ffmpeg reads the BT.709 tags) against the same frame
+  // rendered to PNG, and against the independent path: ffmpeg's own conversion of that PNG
+  // (swscale, BT.709 limited range) through the same x264 options. The piped frames must be
+  // as faithful as ffmpeg's own (a wrong matrix or range would cost several dB; this photo's
+  // fine colour pattern makes 4:2:0 chroma the main loss in both).
+  RenderOptions png;
+  png.fps = 20.0;
+  const SequenceResult frames = renderSequence(tr, png, dir / "png");
+  const std::string first = frames.firstFrame.string();
+  const std::string decode = "ffmpeg -v error -y -i '" + (dir / "animation.mp4").string() +
+                             "' -frames:v 1 '" + (dir / "decoded.png").string() + "'";
+  const std::string reference =
+      "ffmpeg -v error -y -i '" + first +
+      "' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white,scale=out_color_matrix=bt709:out_range="
+      "tv,format=yuv420p' -c:v libx264 -preset ultrafast -tune animation -crf 20 -colorspace "
+      "bt709 -color_primaries bt709 -color_trc bt709 -color_range tv '" +
+      (dir / "reference.mp4").string() + "' && ffmpeg -v error -y -i '" +
+      (dir / "reference.mp4").string() + "' '" + (dir / "reference.png").string() + "'";
+  ASSERT_EQ(std::system(decode.c_str()), 0);
+  ASSERT_EQ(std::system(reference.c_str()), 0);
+  const Image rendered = readPng(frames.firstFrame);
+  const double piped = psnr(rendered, readPng(dir / "decoded.png"));
+  const double own = psnr(rendered, readPng(dir / "reference.png"));
+  ::testing::Test::RecordProperty("psnr_db_piped_ffmpeg",
+                                  std::to_string(piped) + " " + std::to_string(own));
+  constexpr double kSlack = 1.0;  // dB: box against swscale's chroma filter, rounding
+  EXPECT_GE(piped, own - kSlack);
   const std::string cmd =
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=nb_read_frames -of csv=p=0 '" +
@@ -380,6 +415,63 @@ TEST(PhotoVideo, FramesArePipedToFfmpegInOrder) {
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_0001.png"));
   EXPECT_FALSE(std::filesystem::exists(videoTempFile(dir / "animation.mp4")));
   std::filesystem::remove_all(dir);
+}
+
+// The frames piped to H.264 (toYuv420): BT.709 in limited range against the standard's
+// formulas in double precision (ITU-R BT.709-6, table 3; digital levels 16-235 and 16-240),
+// chroma the mean of each 2 x 2 block, odd sides padded with white, every pixel order alike.
+TEST(PhotoVideo, Yuv420IsBt709InLimitedRange) {
+  constexpr int w = 5, h = 3;  // odd: padded to 6 x 4
+  Image im(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = im.pixel(x, y);
+      p[0] = static_cast<std::uint8_t>((37 * x + 91 * y) % 256);
+      p[1] = static_cast<std::uint8_t>((151 * x + 13 * y + 40) % 256);
+      p[2] = static_cast<std::uint8_t>((11 * x * y + 200) % 256);
+      p[3] = 255;
+    }
+  im.pixel(0, 0)[0] = im.pixel(0, 0)[1] = im.pixel(0, 0)[2] = 255;     // white
+  im.pixel(1, 0)[0] = 255, im.pixel(1, 0)[1] = im.pixel(1, 0)[2] = 0;  // red
+  auto rgbAt = [&](int x, int y) {
+    if (x >= w || y >= h) return std::array<double, 3>{255.0, 255.0, 255.0};  // the padding
+    const std::uint8_t* p = im.pixel(x, y);
+    return std::array<double, 3>{double(p[0]), double(p[1]), double(p[2])};
+  };
+  constexpr double kr = 0.2126, kb = 0.0722;
+  auto luma = [&](const std::array<double, 3>& c) {
+    return (kr * c[0] + (1 - kr - kb) * c[1] + kb * c[2]) / 255.0;
+  };
+  std::vector<std::uint8_t> out;
+  toYuv420(im.rgba.data(), 4 * w, w, h, {}, out);
+  ASSERT_EQ(out.size(), 6u * 4u * 3u / 2u);
+  // Fixed point within 1/2 level of the exact value, plus the exact value's own rounding.
+  constexpr double kLevels = 1.0;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 6; ++x)
+      EXPECT_NEAR(out[y * 6 + x], 16.0 + 219.0 * luma(rgbAt(x, y)), kLevels) << x << ", " << y;
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) {
+      std::array<double, 3> mean{0, 0, 0};
+      for (int k = 0; k < 4; ++k) {
+        const auto c = rgbAt(2 * x + (k & 1), 2 * y + k / 2);
+        for (int i = 0; i < 3; ++i) mean[i] += c[i] / 4.0;
+      }
+      const double yy = luma(mean);
+      EXPECT_NEAR(out[24 + y * 3 + x], 128.0 + 224.0 * (mean[2] / 255.0 - yy) / (2 * (1 - kb)),
+                  kLevels);
+      EXPECT_NEAR(out[30 + y * 3 + x], 128.0 + 224.0 * (mean[0] / 255.0 - yy) / (2 * (1 - kr)),
+                  kLevels);
+    }
+  EXPECT_EQ(out[0], 235);   // white
+  EXPECT_EQ(out[1], 63);    // red: 16 + 219 x 0.2126 = 62.6
+  EXPECT_EQ(out[5], 235);   // padding column
+  EXPECT_EQ(out[23], 235);  // padding row
+  // Cairo's order (B, G, R, A) gives the same planes.
+  std::vector<std::uint8_t> bgra = im.rgba, again;
+  for (std::size_t i = 0; i < bgra.size(); i += 4) std::swap(bgra[i], bgra[i + 2]);
+  toYuv420(bgra.data(), 4 * w, w, h, {2, 1, 0}, again);
+  EXPECT_EQ(again, out);
 }
 
 }  // namespace

@@ -169,10 +169,11 @@ class CairoRenderer final : public FrameRenderer {
   // Renders and writes a PNG straight from Cairo's surface (no copy).
   void renderPng(const FrameDrawing& drawing, const std::filesystem::path& file,
                  int compression = 1);
-  // Renders once and writes a PNG (when png is not null) and/or copies the pixels as rows of
-  // B, G, R, A bytes, premultiplied, tightly packed (when bgra is not null: a video's frame).
+  // Renders once and writes a PNG (when png is not null) and/or gives a video's frame (when
+  // frame is not null): planar 4:2:0 when yuv420 (toYuv420 in image.h), else rows of B, G, R,
+  // A bytes, premultiplied, tightly packed.
   void renderTo(const FrameDrawing& drawing, const std::filesystem::path* png, int compression,
-                std::vector<std::uint8_t>* bgra);
+                std::vector<std::uint8_t>* frame, bool yuv420 = false);
   void renderSvg(const FrameDrawing& drawing, const std::filesystem::path& file);
   void renderPdf(const FrameDrawing& drawing, const std::filesystem::path& file);
 

@@ -1,6 +1,7 @@
 #pragma once
 // An 8-bit RGBA picture in memory (rows top to bottom, unpremultiplied), and PNG I/O.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -32,5 +33,18 @@ Image readPng(const std::filesystem::path& file);
 Image decodeImage(const std::vector<std::uint8_t>& bytes, const std::string& source);
 // A PNG or JPEG file (by its first bytes). Throws InputError naming the file.
 Image readImage(const std::filesystem::path& file);
+
+// Where R, G and B sit in a 4-byte pixel: RGBA (an Image, GL), BGRA (Cairo's ARGB32 on a
+// little-endian machine), ARGB (on a big-endian one).
+struct PixelOrder {
+  int r = 0, g = 1, b = 2;
+};
+// A frame as the H.264 encoder takes it (docs/DESIGN.md 10, video from memory): planar
+// Y'CbCr 4:2:0, BT.709 matrix, limited range (Y' 16-235, Cb, Cr 16-240), chroma the mean of
+// each 2 x 2 block; the size rounded up to even with white (yuv420p needs even sides; ffmpeg's
+// pad filter did that before). Alpha is ignored (frames are opaque). `out` is resized to
+// w2 h2 3 / 2 bytes (w2, h2 the even sides): the Y' plane, then Cb, then Cr.
+void toYuv420(const std::uint8_t* rows, std::ptrdiff_t stride, int width, int height,
+              PixelOrder order, std::vector<std::uint8_t>& out);
 
 }  // namespace sc::render
