@@ -65,7 +65,15 @@ export function curveLength(curve) {
 
 // The discrete curvature of a polyline at its interior points (turning angle over the mean
 // of the two segments), with the unit normal to the left: for the comb.
-export function discreteCurvature(points) {
+export function discreteCurvature(input) {
+  // Samples that coincide (an element's end and the next one's start, to rounding) are one.
+  let total = 0;
+  for (let i = 1; i < input.length; ++i) total += Math.hypot(input[i][0] - input[i - 1][0], input[i][1] - input[i - 1][1]);
+  const points = [];
+  for (const p of input) {
+    const q = points[points.length - 1];
+    if (!q || Math.hypot(p[0] - q[0], p[1] - q[1]) > 1e-6 * total) points.push(p);
+  }
   const out = [];
   for (let i = 1; i + 1 < points.length; ++i) {
     const [ax, ay] = points[i - 1], [bx, by] = points[i], [cx, cy] = points[i + 1];

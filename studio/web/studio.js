@@ -506,7 +506,8 @@ function draw() {
       const [cx, cy] = v.toCanvas(pts[0][0], pts[0][1]);
       ctx.beginPath(); ctx.arc(cx, cy, 4, 0, 2 * Math.PI); ctx.fill();
     }
-    if ($('comb').checked) drawComb(v, pts);
+    // A rigid chain's curvature is all at its joints: no comb.
+    if ($('comb').checked && rod.model !== 'rigid-chain' && rod.model !== 'polyline') drawComb(v, pts);
   });
 
   // The drawn input and its fitted spline, while paused.
@@ -647,7 +648,10 @@ async function importSvg(text) {
     state.world.gust = Number($('gust').value) || 0;  // the page's gust (animate's default, 0.3)
     rebuild();
     showSettings();
-    say(`Imported drawing.svg: ${scene.rods.length} rod(s)${reply.notes.length ? '; ' + reply.notes.join('; ') : ''}.`);
+    const shapes = scene.render?.shapes?.length || 0;
+    const notes = reply.notes.join('; ');
+    say(`Imported the drawing: ${scene.rods.length} rod(s), ${shapes} shape(s)${notes ? '. ' + (notes.length > 160 ? notes.slice(0, 160) + '...' : notes) : '.'}`);
+    statusLine.title = notes;
   }
 }
 
