@@ -33,8 +33,9 @@ let drawing = null;    // the stroke being drawn: {id, points, pressures, type}
 let grab = null;       // {pointerId}
 let lastFrame = 0;
 let fitMs = [];
-let warmUpMs = null;   // the start-up fit (the cold call), ms
-const perf = { steps: 0, seconds: 0, window: [], frameTimes: [] };
+let warmUpMs = null;   // the first start-up fit (the cold call), ms
+let warmUpCalls = 0;
+const perf = { window: [], frameTimes: [], work: [] };
 let serverInfo = { ffmpeg: false };
 
 // ---------------------------------------------------------------- status and hooks
@@ -64,6 +65,8 @@ window.studio = {
       framesPerSecond: fps,
       fitMs: fitMs.length ? fitMs[fitMs.length - 1] : null,
       coldFitMs: warmUpMs,
+      warmUpFits: warmUpCalls,
+      frameWorkMs: perf.work.length ? perf.work.reduce((a, b) => a + b, 0) / perf.work.length : 0,
       playing,
     };
   },
@@ -165,6 +168,7 @@ function rebuild() {
   scene = buildScene(state);
   loadedOk = false;
   perf.window = [];
+  perf.work = [];
   if (scene.rods.length > 0) {
     const error = sim.load(JSON.stringify(scene));
     if (error) {
@@ -589,6 +593,8 @@ function frame(now) {
     setPlaying(false);
   }
   draw();
+  perf.work.push(performance.now() - t0);  // the frame's work: stepping and drawing
+  if (perf.work.length > 60) perf.work.shift();
   const s = window.studio.stats();
   $('stats').textContent = `t ${s.t.toFixed(2)} s · ${s.rods} rods · ${Math.round(s.stepsPerSecond)} steps/s · ${s.framesPerSecond.toFixed(0)} fps`;
 }
@@ -683,7 +689,17 @@ function hookUi() {
   for (const id of ['gravity', 'wind', 'gust']) $(id).addEventListener('change', onWorldChange);
   for (const id of ['comb', 'show-input']) $(id).addEventListener('change', draw);
   $('rod-select').addEventListener('change', () => { selected = $('rod-select').selectedIndex; showSettings(); draw(); });
-  window.addEventListener('resize', draw);
+  window.addEventListener('resize', () => {
+    // A fresh page follows the canvas until the first stroke.
+    if (!state.base && state.strokes.length === 0) {
+      const { w, h } = cssSize();
+      const world = state.world;
+      state = emptyState(w, h);
+      state.world = world;
+      scene = buildScene(state);
+    }
+    draw();
+  });
   window.addEventListener('keydown', (e) => {
     if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
     if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
@@ -737,12 +753,20 @@ async function start() {
   }
   M = await createSuperclothoid(); // eslint-disable-line no-undef
   sim = new M.Simulation();
-  // The first call of a WebAssembly function runs before the browser has optimised it (tens
-  // of ms for the fitter); one fit at start-up makes the first stroke as fast as the others.
-  const warm = performance.now();
-  M.fitStroke(JSON.stringify(Array.from({ length: 60 }, (_, i) => [i * 4, 100 + 30 * Math.sin(i / 8)])),
-    JSON.stringify({ model: 'clothoid', tolerance: FIT_TOLERANCE }));
-  warmUpMs = performance.now() - warm;
+  // The first calls of a WebAssembly function run in the browser's baseline code, before it
+  // has optimised them (tens of ms for the fitter, against ~2 ms after): fits of a synthetic
+  // stroke at start-up, until one takes under 5 ms (at most 12), make the first stroke drawn
+  // as fast as the others.
+  const warmStroke = JSON.stringify(Array.from({ length: 60 }, (_, i) => [i * 4, 100 + 30 * Math.sin(i / 8)]));
+  const warmOptions = JSON.stringify({ model: 'clothoid', tolerance: FIT_TOLERANCE });
+  for (let i = 0; i < 12; ++i) {
+    const t0 = performance.now();
+    M.fitStroke(warmStroke, warmOptions);
+    const ms = performance.now() - t0;
+    if (i === 0) warmUpMs = ms;
+    warmUpCalls = i + 1;
+    if (ms < 5) break;
+  }
   showSettings();
   updateButtons();
   requestAnimationFrame(frame);

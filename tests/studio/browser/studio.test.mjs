@@ -56,28 +56,54 @@ try {
   const x0 = box.x + box.width * 0.45, y0 = box.y + box.height * 0.9;
   const strokeLength = box.height * 0.5;
   // A mouse stroke from the bottom up, bending right: pointer events from the mouse.
+  const drawn = [[x0, y0]];
   await page.mouse.move(x0, y0);
   await page.mouse.down();
   for (let i = 1; i <= 40; ++i) {
     const u = i / 40;
-    await page.mouse.move(x0 + 0.25 * strokeLength * u * u, y0 - strokeLength * u);
+    drawn.push([x0 + 0.25 * strokeLength * u * u, y0 - strokeLength * u]);
+    await page.mouse.move(...drawn[drawn.length - 1]);
   }
   await page.mouse.up();
   let stats = await page.evaluate(() => window.studio.stats());
   check(stats.rods === 1, 'a stroke drawn with the mouse is one rod', JSON.stringify(stats));
+  // The rod as it stands (inverse statics: as drawn) lies on the drawn polyline: the fit
+  // (1 px RMS), the 4-element re-approximation of this parabola and the pixel grid of mouse
+  // events are each below a pixel; 3 px says the page maps pixels <-> metres correctly (a
+  // wrong sign or scale is off by tens of pixels).
+  const SHAPE_TOLERANCE_PX = 3;
+  const standing = await page.evaluate(() => window.studio.rodPoints(0));
+  const toDrawn = (p) => {
+    let best = Infinity;
+    for (let i = 1; i < drawn.length; ++i) {
+      const [ax, ay] = [drawn[i - 1][0] - box.x, drawn[i - 1][1] - box.y], [bx, by] = [drawn[i][0] - box.x, drawn[i][1] - box.y];
+      const dx = bx - ax, dy = by - ay;
+      const u = Math.max(0, Math.min(1, ((p[0] - ax) * dx + (p[1] - ay) * dy) / (dx * dx + dy * dy)));
+      best = Math.min(best, Math.hypot(p[0] - ax - u * dx, p[1] - ay - u * dy));
+    }
+    return best;
+  };
+  const shapeError = Math.max(...standing.map(toDrawn));
+  check(shapeError < SHAPE_TOLERANCE_PX, 'the rod lies on the drawn stroke', `${shapeError.toFixed(2)} px at most`);
   // Speed is measured, not asserted (no timed tests): the figure goes to docs/PERFORMANCE.md.
-  const fitFigures = { stroke: stats.fitMs, cold: stats.coldFitMs, points: 41 };
+  const fitFigures = { stroke: stats.fitMs, cold: stats.coldFitMs, warmUps: stats.warmUpFits, points: 41 };
   check(stats.fitMs !== null, 'the stroke is fitted on pointer-up', `${stats.fitMs?.toFixed(2)} ms`);
 
-  // A pen stroke with pressure (synthetic pointer events: Playwright's pen is CDP-only), then undo.
-  await page.evaluate(({ x, y, len }) => {
+  // A pen stroke with pressure and a touch stroke (synthetic pointer events: Playwright's
+  // mouse has no pointerType), then undo twice.
+  const synthetic = ({ x, y, len, type, pressure, id }) => {
     const c = document.getElementById('sketch');
-    const ev = (type, px, py, pressure) => c.dispatchEvent(new PointerEvent(type, {
-      pointerId: 7, pointerType: 'pen', pressure, clientX: px, clientY: py, bubbles: true, isPrimary: true }));
-    ev('pointerdown', x, y, 0.9);
-    for (let i = 1; i <= 30; ++i) ev('pointermove', x - 0.3 * len * i / 30, y - len * i / 30, 0.9);
+    const ev = (kind, px, py, p) => c.dispatchEvent(new PointerEvent(kind, {
+      pointerId: id, pointerType: type, pressure: p, clientX: px, clientY: py, bubbles: true, isPrimary: true }));
+    ev('pointerdown', x, y, pressure);
+    for (let i = 1; i <= 30; ++i) ev('pointermove', x - 0.3 * len * i / 30, y - len * i / 30, pressure);
     ev('pointerup', x - 0.3 * len, y - len, 0);
-  }, { x: box.x + box.width * 0.25, y: y0, len: strokeLength * 0.6 });
+  };
+  await page.evaluate(synthetic, { x: box.x + box.width * 0.7, y: y0, len: strokeLength * 0.5, type: 'touch', pressure: 0.5, id: 9 });
+  stats = await page.evaluate(() => window.studio.stats());
+  check(stats.rods === 2, 'a touch stroke is a rod', JSON.stringify(stats));
+  await page.click('#undo');
+  await page.evaluate(synthetic, { x: box.x + box.width * 0.25, y: y0, len: strokeLength * 0.6, type: 'pen', pressure: 0.9, id: 7 });
   const scenePen = JSON.parse(await page.evaluate(() => window.studio.scene()));
   stats = await page.evaluate(() => window.studio.stats());
   check(stats.rods === 2 && scenePen.rods[1].width > scenePen.rods[0].width,
@@ -194,10 +220,11 @@ try {
   const pageSps = (b2.steps - b1.steps) / ((b2.wall - b1.wall) / 1000);
   console.log(`real time, 20 rods of N = 4: ${b2.framesPerSecond.toFixed(1)} frames/s, ${realTime.toFixed(3)} simulated s per wall s, ` +
     `engine ${b2.stepsPerSecond.toFixed(0)} steps/s while stepping (${pageSps.toFixed(0)} steps per wall s: ` +
-    `${(100 * pageSps / b2.stepsPerSecond).toFixed(0)}% of the frame time in the engine); ` +
+    `${(100 * pageSps / b2.stepsPerSecond).toFixed(0)}% of the wall time in the engine; ` +
+    `a frame's stepping and drawing ${b2.frameWorkMs.toFixed(2)} ms of the 16.7 ms of a 60 Hz frame); ` +
     `native simulate ${nativeBench.code === 0 ? (nb.steps / nb.cpu_s).toFixed(0) : '?'} steps/s (${nb.steps} steps, ${nb.cpu_s.toFixed(3)} s CPU, 4 s)`);
   console.log(`fit on pointer-up: ${fitFigures.stroke.toFixed(2)} ms for a ${fitFigures.points}-point mouse stroke ` +
-    `(the start-up fit, the cold call: ${fitFigures.cold.toFixed(1)} ms)`);
+    `(the first start-up fit, the cold call: ${fitFigures.cold.toFixed(1)} ms; ${fitFigures.warmUps} start-up fits)`);
   check(consoleErrors.length === 0, 'no errors on the console', consoleErrors.join(' | '));
 } finally {
   await browser.close();
