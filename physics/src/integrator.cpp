@@ -21,6 +21,7 @@
 
 #include <Eigen/LU>
 
+#include "quadrature.h"
 #include "superclothoid/physics/world.h"
 
 namespace sc::physics {
@@ -53,12 +54,19 @@ struct Residual {
 
 bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse, RodStep& step,
                          std::string* why) {
-  const Rod& r = rods_.at(i);
+  Rod& r = rods_.at(i);
   const Material& mat = r.material();
   const auto n = static_cast<Eigen::Index>(r.size());
   const auto m = static_cast<Eigen::Index>(r.coordinateCount());
-  const Eigen::VectorXd& q = r.coordinates();
-  const Eigen::VectorXd& v = r.velocities();
+  // The residual is evaluated on the rod itself at trial states; its state is put back on
+  // every return (cheaper than a copy of the rod at every step).
+  const Eigen::VectorXd q = r.coordinates();
+  const Eigen::VectorXd v = r.velocities();
+  struct RestoreState {
+    Rod& rod;
+    const Eigen::VectorXd &q, &v;
+    ~RestoreState() { rod.setState(q, v); }
+  } restore{r, q, v};
   const Eigen::MatrixXd& K = r.stiffness();
   const double tm = time_ + 0.5 * h;
   const bool freeAngle = r.endMode(r.angleIndex()) == EndMode::Free;
@@ -94,22 +102,24 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     for (int k : step.free) w[k] = wp[k];
   }
 
-  Rod trial = r;
-  auto residual = [&](const Eigen::VectorXd& wf, Residual& out) {
+  // The midpoint residual at w given M and f at (q_m, w).
+  auto residualWith = [&](const Eigen::VectorXd& wf, const Eigen::MatrixXd& M,
+                          const Eigen::VectorXd& force, Eigen::VectorXd& value) {
     Eigen::VectorXd vPlus = vEnd;
     for (int k : step.free) vPlus[k] = 2.0 * wf[k] - v[k];
-    trial.setState(q + 0.5 * h * wf, wf);
-    out.dynamics = evaluateAt(trial, i, tm);
-    const Eigen::MatrixXd& M = out.dynamics.mass;
-    const Eigen::VectorXd& qm = trial.coordinates();
     Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-    d.head(m) = qm.head(m) - r.restCoordinates();
-    if (r.hasRootSpring()) d[m] = qm[m] - r.prescribedValue(r.angleIndex(), tm);
+    d.head(m) = q.head(m) + 0.5 * h * wf.head(m) - r.restCoordinates();
+    if (r.hasRootSpring()) d[m] = q[m] + 0.5 * h * wf[m] - r.prescribedValue(r.angleIndex(), tm);
     Eigen::VectorXd damping =
         mat.internalDamping * (K * wf) + (mat.airDrag / mat.massPerLength) * (M * wf);
     if (freeAngle) damping[ia] += mat.angleDamping * wf[ia];
-    out.value = M * (vPlus - v) - h * (out.dynamics.force - K * d - damping);
-    if (impulse.size() == n) out.value -= impulse;
+    value = M * (vPlus - v) - h * (force - K * d - damping);
+    if (impulse.size() == n) value -= impulse;
+  };
+  auto residual = [&](const Eigen::VectorXd& wf, Residual& out) {
+    r.setState(q + 0.5 * h * wf, wf);
+    out.dynamics = evaluateAt(r, i, tm);
+    residualWith(wf, out.dynamics.mass, out.dynamics.force, out.value);
   };
 
   Residual res;
@@ -132,6 +142,32 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     }
     step.factor.compute(A);
   };
+  // Predictor, second part: a linear step with the stale M and f of the previous steps (f
+  // extrapolated linearly in time to t + h/2), exact in the stiff linear terms (K, damping)
+  // that the extrapolation above cannot follow at a coarse step (omega h > 1): it takes the
+  // first correction from ~1e-3 L to ~6e-5 L on the heavy swing at 1/60 s (docs/DESIGN.md,
+  // Time stepping). The iterations below factor their matrix once, at the first (fresh)
+  // M(q_m), and keep it (M moves by O(h |dw|) over the iterations: the contraction is the same).
+  bool factored = false;
+  if (stale_.size() > i && stale_[i].count > 0 && stale_[i].mass.rows() == n &&
+      stale_[i].mass.allFinite()) {
+    const Stale& st = stale_[i];
+    Eigen::VectorXd force = st.force[1];
+    if (st.count == 2 && st.time[1] > st.time[0])
+      force += (st.force[1] - st.force[0]) * ((tm - st.time[1]) / (st.time[1] - st.time[0]));
+    if (force.allFinite()) {
+      factorStepMatrix(st.mass);
+      if (step.factor.info() == Eigen::Success) {
+        factored = true;
+        Eigen::VectorXd value;
+        residualWith(w, st.mass, force, value);
+        for (Eigen::Index a = 0; a < nf; ++a) rf[a] = value[step.free[a]];
+        const Eigen::VectorXd dw = step.factor.solve(-0.5 * rf);
+        if (dw.allFinite())
+          for (Eigen::Index a = 0; a < nf; ++a) w[step.free[a]] += dw[a];
+      }
+    }
+  }
   double previous = 0.0;
   int iterations = 0;
   for (; iterations < options_.maxNewtonIterations; ++iterations) {
@@ -142,10 +178,13 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
       return false;
     }
     for (Eigen::Index a = 0; a < nf; ++a) rf[a] = res.value[step.free[a]];
-    factorStepMatrix(M);
-    if (step.factor.info() != Eigen::Success) {
-      if (why) *why = "rod '" + r.name() + "': the step matrix is not positive definite";
-      return false;
+    if (iterations == 0 || !factored) {
+      factorStepMatrix(M);
+      if (step.factor.info() != Eigen::Success) {
+        if (why) *why = "rod '" + r.name() + "': the step matrix is not positive definite";
+        return false;
+      }
+      factored = true;
     }
     // The residual is M (2 w - 2 v) + ..., twice the A-scaled one.
     const Eigen::VectorXd dw = step.factor.solve(-0.5 * rf);
@@ -233,8 +272,115 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
   for (Eigen::Index a = 0; a < nf; ++a) step.freeVelocity[a] = w[step.free[a]];
   step.b = A * step.freeVelocity;
   step.velocity = step.freeVelocity;
+  if (pendingStale_.size() != rods_.size()) pendingStale_.resize(rods_.size());
+  pendingStale_[i] = {true, res.dynamics.mass, res.dynamics.force, tm};
   step.dynamics = std::move(res.dynamics);
   return true;
+}
+
+// After a step: the accepted midpoint attempt's last evaluation becomes the newest stale
+// entry; a step taken semi-implicitly (a fallback) clears them, a rejected one keeps them.
+void World::commitStale(bool accepted, bool fallback) {
+  if (stale_.size() != rods_.size()) stale_.assign(rods_.size(), Stale{});
+  for (std::size_t i = 0; i < rods_.size(); ++i) {
+    const bool have = i < pendingStale_.size() && pendingStale_[i].valid;
+    Stale& st = stale_[i];
+    if (accepted && !fallback && have) {
+      PendingStale& p = pendingStale_[i];
+      if (st.count > 0) {
+        std::swap(st.force[0], st.force[1]);
+        st.time[0] = st.time[1];
+      }
+      st.count = std::min(2, st.count + 1);
+      st.mass.swap(p.mass);
+      st.force[1].swap(p.force);
+      st.time[1] = p.time;
+    } else if (accepted || fallback) {
+      st.count = 0;
+    }
+    if (i < pendingStale_.size()) pendingStale_[i].valid = false;
+  }
+}
+
+MotionEnergy motionEnergy(const Rod& rod, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                          const Vec2& gravity) {
+  const detail::GaussRule& rule = detail::gaussRule(rod.quadratureRule().points);
+  const int P = rule.points;
+  const std::vector<double>& lengths = rod.lengths();
+  const std::size_t N = lengths.size();
+  const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
+  const double rhoS = rod.material().massPerLength;
+  const RodModel model = rod.model();
+  // Element polynomials theta(u) = th + k u + a u^2 / 2 (Rod::evaluate), the same for thetadot.
+  auto slopeOf = [&](const Eigen::VectorXd& x, std::size_t e, double& k, double& a) {
+    const auto ei = static_cast<Eigen::Index>(e);
+    switch (model) {
+      case RodModel::SuperClothoid:
+        k = x[ei];
+        a = (x[ei + 1] - k) / lengths[e];
+        break;
+      case RodModel::SuperCircle:
+        k = x[ei];
+        a = 0.0;
+        break;
+      case RodModel::RigidChain: k = a = 0.0; break;
+    }
+  };
+  thread_local std::vector<double> thetaDot;
+  thread_local std::vector<Vec2> tangent, normal;
+  thetaDot.resize(static_cast<std::size_t>(P));
+  tangent.resize(static_cast<std::size_t>(P));
+  normal.resize(static_cast<std::size_t>(P));
+  const Vec2 r0(q[m + 1], q[m + 2]);
+  double theta0 = q[m], thetaDot0 = v[m];
+  Vec2 rho(0, 0), rdot(v[m + 1], v[m + 2]);  // at the cell start
+  MotionEnergy out;
+  out.gravity = -rhoS * rod.length() * gravity.dot(r0);
+  double kinetic = 0.0;
+  for (std::size_t e = 0; e < N; ++e) {
+    const double l = lengths[e];
+    if (model == RodModel::RigidChain && e > 0) {
+      theta0 += q[static_cast<Eigen::Index>(e - 1)];
+      thetaDot0 += v[static_cast<Eigen::Index>(e - 1)];
+    }
+    double k = 0, a = 0, kd = 0, ad = 0;
+    slopeOf(q, e, k, a);
+    slopeOf(v, e, kd, ad);
+    const double turn = std::abs(k) * l + 0.5 * std::abs(a) * l * l;
+    const int cells =
+        std::clamp(static_cast<int>(std::ceil(turn / rod.quadratureRule().maxTurnPerCell)), 1, 256);
+    const double hc = l / cells;
+    for (int c = 0; c < cells; ++c) {
+      for (int g = 0; g < P; ++g) {
+        const double u = (c + rule.nodes[g]) * hc;
+        const double th = theta0 + u * (k + 0.5 * a * u);
+        thetaDot[g] = thetaDot0 + u * (kd + 0.5 * ad * u);
+        tangent[g] = Vec2(std::cos(th), std::sin(th));
+        normal[g] = Vec2(-tangent[g].y(), tangent[g].x());
+      }
+      Vec2 rhoEnd = rho, rdotEnd = rdot;
+      for (int g = 0; g < P; ++g) {
+        Vec2 pr(0, 0), pv(0, 0);
+        for (int kk = 0; kk < P; ++kk) {
+          const double p = rule.partial(g, kk);
+          pr += p * tangent[kk];
+          pv += (p * thetaDot[kk]) * normal[kk];
+        }
+        const double wg = hc * rule.weights[g];
+        const Vec2 rhoG = rho + hc * pr, rdotG = rdot + hc * pv;
+        kinetic += wg * rdotG.squaredNorm();
+        out.gravity -= rhoS * wg * gravity.dot(rhoG);
+        rhoEnd += wg * tangent[g];
+        rdotEnd += (wg * thetaDot[g]) * normal[g];
+      }
+      rho = rhoEnd;
+      rdot = rdotEnd;
+    }
+    theta0 += l * (k + 0.5 * a * l);
+    thetaDot0 += l * (kd + 0.5 * ad * l);
+  }
+  out.kinetic = 0.5 * rhoS * kinetic;
+  return out;
 }
 
 namespace {
@@ -322,21 +468,18 @@ namespace {
 // hanging from its root (x0, y0): V_g + m g.r0 + m |g| L / 2 >= 0) and its mass matrix.
 struct RodEnergy {
   double energy = 0.0, scale = 0.0, kinetic = 0.0;
-  Eigen::MatrixXd mass;
 };
 
 RodEnergy rodEnergy(const Rod& r, const Vec2& gravity, double t) {
-  RodDynamics d;
-  r.evaluate(gravity, Vec2(0.0, 0.0), {}, t, d);
   const Eigen::VectorXd& q = r.coordinates();
+  const MotionEnergy d = motionEnergy(r, q, r.velocities(), gravity);
   const Vec2 root(q[static_cast<Eigen::Index>(r.xIndex())],
                   q[static_cast<Eigen::Index>(r.yIndex())]);
   RodEnergy e;
-  e.energy = d.kineticEnergy + d.elasticEnergy + d.gravityEnergy;
-  e.kinetic = d.kineticEnergy;
+  e.energy = d.kinetic + r.elasticEnergy(t) + d.gravity;
+  e.kinetic = d.kinetic;
   e.scale =
       std::max(0.0, e.energy + r.mass() * (gravity.dot(root) + 0.5 * gravity.norm() * r.length()));
-  e.mass = std::move(d.mass);
   return e;
 }
 
@@ -407,8 +550,10 @@ bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
     // (the midpoint equation times w), w the step's mean velocity.
     const Material& mat = r.material();
     const Eigen::VectorXd w = (r.coordinates() - energy_.q[i]) / h;
-    double rate = mat.internalDamping * w.dot(r.stiffness() * w) +
-                  (mat.airDrag / mat.massPerLength) * w.dot(e.mass * w);
+    double rate = mat.internalDamping * w.dot(r.stiffness() * w);
+    if (mat.airDrag > 0.0)  // w^T M w = 2 x the kinetic energy at velocity w
+      rate += (mat.airDrag / mat.massPerLength) * 2.0 *
+              motionEnergy(r, r.coordinates(), w, Vec2(0.0, 0.0)).kinetic;
     if (r.endMode(r.angleIndex()) == EndMode::Free) {
       const double wa = w[static_cast<Eigen::Index>(r.angleIndex())];
       rate += mat.angleDamping * wa * wa;

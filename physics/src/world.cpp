@@ -199,6 +199,7 @@ bool World::step(double h, bool check, std::string* why) {
     ok = attempt(h, check, why);
     if (ok) checkEnergyGuard(energyStart, h, true);
   }
+  commitStale(ok, lastWasFallback_);
   if (ok) history_ = std::move(start);
   return ok;
 }

@@ -240,6 +240,32 @@ TEST(Midpoint, ClosedLoopUnderConstraintsKeepsItsEnergy) {
   EXPECT_LT(seam, kClosureTol * L);
 }
 
+TEST(Midpoint, EnergyPassMatchesTheFullEvaluation) {
+  // The energy guard's pass (motionEnergy: no Jacobians) against Rod::evaluate's 1/2 v^T M v
+  // and gravity energy, on bent rods of the three models with every coordinate moving. Both
+  // are quadratures of the same integrals on the same cells (each within 1e-10 relative,
+  // rod.h), so they agree to 1e-10 of the energy.
+  constexpr double kRelTol = 1e-10;
+  for (RodModel model : {RodModel::SuperClothoid, RodModel::SuperCircle, RodModel::RigidChain}) {
+    Rod rod("bent", model, test::straightShape(model, 5, kLength), Material{kHeavyEI, kRhoS},
+            test::freeEnd());
+    Eigen::VectorXd q = rod.coordinates(), v = rod.velocities();
+    for (Eigen::Index k = 0; k < q.size(); ++k) {
+      q[k] += 0.7 * std::sin(1.3 * double(k) + 0.4);
+      v[k] = 2.0 * std::cos(0.9 * double(k) + 0.1);
+    }
+    rod.setState(q, v);
+    const Vec2 g(0.3, -kG);
+    const RodDynamics full = rod.evaluate(g, 0.0);
+    const MotionEnergy pass = motionEnergy(rod, q, v, g);
+    EXPECT_NEAR(pass.kinetic, full.kineticEnergy, kRelTol * full.kineticEnergy)
+        << rodModelName(model);
+    EXPECT_NEAR(pass.gravity, full.gravityEnergy,
+                kRelTol * (std::abs(full.gravityEnergy) + rod.mass() * kG * kLength))
+        << rodModelName(model);
+  }
+}
+
 TEST(Midpoint, AdaptiveStepFollowsTheStiffCantilever) {
   // EI 100x the heavy cantilever, dt = 1/30 s, adaptive with the default tolerance: the tip
   // follows a 1e-4 s reference within 10% of its sag over 1 s (issue 15).

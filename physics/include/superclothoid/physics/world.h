@@ -60,6 +60,17 @@ std::string_view integratorName(Integrator integrator);
 // Accepts the names above and "midpoint".
 std::optional<Integrator> parseIntegrator(std::string_view name);
 
+// The kinetic and gravity energy (J) of `rod` at coordinates q and velocities v, without the
+// Jacobians (the energy guard's pass, integrator.cpp): 1/2 rhoS int |r'|^2 ds with
+// r'(s) = r0' + int_0^s thetadot n, and -rhoS int g . r ds, on the cells and Gauss rule of
+// Rod::evaluate (its 1/2 v^T M v and gravityEnergy agree to the quadrature's error).
+struct MotionEnergy {
+  double kinetic = 0.0;
+  double gravity = 0.0;
+};
+MotionEnergy motionEnergy(const Rod& rod, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                          const Vec2& gravity);
+
 struct StepOptions {
   double maxStep = 0.01;  // s: the nominal step h (the scene's dt)
   bool adaptive = true;   // halve / grow h; otherwise every step uses maxStep
@@ -213,6 +224,24 @@ class World {
     Eigen::VectorXd q, v;
   };
   std::vector<History> history_;
+  // Implicit midpoint, per rod: the mass matrix and forces of the last evaluations of the
+  // previous accepted steps and their times (the predictor's stale linear step,
+  // integrator.cpp); `pending` is the attempt in progress, committed when it is accepted.
+  struct Stale {
+    int count = 0;  // 0, 1 or 2 valid entries of force/time
+    Eigen::MatrixXd mass;
+    Eigen::VectorXd force[2];  // [0] the older
+    double time[2] = {0.0, 0.0};
+  };
+  struct PendingStale {
+    bool valid = false;
+    Eigen::MatrixXd mass;
+    Eigen::VectorXd force;
+    double time = 0.0;
+  };
+  std::vector<Stale> stale_;
+  std::vector<PendingStale> pendingStale_;
+  void commitStale(bool accepted, bool fallback);
   // Implicit midpoint on a rod free to translate: its centre of mass, carried exactly
   // (m r'' = the external force, integrated by the same midpoint rule), to which the step's
   // translation is corrected (integrator.cpp, correctCentre).
