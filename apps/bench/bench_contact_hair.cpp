@@ -3,8 +3,9 @@
 //                  over the upper half of a head: a circle obstacle of radius 0.1 m, mu 0.3),
 //                  strand-strand contact on (radius 0.5 mm, mu 0.2), the scene's stepping
 //                  (implicit midpoint, adaptive, dt = 1 ms), 1 s of animation for S = 10, 30,
-//                  100, 300 (the cost chart) and 4 s for S = 60 (the target: <= 60 s CPU, no
-//                  strand point deeper than 1e-3 L inside the head);
+//                  100 and 0.5 s for 300 (the cost chart; the strands drape from 0.2 s on) and
+//                  4 s for S = 60 (the target: <= 60 s CPU, no strand point deeper than
+//                  1e-3 L inside the head);
 //   BM_Meadow/1000 1,000 grass blades (0.08-0.16 m, N = 4, clamped) in a gust, no rod-rod
 //                  contact, 4 s of animation at the grass sample's dt = 5 ms.
 // One iteration is the whole run; the counters are the CPU seconds of stepping and per
@@ -38,7 +39,7 @@ Material hair() {
 
 void BM_Head(benchmark::State& state) {
   const auto strands = static_cast<int>(state.range(0));
-  const double duration = strands == 60 ? 4.0 : 1.0;
+  const double duration = strands == 60 ? 4.0 : strands >= 300 ? 0.5 : 1.0;
   for (auto _ : state) {
     World world(Vec2(0.0, -9.81));
     world.options().integrator = Integrator::Midpoint;
@@ -77,6 +78,7 @@ void BM_Head(benchmark::State& state) {
     state.counters["fallbacks"] = static_cast<double>(cs.fallbacks);
     state.counters["unconverged"] = static_cast<double>(cs.unconverged);
     state.counters["max_contacts"] = cs.maxContacts;
+    state.counters["max_residual"] = cs.maxResidual;
     state.counters["deepest_L"] = -deepest / kStrand;
   }
 }

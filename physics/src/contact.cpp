@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "quadrature.h"
 #include "superclothoid/physics/broad_phase.h"
 
 namespace sc::physics {
@@ -263,23 +264,30 @@ void detectRodContacts(std::size_t ia, std::size_t ib, const RodSamples& A, cons
   const double spacing = B.spacing;
   const double exclusion = std::max(3.0 * spacing, 10.0 * reach);
   const BoundingBox& boxB = B.box;
+  // Squared distances, and only chords that can be nearer than the reach (a point farther
+  // than that from every chord, now and after the step, is no contact).
+  const double reach2 = (reach + 1e-12) * (reach + 1e-12);
   for (std::size_t j = 0; j < sa.size(); ++j) {
     const Vec2& p = pa[j];
     const double far = reach + spacing;
     if (p.x() < boxB.min.x() - far || p.x() > boxB.max.x() + far || p.y() < boxB.min.y() - far ||
         p.y() > boxB.max.y() + far)
       continue;
-    double best = 1e300, bestS = 0.0;
+    const Vec2& pn = qa[j];
+    double best2 = reach2, bestS = 0.0;
+    bool found = false;
     for (std::size_t k = 0; k + 1 < sb.size(); ++k) {
       if (ia == ib && sb[k] < sa[j] + exclusion) continue;
       const Vec2 d = pb[k + 1] - pb[k];
-      const double t = std::clamp((p - pb[k]).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
-      const double gNow = (p - (pb[k] + t * d)).norm();
-      const Vec2 dn = qb[k + 1] - qb[k];
-      const double gNext = (qa[j] - (qb[k] + t * dn)).norm();
+      const Vec2 e = p - pb[k];
+      const double t = std::clamp(e.dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+      const double gNow = (e - t * d).squaredNorm();
+      const double gNext = (pn - (qb[k] + t * (qb[k + 1] - qb[k]))).squaredNorm();
       const double g = std::min(gNow, gNext);
-      if (g < best) best = g, bestS = sb[k] + t * (sb[k + 1] - sb[k]);
+      if (g < best2) best2 = g, bestS = sb[k] + t * (sb[k + 1] - sb[k]), found = true;
     }
+    if (!found) continue;
+    const double best = std::sqrt(best2);
     if (best - 2.0 * opt.radius >= opt.margin) continue;
     Contact c;
     c.rod = ia;
@@ -323,10 +331,17 @@ double polylineDistance(const RodSamples& a, const RodSamples& b) {
   return best;
 }
 
-// Islands with more contacts than this (and no bilateral constraints) are solved by the
-// matrix-free Gauss-Seidel: Newton's dense O(contacts^3) step would dominate the run. Below
-// it Newton wins: Gauss-Seidel converges slowly on redundant contacts (a rod lying flat on
-// the ground with 73 contacts needs thousands of sweeps where Newton needs a few steps).
+// Which islands the matrix-free Gauss-Seidel solves (no bilateral constraints): an island
+// of several rods with more than kSparseContacts contacts, or of one rod with more than
+// kDenseContacts. On several rods each contact couples only to the contacts on its two rods
+// and the rows far outnumber the free coordinates (strands of 5 coordinates draped on each
+// other: 36-92 contacts, 72-184 rows on 20-35 coordinates, rank W <= 33), where the dense
+// Newton stalled in 35% of the solves (its Jacobian singular, the line search failing) and
+// costs O(contacts^3); the sweeps cost O(contacts x coordinates per rod) (docs/DESIGN.md, 6).
+// On one rod every contact couples to every other and Gauss-Seidel converges slowly (a rod
+// lying flat on the ground with 73 contacts needs thousands of sweeps where Newton needs a
+// few steps).
+constexpr Eigen::Index kSparseContacts = 24;
 constexpr Eigen::Index kDenseContacts = 160;
 // m/s: the fastest a penetration is pushed out (docs/DESIGN.md, 6).
 constexpr double kMaxPushOut = 0.1;
@@ -382,8 +397,9 @@ double scatterRow(const Eigen::RowVectorXd& grad, const RodStep& step, Eigen::In
 struct SparseContact {
   struct Side {
     Eigen::Index offset = 0;  // into the island's local velocity
-    Eigen::MatrixXd rows;     // 2 x nf: n^T J, t^T J over the rod's free coordinates
-    Eigen::MatrixXd cols;     // nf x 2: A^-1 rows^T
+    // nf x 4 over the rod's free coordinates: (n^T J)^T, (t^T J)^T, then A^-1 of each (the
+    // columns of A^-1 h^T); contiguous columns, so the sweeps are plain dot products.
+    Eigen::Matrix<double, Eigen::Dynamic, 4> m;
   };
   std::vector<Side> sides;
   Eigen::Matrix2d W = Eigen::Matrix2d::Zero();
@@ -393,9 +409,18 @@ struct SparseContact {
 
 Eigen::Vector2d sparseVelocity(const SparseContact& c, const Eigen::VectorXd& v) {
   Eigen::Vector2d u = c.shift;
-  for (const SparseContact::Side& side : c.sides)
-    u += side.rows * v.segment(side.offset, side.rows.cols());
+  for (const SparseContact::Side& side : c.sides) {
+    const auto vs = v.segment(side.offset, side.m.rows());
+    u[0] += side.m.col(0).dot(vs);
+    u[1] += side.m.col(1).dot(vs);
+  }
   return u;
+}
+
+// v += A^-1 h^T d over the contact's rods.
+void sparseApply(const SparseContact& c, const Eigen::Vector2d& d, Eigen::VectorXd& v) {
+  for (const SparseContact::Side& side : c.sides)
+    v.segment(side.offset, side.m.rows()) += side.m.col(2) * d[0] + side.m.col(3) * d[1];
 }
 
 double sparseResidual(const std::vector<SparseContact>& cs, const Eigen::VectorXd& v,
@@ -429,8 +454,7 @@ int sparseGaussSeidel(const std::vector<SparseContact>& cs, int sweeps, double t
       const Eigen::Vector2d rn = localContactSolve(c.W, q, c.mu);
       const Eigen::Vector2d d = rn - ri;
       if (d[0] == 0.0 && d[1] == 0.0) continue;
-      for (const SparseContact::Side& side : c.sides)
-        v.segment(side.offset, side.cols.rows()) += side.cols * d;
+      sparseApply(c, d, v);
       r.segment<2>(k) = rn;
     }
     if (done % 10 == 9 || done + 1 == sweeps) residual = sparseResidual(cs, v, r);
@@ -592,6 +616,9 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
   if (!exclusionsReady_) prepareExclusions(world);
   std::vector<Contact> contacts;
   const bool rodPairs = options_.rodContact || options_.selfContact;
+  // An implicit midpoint step that meets a contact is redone with the semi-implicit scheme
+  // (world.cpp, World::step): its detection stops at the first contact and it solves nothing.
+  const bool detectOnly = !steps.empty() && steps.front().midpoint;
   if (!obstacles_.empty() || rodPairs) {
     std::vector<AngleBasisCurve> predicted;
     std::vector<RodSamples> samples;
@@ -605,18 +632,23 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       const std::vector<std::pair<double, double>>* inside =
           inside_.size() == rods.size() * no && no > 0 ? &inside_[i * no] : nullptr;
       detectObstacleContacts(i, *curves[i], samples.back(), obstacles_, inside, options_, contacts);
+      if (detectOnly && !contacts.empty()) break;
     }
-    if (options_.selfContact)
-      for (std::size_t a = 0; a < rods.size(); ++a)
+    if (options_.selfContact && !(detectOnly && !contacts.empty()))
+      for (std::size_t a = 0; a < rods.size(); ++a) {
         detectRodContacts(a, a, samples[a], samples[a], *curves[a], options_, contacts);
-    if (options_.rodContact && rods.size() > 1) {
+        if (detectOnly && !contacts.empty()) break;
+      }
+    if (options_.rodContact && rods.size() > 1 && !(detectOnly && !contacts.empty())) {
       std::vector<BoundingBox> boxes;
       boxes.reserve(rods.size());
       const Vec2 pad = Vec2::Constant(options_.radius + options_.margin);
       for (const RodSamples& rs : samples) boxes.push_back({rs.box.min - pad, rs.box.max + pad});
-      for (const auto& [a, b] : overlappingPairs(boxes))
+      for (const auto& [a, b] : overlappingPairs(boxes)) {
         if (mayTouch(a, b))
           detectRodContacts(a, b, samples[a], samples[b], *curves[b], options_, contacts);
+        if (detectOnly && !contacts.empty()) break;
+      }
     }
   }
   st.contacts = static_cast<int>(contacts.size());
@@ -624,6 +656,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
     steps[c.rod].touching = true;
     if (c.otherRod) steps[*c.otherRod].touching = true;
   }
+  if (detectOnly && !contacts.empty()) return true;
 
   Eigen::VectorXd v = v0;
   std::vector<Remembered> remember;
@@ -638,6 +671,9 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
     std::vector<std::vector<std::size_t>> byIsland(rods.size());
     for (std::size_t k = 0; k < contacts.size(); ++k)
       byIsland[isl.find(contacts[k].rod)].push_back(k);
+    std::vector<std::vector<std::size_t>> rodsOf(rods.size());  // per island, its moving rods
+    for (std::size_t i = 0; i < rods.size(); ++i)
+      if (off[i + 1] > off[i]) rodsOf[isl.find(i)].push_back(i);
     // The warm start: the force (impulse / h) of the previous solve at the same place.
     auto warm = [&](const Contact& c, double& rn, double& rt) {
       if (!options_.warmStart) return false;
@@ -655,6 +691,26 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         }
       return best < 1e300;
     };
+    // dr/dq at every contact's abscissa (2 per rod-rod contact), one pass along each rod.
+    std::vector<AngleBasisCurve::Jacobian> jacobians(2 * contacts.size());
+    {
+      std::vector<std::vector<std::pair<double, std::size_t>>> wanted(rods.size());
+      for (std::size_t k = 0; k < contacts.size(); ++k) {
+        wanted[contacts[k].rod].emplace_back(contacts[k].s, 2 * k);
+        if (contacts[k].otherRod)
+          wanted[*contacts[k].otherRod].emplace_back(contacts[k].otherS, 2 * k + 1);
+      }
+      std::vector<double> at;
+      for (std::size_t i = 0; i < rods.size(); ++i) {
+        if (wanted[i].empty()) continue;
+        std::sort(wanted[i].begin(), wanted[i].end());
+        at.clear();
+        for (const auto& w : wanted[i]) at.push_back(w.first);
+        std::vector<AngleBasisCurve::Jacobian> js = positionJacobians(*curves[i], at);
+        for (std::size_t k = 0; k < js.size(); ++k)
+          jacobians[wanted[i][k].second] = std::move(js[k]);
+      }
+    }
     Eigen::VectorXd x = Eigen::VectorXd::Zero(nv);  // sum over islands of A^-1 H_c^T r
     const Vec2 g = world.gravity();
     for (std::size_t root = 0; root < rods.size(); ++root) {
@@ -662,9 +718,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       if (members.empty()) continue;
       ++st.islands;
       // The island's rods and their free coordinates, in local columns.
-      std::vector<std::size_t> islandRods;
-      for (std::size_t i = 0; i < rods.size(); ++i)
-        if (isl.find(i) == root && off[i + 1] > off[i]) islandRods.push_back(i);
+      const std::vector<std::size_t>& islandRods = rodsOf[root];
       std::vector<Eigen::Index> loff(rods.size(), -1);
       Eigen::Index nl = 0;
       for (const std::size_t i : islandRods) loff[i] = nl, nl += off[i + 1] - off[i];
@@ -673,8 +727,9 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       Eigen::VectorXd uShift(2 * nc), mu(nc), r0(2 * nc);
       bool anyWarm = false;
       for (Eigen::Index ci = 0; ci < nc; ++ci) {
-        const Contact& c = contacts[members[static_cast<std::size_t>(ci)]];
-        const AngleBasisCurve::Jacobian J = curves[c.rod]->positionJacobian(c.s);
+        const std::size_t ck = members[static_cast<std::size_t>(ci)];
+        const Contact& c = contacts[ck];
+        const AngleBasisCurve::Jacobian& J = jacobians[2 * ck];
         const Vec2 tangent = -perp(c.normal);
         const Eigen::RowVectorXd jn = c.normal.transpose() * J;
         const Eigen::RowVectorXd jt = tangent.transpose() * J;
@@ -687,7 +742,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         uShift[2 * ci + 1] = scatter(jt, c.rod, 2 * ci + 1);
         double approach = jn.dot(rods[c.rod].velocities());  // u_n at the start of the step
         if (c.otherRod) {  // relative velocity: minus the other rod's point velocity
-          const AngleBasisCurve::Jacobian JB = curves[*c.otherRod]->positionJacobian(c.otherS);
+          const AngleBasisCurve::Jacobian& JB = jacobians[2 * ck + 1];
           const Eigen::RowVectorXd bn = -(c.normal.transpose() * JB);
           const Eigen::RowVectorXd bt = -(tangent.transpose() * JB);
           uShift[2 * ci] += scatter(bn, *c.otherRod, 2 * ci);
@@ -719,7 +774,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         v0l.segment(loff[i], off[i + 1] - off[i]) = v0.segment(off[i], off[i + 1] - off[i]);
       ContactSolution sol;
       Eigen::VectorXd xl;  // A^-1 H_c^T r over the island's coordinates
-      if (nb == 0 && nc > kDenseContacts) {
+      if (nb == 0 && nc > (islandRods.size() > 1 ? kSparseContacts : kDenseContacts)) {
         // 4'. A large island: the matrix-free projected Gauss-Seidel (sparseGaussSeidel).
         std::vector<SparseContact> sparse(static_cast<std::size_t>(nc));
         double wMax = 0.0;
@@ -732,9 +787,10 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
             const Eigen::Index nf = off[*rod + 1] - off[*rod];
             SparseContact::Side side;
             side.offset = loff[*rod];
-            side.rows = Hc.block(2 * ci, loff[*rod], 2, nf);
-            side.cols = steps[*rod].factor.solve(side.rows.transpose());
-            sc.W += side.rows * side.cols;
+            side.m.resize(nf, 4);
+            side.m.leftCols<2>() = Hc.block(2 * ci, loff[*rod], 2, nf).transpose();
+            side.m.rightCols<2>() = steps[*rod].factor.solve(side.m.leftCols<2>());
+            sc.W += side.m.leftCols<2>().transpose() * side.m.rightCols<2>();
             sc.sides.push_back(std::move(side));
           }
           sc.W = 0.5 * (sc.W + sc.W.transpose()).eval();
@@ -753,8 +809,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
           const Eigen::Vector2d w(rn, std::clamp(r0[2 * ci + 1], -sc.mu * rn, sc.mu * rn));
           if (!w.allFinite()) continue;
           r.segment<2>(2 * ci) = w;
-          for (const SparseContact::Side& side : sc.sides)
-            vl.segment(side.offset, side.cols.rows()) += side.cols * w;
+          sparseApply(sc, w, vl);
         }
         // Work bound as for the dense fallback: sweeps x contacts x (2 x coordinates per rod).
         const double perSweep = static_cast<double>(nc) * 4.0 * static_cast<double>(nl) /
@@ -934,6 +989,77 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
   stats_.record(st);
   if (external_) external_->record(st);
   return true;
+}
+
+std::vector<AngleBasisCurve::Jacobian> positionJacobians(const AngleBasisCurve& curve,
+                                                         const std::vector<double>& s) {
+  for (std::size_t k = 1; k < s.size(); ++k)
+    if (!(s[k] >= s[k - 1])) throw std::invalid_argument("positionJacobians: s must ascend");
+  std::vector<AngleBasisCurve::Jacobian> out;
+  out.reserve(s.size());
+  if (curve.model() == CurveModel::Polyline) {  // F_j are Dirac masses: nothing to carry
+    for (const double x : s) out.push_back(curve.positionJacobian(x));
+    return out;
+  }
+  const std::size_t m = curve.coordinateCount();
+  const auto mi = static_cast<Eigen::Index>(m);
+  const bool arcs = curve.model() == CurveModel::Arcs;
+  const Vec2 r0 = curve.origin();
+  const std::vector<double>& nodes = curve.nodeAbscissae();
+  // P_j = int_0^x F_j and Q_j = int_0^x (r(s') - r0) F_j, carried along x. Per element, F_e
+  // = 1 (arcs) or the hats F_e = 1 - u/l, F_{e+1} = u/l (curvature linear in u).
+  std::vector<double> P(m, 0.0);
+  std::vector<Vec2> Q(m, Vec2(0.0, 0.0));
+  // 6 Gauss-Legendre points per piece turning at most 0.5 rad: the error of the n-point rule
+  // on an integrand turning by tau is ~ (n!)^4 / ((2n+1) ((2n)!)^3) tau^(2n), 1e-17 here.
+  constexpr double kMaxTurn = 0.5;
+  const detail::GaussRule& rule = detail::gaussRule(6);
+  std::size_t e = 0;
+  double x = 0.0;                                             // the abscissa the integrals are at
+  auto integrate = [&](std::size_t el, double a, double b) {  // [a, b] inside element el
+    const ClothoidElement& ce = curve.element(el);
+    const double ua = a - nodes[el], ub = b - nodes[el];
+    const double turn = std::abs(ce.curvature) * (ub - ua) +
+                        0.5 * std::abs(ce.curvatureSlope) * (ub * ub - ua * ua);
+    const int pieces = std::clamp(static_cast<int>(std::ceil(turn / kMaxTurn)), 1, 4096);
+    const double h = (ub - ua) / pieces;
+    for (int p = 0; p < pieces; ++p)
+      for (int g = 0; g < rule.points; ++g) {
+        const double u = ua + (p + rule.nodes[static_cast<std::size_t>(g)]) * h;
+        const double w = rule.weights[static_cast<std::size_t>(g)] * h;
+        const Vec2 d = (ce.position(u) - r0) * w;
+        if (arcs) {
+          P[el] += w;
+          Q[el] += d;
+        } else {
+          const double f = ce.length > 0.0 ? u / ce.length : 0.0;
+          P[el] += (1.0 - f) * w;
+          Q[el] += (1.0 - f) * d;
+          P[el + 1] += f * w;
+          Q[el + 1] += f * d;
+        }
+      }
+  };
+  const double L = curve.length();
+  for (const double target : s) {
+    const double sc = std::clamp(target, 0.0, L);
+    while (x < sc) {
+      // The element of x (nodes[e] <= x < nodes[e + 1]; the last one ends at L >= sc > x).
+      while (e + 1 < curve.elementCount() && nodes[e + 1] <= x) ++e;
+      const double b = std::min(sc, nodes[e + 1]);
+      integrate(e, x, b);
+      x = b;
+    }
+    const Vec2 r = curve.position(target);
+    AngleBasisCurve::Jacobian jac = AngleBasisCurve::Jacobian::Zero(2, mi + 3);
+    for (std::size_t j = 0; j < m; ++j)
+      jac.col(static_cast<Eigen::Index>(j)) = perp(Vec2((r - r0) * P[j] - Q[j]));
+    jac.col(mi) = perp(Vec2(r - r0));
+    jac(0, mi + 1) = 1.0;
+    jac(1, mi + 2) = 1.0;
+    out.push_back(std::move(jac));
+  }
+  return out;
 }
 
 double constraintViolation(const World& world, const std::vector<BilateralConstraint>& cs) {

@@ -198,6 +198,13 @@ class ConstraintContactHook : public StepHook {
   std::vector<Remembered> remembered_;
 };
 
+// dr/dq at ascending abscissae `s` (AngleBasisCurve::positionJacobian at each, to rounding)
+// in one pass along the curve: column j = R ((r(s) - r0) G_j(s) - int_0^s (r(s') - r0) F_j),
+// the integrals carried from one abscissa to the next (docs/DESIGN.md, 6). Throws
+// std::invalid_argument when `s` is not ascending.
+std::vector<AngleBasisCurve::Jacobian> positionJacobians(const AngleBasisCurve& curve,
+                                                         const std::vector<double>& s);
+
 // Max |C| over a set of constraints at the world's current state (m, rad, 1/m).
 double constraintViolation(const World& world, const std::vector<BilateralConstraint>& cs);
 
