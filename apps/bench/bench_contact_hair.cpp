@@ -12,14 +12,26 @@
 // simulated second, steps, retries, contact solves, Newton-to-Gauss-Seidel fallbacks,
 // unconverged solves, the largest island and the deepest point inside the head.
 //   build/apps/bench/bench_contact_hair [--benchmark_filter=Head/60]
+// With BENCH_CHART=file.png set, the BM_Head runs are also drawn as the
+// cost chart (CPU per simulated second against strands, log-log; render's chart module),
+// written as file.png and file.svg (docs/performance/contact.md); with BENCH_CHART_DATA=file
+// as well, the chart is drawn from that file's lines "strands cpu_per_simulated_s" (a saved
+// run, docs/performance/contact_hair_cost.txt; # starts a comment) and no benchmark runs.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "superclothoid/physics/contact.h"
 #include "superclothoid/physics/world.h"
+#include "superclothoid/render/chart.h"
 
 namespace {
 
@@ -27,6 +39,12 @@ using namespace sc::geometry;
 using namespace sc::physics;
 
 constexpr double kHeadRadius = 0.1, kStrand = 0.22, kHairRadius = 5e-4;
+
+// Strands -> CPU seconds per simulated second, for the chart.
+std::map<int, double>& headCosts() {
+  static std::map<int, double> costs;
+  return costs;
+}
 
 Material hair() {
   Material m;
@@ -80,6 +98,7 @@ void BM_Head(benchmark::State& state) {
     state.counters["max_contacts"] = cs.maxContacts;
     state.counters["max_residual"] = cs.maxResidual;
     state.counters["deepest_L"] = -deepest / kStrand;
+    headCosts()[strands] = world.stats().cpuSeconds / duration;
   }
 }
 
@@ -117,6 +136,49 @@ BENCHMARK(BM_Head)->Arg(10)->Arg(30)->Arg(60)->Arg(100)->Arg(300)->Iterations(1)
     benchmark::kSecond);
 BENCHMARK(BM_Meadow)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
 
+void writeChart(const std::filesystem::path& file) {
+  sc::render::Chart chart;
+  chart.title = "Hair on a head: CPU per simulated second";
+  chart.x.label = "strands";
+  chart.y.label = "CPU s per simulated s";
+  chart.x.scale = chart.y.scale = sc::render::AxisScale::Log;
+  std::vector<double> xs, ys, linear;
+  for (const auto& [strands, cost] : headCosts()) {
+    xs.push_back(strands);
+    ys.push_back(cost);
+    linear.push_back(headCosts().begin()->second * strands / headCosts().begin()->first);
+  }
+  sc::render::Series& measured = chart.addLine("measured", xs, ys);
+  measured.marker = sc::render::MarkerShape::Circle;
+  chart.addLine("linear in the strands", xs, linear).dashed = true;
+  chart.addLine("real time", {xs.front(), xs.back()}, {1.0, 1.0}).dashed = true;
+  chart.writePng(file, 800, 500);
+  std::filesystem::path svg = file;
+  chart.writeSvg(svg.replace_extension(".svg"), 800, 500);
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const char* chart = std::getenv("BENCH_CHART");
+  if (const char* data = std::getenv("BENCH_CHART_DATA"); chart && data) {
+    std::ifstream in(data);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream fields(line);
+      int strands = 0;
+      double cost = 0.0;
+      if (fields >> strands >> cost) headCosts()[strands] = cost;
+    }
+    if (headCosts().size() < 2) return 1;
+    writeChart(chart);
+    return 0;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (chart && headCosts().size() >= 2) writeChart(chart);
+  return 0;
+}
