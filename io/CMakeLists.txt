@@ -4,4 +4,5 @@ superclothoid_library(io
   SOURCES
     src/scene_io.cpp
     src/trajectory_io.cpp
+    src/photo_hint.cpp
   DEPS superclothoid::physics superclothoid::render nlohmann_json::nlohmann_json)

@@ -37,7 +37,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   file(GLOB fitting_sources CONFIGURE_DEPENDS ${root}/fitting/src/*.cpp)
   list(FILTER fitting_sources EXCLUDE REGEX "/svg[^/]*\\.cpp$")
   file(GLOB physics_sources CONFIGURE_DEPENDS ${root}/physics/src/*.cpp)
-  set(io_sources ${root}/io/src/scene_io.cpp)
+  set(io_sources ${root}/io/src/scene_io.cpp ${root}/io/src/photo_hint.cpp)
   # The whole-drawing assembly of `animate` (assembleScene: the drawing rules and the model
   # choice) without the renderer: photo.cpp (picture decoding) is replaced by photo_absent.cpp.
   set(pipeline_sources ${root}/pipeline/src/assemble.cpp ${root}/pipeline/src/drawing.cpp
