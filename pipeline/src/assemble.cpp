@@ -531,6 +531,13 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
     return d ? d->nonNegativeNumber() : kDefaultArealDensity;
   };
 
+  // Whether a stroke's own entry ("rods" or "parts", not "defaults") gives its left_end.
+  auto ownsLeftEnd = [&](std::size_t i) {
+    if (const auto e = rodEntry.find(i); e != rodEntry.end()) return e->second.has("left_end");
+    const auto p = partOf.find(i);
+    return p != partOf.end() && p->second.has("left_end");
+  };
+
   // Rods, parents before children.
   StrokeRodBuilder builder(sketch, page, tolerance, choice, notes);
   builder.setSource(source);
@@ -553,6 +560,11 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
       const auto parent = rodsOf.find(e.parent);
       if (parent == rodsOf.end()) {
         reason = "its holder " + describe(e.parent) + " was not fitted: clamped where drawn";
+      } else if (ownsLeftEnd(i)) {
+        // The scene's own left_end for this stroke (its "rods" or "parts" entry) wins over
+        // the joint (docs/DESIGN.md 9, Joints): a driven root is held where drawn.
+        reason = "starts on " + describe(e.parent) +
+                 " but is held where drawn by its own left_end (not glued to its holder)";
       } else if (scene.rods[made.rods.front()].model == RodModel::RigidChain ||
                  scene.rods[made.rods.front()].rest != RestShape::InverseStatics) {
         // As at corners: a rigid chain's root spring has no explicit glued rest, and a rod

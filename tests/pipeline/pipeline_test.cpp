@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -241,6 +242,51 @@ TEST(Pipeline, AnimateWritesEveryFrameOfEverySample) {
     EXPECT_FALSE(fs::exists(out / "frame_0122.png")) << name;
     EXPECT_NE(r.out.find("simulate"), std::string::npos) << r.out;
   }
+}
+
+// The cat's tail starts on its body, which the drawing rule would make a glued joint with
+// a free base; the scene's own left_end (clamped, angle driven by a sine) wins (docs/DESIGN.md
+// 9, Joints). The recorded base angle is the drawn one plus amplitude sin(2 pi f t)
+// (docs/FORMATS.md, motions), and the tail moves on screen.
+TEST(Pipeline, ExplicitLeftEndDriveWinsOverTheJoint) {
+  // The driven angle is prescribed, not solved: only the evaluation of the sine and the
+  // round trip of the trajectory's doubles separate it from the closed form.
+  constexpr double kDriveTol = 1e-9;                     // rad
+  constexpr double kAmplitude = 0.35, kFrequency = 0.7;  // samples/cat/scene.json
+  const SceneDef def = assemble(kSamples / "cat" / "scene.json", /*gust=*/false);
+  const auto tail = std::find_if(def.rods.begin(), def.rods.end(),
+                                 [](const RodDef& r) { return r.name == "tail"; });
+  ASSERT_NE(tail, def.rods.end());
+  EXPECT_EQ(tail->leftEnd.angle.end.mode, EndMode::Driven);
+  EXPECT_EQ(tail->leftEnd.x.end.mode, EndMode::Clamped);
+  const double drawn = tail->curve->angle(0.0);
+  EXPECT_NEAR(drawn, 0.946, 5e-4);  // the drawing's angle, to the 3 digits reported
+
+  const fs::path out = tempDir("cat_tail");
+  const auto r = test::runTool("animate " + (kSamples / "cat" / "scene.json").string() + " -o " +
+                               out.string() + " --no-video --duration 1 -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json trajectory = json::parse(std::ifstream(out / "trajectory.json"));
+  int checked = 0;
+  double widest = 0.0;
+  for (const json& frame : trajectory["frames"]) {
+    const double t = frame["t"].get<double>();
+    for (const json& rod : frame["rods"]) {
+      if (rod["name"] != "tail") continue;
+      const double theta0 = rod["curve"]["theta0"].get<double>();
+      const double expected = drawn + kAmplitude * std::sin(2.0 * M_PI * kFrequency * t);
+      EXPECT_NEAR(theta0, expected, kDriveTol) << "t = " << t;
+      widest = std::max(widest, std::abs(theta0 - drawn));
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 31);               // 1 s at 30 fps
+  EXPECT_GT(widest, 0.9 * kAmplitude);  // frame 11 (t = 1/3 s) is near the crest
+  auto bytes = [&](const char* name) {
+    std::ifstream in(out / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(bytes("frame_0001.png"), bytes("frame_0011.png"));
 }
 
 TEST(Pipeline, BareSketchGetsAGustAndAVideo) {
