@@ -762,11 +762,12 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
   bool bareSketch = false;
   JsonView::Document doc{nlohmann::json::object(), input.string()};
   std::string sketchSource = input.string();
-  if (!options.trace.empty() && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+  const bool photograph = ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+  if (!options.trace.empty() && !photograph)
     throw InputError("--trace", "",
                      "traces go over a photograph (.png, .jpg); " + input.string() +
                          " is not one (an SVG holds its own <image>)");
-  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+  if (photograph) {
     // `animate photo.png --trace strokes.svg`: the same as an SVG whose <image> is the photo,
     // fitted to the tracing's page (docs/DESIGN.md 9, a drawing with a photograph).
     if (options.trace.empty())
