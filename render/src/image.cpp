@@ -12,69 +12,10 @@
 #include <jpeglib.h>
 #include <png.h>
 
-#include "cairo_util.h"
 #include "superclothoid/geometry/input_error.h"
 
 namespace sc::render {
 using namespace sc::geometry;
-
-namespace {
-
-// rows(y) gives row y; bgrx: 4-byte B, G, R, X rows written as RGB, else RGBA rows.
-template <class Rows>
-void writePngRows(const std::filesystem::path& file, int width, int height, bool bgrx,
-                  int compression, Rows rows) {
-  const std::filesystem::path temp = file.string() + ".tmp";
-  FILE* fp = std::fopen(temp.c_str(), "wb");
-  if (!fp)
-    throw std::runtime_error(file.string() + ": cannot open for writing: " + std::strerror(errno));
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(fp);
-    std::filesystem::remove(temp);
-    throw std::runtime_error(file.string() + ": PNG encoding failed");
-  }
-  png_init_io(png, fp);
-  png_set_IHDR(png, info, width, height, 8, bgrx ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, compression);
-  // SUB filtering + run-length zlib: flat drawings compress nearly as well as with the
-  // defaults (adaptive filters, level 6) at a fraction of the time (bench_render).
-  png_set_filter(png, 0, PNG_FILTER_SUB);
-  png_set_compression_strategy(png, 3 /* Z_RLE */);
-  png_write_info(png, info);
-  if (bgrx) {
-    png_set_bgr(png);
-    png_set_filler(png, 0, PNG_FILLER_AFTER);
-  }
-  for (int y = 0; y < height; ++y) png_write_row(png, const_cast<png_bytep>(rows(y)));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  const bool closed = std::fclose(fp) == 0;
-  std::error_code ec;
-  if (closed) std::filesystem::rename(temp, file, ec);
-  if (!closed || ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(file.string() + ": cannot write the file");
-  }
-}
-
-}  // namespace
-
-void writePng(const std::filesystem::path& file, const Image& image, int compression) {
-  writePngRows(file, image.width, image.height, false, compression,
-               [&](int y) { return image.pixel(0, y); });
-}
-
-namespace detail {
-void writePngBgrx(const std::filesystem::path& file, const unsigned char* data, int stride,
-                  int width, int height, int compression) {
-  writePngRows(file, width, height, true, compression,
-               [&](int y) { return data + static_cast<std::ptrdiff_t>(y) * stride; });
-}
-}  // namespace detail
 
 Image readPng(const std::filesystem::path& file) {
   png_image img;

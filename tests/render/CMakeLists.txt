@@ -1,6 +1,8 @@
+find_package(ZLIB REQUIRED)  # png_test checks the PNG frames' streams with zlib
 superclothoid_test(render_tests
   SOURCES renderer_test.cpp shapes_test.cpp sequence_test.cpp chart_test.cpp photo_test.cpp
-  LIBS superclothoid::render
+    png_test.cpp
+  LIBS superclothoid::render ZLIB::ZLIB
   LABELS render)
 superclothoid_test(render_cli_tests SOURCES render_cli_test.cpp LIBS superclothoid::render
   LABELS render)

@@ -24,8 +24,10 @@ struct Image {
   }
 };
 
-// Writes through a temporary file and a rename. compression: zlib level 0..9.
-// Throws std::runtime_error naming the file.
+// Writes 8-bit RGBA through a temporary file and a rename. compression 0..9: 1 (the default)
+// is the fastest (run-length for drawings, libdeflate level 1 for photographs), 0 stores, 2..9
+// are libdeflate's levels (9: the smallest files); see encodePng. Throws std::runtime_error
+// naming the file.
 void writePng(const std::filesystem::path& file, const Image& image, int compression = 1);
 // Throws InputError when the file is missing or not a PNG.
 Image readPng(const std::filesystem::path& file);
@@ -39,6 +41,14 @@ Image readImage(const std::filesystem::path& file);
 struct PixelOrder {
   int r = 0, g = 1, b = 2;
 };
+// A PNG file in memory (docs/DESIGN.md 10, PNG frames) from width x height 4-byte pixels,
+// rows `stride` bytes apart, R, G, B at `order` and alpha at byte `alpha` of each pixel, or
+// alpha < 0: written as 8-bit RGB (the pixels opaque, their fourth byte ignored); else 8-bit
+// RGBA (straight alpha). Every row Up-filtered; `compression` as writePng's. The pixel orders
+// supported: RGBA with or without alpha, BGRX and XRGB without. Throws std::invalid_argument
+// for another order, an empty image or a compression outside 0..9.
+std::vector<std::uint8_t> encodePng(const std::uint8_t* rows, std::ptrdiff_t stride, int width,
+                                    int height, PixelOrder order, int alpha, int compression);
 // A frame as the H.264 encoder takes it (docs/DESIGN.md 10, video from memory): planar
 // Y'CbCr 4:2:0, BT.709 matrix, limited range (Y' 16-235, Cb, Cr 16-240), chroma the mean of
 // each 2 x 2 block; the size rounded up to even with white (yuv420p needs even sides; ffmpeg's
