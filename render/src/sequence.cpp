@@ -1,5 +1,6 @@
 #include "superclothoid/render/sequence.h"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -162,6 +163,18 @@ class VideoPipe {
     pipe_ = ::popen(cmd.str().c_str(), "w");
     if (!pipe_)
       throw std::runtime_error("cannot start " + options.ffmpeg + " for " + output.string());
+#ifdef F_SETPIPE_SZ
+    // A pipe as large as a frame, else as the system allows (/proc/sys/fs/pipe-max-size, 1 MiB
+    // by default): the default 64 KiB took a 1.7 MB frame in 27 writes, each a switch between
+    // the writer and the encoder (docs/performance/render.md). Best effort: a smaller pipe only
+    // costs time.
+    const std::size_t frameBytes =
+        yuv_ ? static_cast<std::size_t>(width + (width & 1)) * (height + (height & 1)) * 3 / 2
+             : static_cast<std::size_t>(width) * height * 4;
+    const int fd = ::fileno(pipe_);
+    if (::fcntl(fd, F_SETPIPE_SZ, static_cast<int>(std::min<std::size_t>(frameBytes, 1 << 26))) < 0)
+      ::fcntl(fd, F_SETPIPE_SZ, 1 << 20);
+#endif
     writer_ = std::thread([this] { writeLoop(); });
   }
   // Whether frames are pushed as yuv420p (toYuv420) rather than 4-byte pixels.

@@ -39,7 +39,8 @@ struct RenderOptions {
   double defaultRodWidth = 4.0;  // px, rods without "width"
   double margin = 40.0;          // px around the frames' box when the canvas is derived
   std::uint32_t backgroundColor = 0xffffffff;  // ARGB, under the picture
-  int pngCompression = 1;                      // zlib level 0..9 (1: fast, files ~ level 6 + 20 %)
+  int pngCompression =
+      1;  // 0..9: 1 fastest (run-length, libdeflate 1 for photos), 0 stored, 2..9 libdeflate levels (encodePng)
   // The video encoded from memory while the frames render (raw pixels through a pipe to
   // ffmpeg, in order; no PNG is read back), written to a temporary file beside it and renamed
   // when complete: .mp4 (H.264 yuv420p) or .gif. Unset: no video.
