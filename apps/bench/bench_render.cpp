@@ -8,8 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include <benchmark/benchmark.h>
+#include <zlib.h>
 
 #include "superclothoid/render/frame_renderer.h"
 #include "superclothoid/render/sequence.h"
@@ -112,6 +114,68 @@ void BM_PngEncode(benchmark::State& state) {
   std::filesystem::remove(file);
 }
 BENCHMARK(BM_PngEncode)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The PNG of one opaque frame in memory (encodePng, as the frames are written: RGB, Up
+// filter), by compression: 1 run-length, 0 and 2..9 libdeflate's levels.
+void BM_PngEncodeInMemory(benchmark::State& state) {
+  const Trajectory& tr = scene();
+  RenderOptions options;
+  const FrameDrawing d =
+      buildFrameDrawing(tr, tr.frames[7], canvasMapping(tr, options), options, nullptr);
+  const Image img = CairoRenderer().render(d);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const auto png =
+        encodePng(img.rgba.data(), 4 * static_cast<std::ptrdiff_t>(img.width), img.width,
+                  img.height, {0, 1, 2}, -1, static_cast<int>(state.range(0)));
+    bytes = png.size();
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_PngEncodeInMemory)
+    ->Arg(1)
+    ->Arg(0)
+    ->Arg(2)
+    ->Arg(6)
+    ->Arg(9)
+    ->Unit(benchmark::kMillisecond);
+
+// The same frame as the PNG writer before png_encode.cpp compressed it (libpng: SUB filter,
+// zlib Z_RLE at level 1; the filtering done here, the container left out): the reference.
+void BM_PngZlibRle(benchmark::State& state) {
+  const Trajectory& tr = scene();
+  RenderOptions options;
+  const FrameDrawing d =
+      buildFrameDrawing(tr, tr.frames[7], canvasMapping(tr, options), options, nullptr);
+  const Image img = CairoRenderer().render(d);
+  const std::size_t row = static_cast<std::size_t>(img.width) * 3 + 1;
+  std::vector<std::uint8_t> filtered(row * img.height), out;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    for (int y = 0; y < img.height; ++y) {
+      std::uint8_t* f = filtered.data() + row * y;
+      f[0] = 1;  // Sub
+      for (int x = 0; x < img.width; ++x)
+        for (int c = 0; c < 3; ++c)
+          f[1 + 3 * x + c] =
+              static_cast<std::uint8_t>(img.pixel(x, y)[c] - (x > 0 ? img.pixel(x - 1, y)[c] : 0));
+    }
+    z_stream z{};
+    deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_RLE);
+    out.resize(deflateBound(&z, filtered.size()));
+    z.next_in = filtered.data();
+    z.avail_in = static_cast<uInt>(filtered.size());
+    z.next_out = out.data();
+    z.avail_out = static_cast<uInt>(out.size());
+    deflate(&z, Z_FINISH);
+    bytes = z.total_out;
+    deflateEnd(&z);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(BM_PngZlibRle)->Unit(benchmark::kMillisecond);
 
 // Whole sequences to disk: frames per second of wall time, all cores.
 void BM_SequenceToDisk(benchmark::State& state) {

@@ -1,14 +1,15 @@
-// PNG encoding of frames (docs/DESIGN.md 10, PNG frames): the PNG container (PNG
-// specification, 3rd edition, W3C 2025: signature, IHDR, IDAT, IEND chunks with CRC-32),
-// every row with the Up filter (filter type 2), and the zlib stream (RFC 1950) compressed one
-// of two ways:
+// PNG encoding of frames (docs/DESIGN.md 10, PNG frames): the PNG container (the PNG
+// specification, W3C / ISO/IEC 15948: signature, IHDR, IDAT, IEND chunks with CRC-32), the
+// rows below the top one with the Up filter (filter type 2), and the zlib stream (RFC 1950)
+// compressed one of two ways:
 //  - effort 1 (the default), run-length: one deflate block with the fixed Huffman codes
 //    (RFC 1951, 3.2.6) holding literals and matches at distance 1 only (the matches zlib's
 //    Z_RLE finds). A flat drawing filtered with Up is mostly long runs of zeros, which this
-//    skips 8 bytes at a time; zlib's deflate and libdeflate spend 5-9 ms on the 3.5 MB of a
-//    905 x 1280 frame whatever their level, this ~1 ms (docs/performance/render.md). Files are
-//    ~1.5x zlib's (no dynamic Huffman codes). When the picture does not compress 8:1 this
-//    way (a photograph), the frame is compressed again with libdeflate at level 1.
+//    skips 8 bytes at a time; zlib's deflate and libdeflate spend 4.5-13 ms on the 3.5 MB of a
+//    905 x 1280 frame whatever their level, this ~1 ms with the filter (docs/PERFORMANCE.md,
+//    PNG frames). Files are ~1.25x zlib's on the flowers demo (no dynamic Huffman codes).
+//    When the picture does not compress 8:1 this way (a photograph), the frame is compressed
+//    again with libdeflate at level 1.
 //  - effort 0 or 2..9: libdeflate at that level (0 stores, 9 the smallest files here).
 // libdeflate also gives the Adler-32 and CRC-32 (vectorised; zlib's Adler-32 was 15 % of its
 // encode). The result is read back with libpng in the tests (tests/render/png_test.cpp).
