@@ -16,7 +16,8 @@ namespace sc::io::detail {
 using namespace sc::geometry;
 
 // {"type": "halfplane", "point", "normal"} | {"type": "segment", "a", "b"} |
-// {"type": "circle", "center", "radius"}, each with "friction" (default 0.5).
+// {"type": "circle", "center", "radius"} | {"type": "polygon", "points": [[x, y], ...]}, each
+// with "friction" (default 0.5) and "visible" (drawn in the frames, default true).
 Obstacle parseObstacle(const JsonView& view);
 nlohmann::json obstacleToJson(const Obstacle& obstacle);
 // The optional "friction" of an obstacle or the ground: mu >= 0, default 0.5.

@@ -542,7 +542,8 @@ RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
   return rod;
 }
 
-void readInteractions(const JsonView& root, SceneDef& scene) {
+void readInteractions(const JsonView& root, SceneDef& scene,
+                      std::initializer_list<std::string_view> extraContactKeys) {
   if (const auto forces = root.find("forces"))
     for (const JsonView& f : forces->elements()) parseForce(f, scene);
   if (const auto cs = root.find("constraints"))
@@ -551,7 +552,10 @@ void readInteractions(const JsonView& root, SceneDef& scene) {
   if (const auto os = root.find("obstacles"))
     for (const JsonView& o : os->elements()) scene.obstacles.push_back(detail::parseObstacle(o));
   if (const auto c = root.find("contact")) {
-    c->requireKeys({"radius", "margin", "self", "rods", "friction", "restitution"});
+    std::vector<std::string_view> known{"radius", "margin",   "self",
+                                        "rods",   "friction", "restitution"};
+    known.insert(known.end(), extraContactKeys.begin(), extraContactKeys.end());
+    c->requireKeys(known);
     ContactOptions& opt = scene.contact;
     if (const auto r = c->find("radius")) opt.radius = r->nonNegativeNumber();
     if (const auto m = c->find("margin")) opt.margin = m->positiveNumber();
@@ -767,24 +771,35 @@ Obstacle parseObstacle(const JsonView& o) {
   const JsonView typeView = o.at("type");
   const std::string type = typeView.string();
   const double mu = frictionOf(o);
+  Obstacle out;
   if (type == "halfplane" || type == "half-plane" || type == "half_plane") {
-    o.requireKeys({"type", "point", "normal", "friction"});
-    return Obstacle::halfPlane(position(o.at("point")), unitNormalOf(o.at("normal")), mu);
-  }
-  if (type == "segment") {
-    o.requireKeys({"type", "a", "b", "friction"});
+    o.requireKeys({"type", "point", "normal", "friction", "visible"});
+    out = Obstacle::halfPlane(position(o.at("point")), unitNormalOf(o.at("normal")), mu);
+  } else if (type == "segment") {
+    o.requireKeys({"type", "a", "b", "friction", "visible"});
     const Vec2 a = position(o.at("a"));
     const JsonView bv = o.at("b");
     const Vec2 b = position(bv);
     if (!((b - a).norm() > 0.0)) bv.fail("the segment has zero length");
-    return Obstacle::segment(a, b, mu);
+    out = Obstacle::segment(a, b, mu);
+  } else if (type == "circle") {
+    o.requireKeys({"type", "center", "radius", "friction", "visible"});
+    out = Obstacle::circle(position(o.at("center")),
+                           positiveAtMost(o.at("radius"), limits::kMaxCoordinate, "m"), mu);
+  } else if (type == "polygon") {
+    o.requireKeys({"type", "points", "friction", "visible"});
+    const JsonView pv = o.at("points");
+    if (pv.raw().is_array() && pv.raw().size() > limits::kMaxPolygonPoints)
+      pv.fail("at most " + std::to_string(limits::kMaxPolygonPoints) + " points, got " +
+              std::to_string(pv.raw().size()));
+    out = Obstacle::polygon(positions(pv), mu);
+    if (const std::string why = polygonProblem(out.points); !why.empty()) pv.fail(why);
+  } else {
+    typeView.fail("unknown obstacle type \"" + type +
+                  "\" (expected halfplane, segment, circle or polygon)");
   }
-  if (type == "circle") {
-    o.requireKeys({"type", "center", "radius", "friction"});
-    return Obstacle::circle(position(o.at("center")),
-                            positiveAtMost(o.at("radius"), limits::kMaxCoordinate, "m"), mu);
-  }
-  typeView.fail("unknown obstacle type \"" + type + "\" (expected halfplane, segment or circle)");
+  out.visible = o.boolean("visible", true);
+  return out;
 }
 
 nlohmann::json obstacleToJson(const Obstacle& o) {
@@ -801,8 +816,15 @@ nlohmann::json obstacleToJson(const Obstacle& o) {
     case Obstacle::Kind::Circle:
       j = {{"type", "circle"}, {"center", {o.a.x(), o.a.y()}}, {"radius", o.radius}};
       break;
+    case Obstacle::Kind::Polygon: {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const Vec2& q : o.points) pts.push_back({q.x(), q.y()});
+      j = {{"type", "polygon"}, {"points", std::move(pts)}};
+      break;
+    }
   }
   j["friction"] = o.friction;
+  if (!o.visible) j["visible"] = false;
   return j;
 }
 

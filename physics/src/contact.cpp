@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -157,6 +158,15 @@ double boxGapLowerBound(const BoundingBox& box, const Obstacle& o) {
       const Vec2 lo = o.a.cwiseMin(o.b), hi = o.a.cwiseMax(o.b);
       const Vec2 d = (lo - box.max).cwiseMax(box.min - hi).cwiseMax(Vec2::Zero());
       return d.norm();
+    }
+    case Obstacle::Kind::Polygon: {
+      // Outside the polygon's box the gap is at least the distance between the boxes; a box
+      // that meets it may hold points inside (no bound).
+      BoundingBox pb{o.points.front(), o.points.front()};
+      for (const Vec2& q : o.points) pb.extend(q);
+      const Vec2 d = (pb.min - box.max).cwiseMax(box.min - pb.max);
+      if (d.x() <= 0.0 && d.y() <= 0.0) return -std::numeric_limits<double>::infinity();
+      return d.cwiseMax(Vec2::Zero()).norm();
     }
   }
   return 0.0;
@@ -479,6 +489,9 @@ void ConstraintContactHook::validate(const World& world) const {
       throw std::invalid_argument(who + ": the segment has zero length");
     if (o.kind == Obstacle::Kind::Circle && !(o.radius > 0.0))
       throw std::invalid_argument(who + ": the circle radius must be > 0");
+    if (o.kind == Obstacle::Kind::Polygon)
+      if (const std::string why = polygonProblem(o.points); !why.empty())
+        throw std::invalid_argument(who + ": " + why);
   }
   if (!(options_.radius >= 0.0) || !(options_.margin > 0.0))
     throw std::invalid_argument("contact: radius must be >= 0 and margin > 0");

@@ -18,10 +18,12 @@
 #include "superclothoid/geometry/curves_file.h"
 #include "superclothoid/geometry/input_error.h"
 #include "superclothoid/geometry/json_view.h"
+#include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/geometry/sketch_frame.h"
 #include "superclothoid/io/scene_io.h"
 #include "superclothoid/io/trajectory_io.h"
 #include "superclothoid/physics/inverse_statics.h"
+#include "superclothoid/physics/limits.h"
 #include "superclothoid/pipeline/animate.h"
 #include "superclothoid/pipeline/drawing.h"
 #include "superclothoid/pipeline/model_choice.h"
@@ -430,6 +432,72 @@ std::pair<std::size_t, double> nearestOnRods(const SceneDef& scene,
   return best;
 }
 
+// m: the drawn outline of a shape made an obstacle is simplified (simplifyClosedOutline) to within
+// this of the reader's polyline (itself within 0.1 px of the drawn curve): the contact's own
+// accuracy, the chord deviation it allows between a rod's candidate points
+// (ContactOptions::sagTolerance, 1e-4 m). A 0.12 m head becomes a polygon of ~80 points.
+constexpr double kShapeOutlineTolerance = 1e-4;
+
+// With a "contact" object (and unless its "shapes" is false), every static closed or filled
+// shape of the drawing becomes a polygon obstacle (docs/DESIGN.md, 9): the rods drape on a
+// drawn face, table or rock. Not drawn again (the drawing paints the shape); the contact's
+// "friction"; a shape inside another one that is an obstacle (an eye on a face) is left out,
+// as a rod cannot reach it without entering the other. Attached shapes move with their rod
+// and are not obstacles. The rods drawn from inside a shape ignore it over that run (the
+// contact's drawn exclusions, docs/DESIGN.md, 6).
+void addShapeObstacles(const Sketch& sketch, const SketchFrame& page, const JsonView& root,
+                       const std::vector<std::size_t>& staticShapes,
+                       const std::function<std::string(std::size_t)>& describe, SceneDef& scene,
+                       std::vector<std::string>& notes) {
+  const auto contact = root.find("contact");
+  if (!contact || !contact->isObject() || staticShapes.empty()) return;
+  if (!contact->boolean("shapes", true)) {
+    notes.push_back("contact.shapes is false: the drawn shapes are not obstacles");
+    return;
+  }
+  struct Candidate {
+    std::size_t stroke;
+    Obstacle obstacle;
+  };
+  std::vector<Candidate> candidates;
+  for (const std::size_t m : staticShapes) {
+    std::vector<Vec2> outline;
+    for (const Vec2& p : sketch.strokes[m].points) outline.push_back(page.toWorld(p));
+    Obstacle o = Obstacle::polygon(simplifyClosedOutline(outline, kShapeOutlineTolerance),
+                                   scene.contact.rodFriction);
+    o.visible = false;
+    if (!polygonProblem(o.points).empty() || o.points.size() > physics::limits::kMaxPolygonPoints) {
+      notes.push_back(describe(m) + ": not an obstacle (its outline encloses no area)");
+      continue;
+    }
+    candidates.push_back({m, std::move(o)});
+  }
+  auto inside = [](const Obstacle& inner, const Obstacle& outer) {
+    constexpr double kStrictlyInside = 1e-9;  // m: a shared outline is not inside
+    return std::all_of(inner.points.begin(), inner.points.end(), [&](const Vec2& p) {
+      return obstacleGap(outer, p, nullptr) < -kStrictlyInside;
+    });
+  };
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    const auto cover = std::find_if(candidates.begin(), candidates.end(), [&](const Candidate& o) {
+      return &o != &c && inside(c.obstacle, o.obstacle);
+    });
+    if (cover != candidates.end()) {
+      notes.push_back(describe(c.stroke) + ": not an obstacle (inside " + describe(cover->stroke) +
+                      ", which is one)");
+      continue;
+    }
+    std::ostringstream os;
+    os << describe(c.stroke) << ": an obstacle for the rods (a polygon of "
+       << c.obstacle.points.size() << " points within " << kShapeOutlineTolerance
+       << " m of the drawing, friction " << c.obstacle.friction
+       << "; rods drawn from inside it ignore it there)";
+    notes.push_back(os.str());
+    scene.obstacles.push_back(c.obstacle);
+  }
+}
+
 // A drawing (sketch) becomes rods, joints, attached and static shapes (drawing.h has the
 // rule). Returns the fit stage's summary.
 std::string assembleDrawing(const Sketch& sketch, const std::string& source, const JsonView& root,
@@ -611,11 +679,13 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
     return shape;
   };
   std::vector<Weight> weights;
+  std::vector<std::size_t> staticShapes;  // static closed or filled shapes (obstacles, below)
   for (const ClusterPlan& c : plan.clusters) {
     const auto carrier = c.carrier ? rodsOf.find(*c.carrier) : rodsOf.end();
     if (c.isStatic || carrier == rodsOf.end()) {
       for (const std::size_t m : c.strokes) {
         if (plan.strokes[m].role == Role::Hidden) continue;
+        if (isShape(sketch.strokes[m])) staticShapes.push_back(m);
         scene.render.shapes.push_back(shapeOf(m));
         notes.push_back(describe(m) + ": " +
                         (c.isStatic ? plan.strokes[m].reason
@@ -687,7 +757,8 @@ std::string assembleDrawing(const Sketch& sketch, const std::string& source, con
                                      root.source().empty()
                                          ? std::filesystem::path()
                                          : std::filesystem::path(root.source()).parent_path()));
-  io::readInteractions(root, scene);
+  io::readInteractions(root, scene, {"shapes"});
+  addShapeObstacles(sketch, page, root, staticShapes, describe, scene, notes);
   for (const Join& j : joins) {
     ConstraintDef glue;
     glue.type = ConstraintDef::Type::Glue;
@@ -862,7 +933,7 @@ SceneDef assembleScene(const AnimateOptions& options, std::vector<std::string>& 
     for (const JsonView& rod : rods.elements())
       scene.rods.push_back(io::readRod(rod, scene.rods.size(), scene, baseDir));
     if (scene.rods.empty()) rods.fail("expected at least one rod");
-    io::readInteractions(root, scene);
+    io::readInteractions(root, scene, {"shapes"});  // no drawing: no shape obstacles
   }
   for (std::size_t i = 0; i < scene.rods.size(); ++i)
     if (scene.rodIndex(scene.rods[i].name) != i)

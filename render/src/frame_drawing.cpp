@@ -245,7 +245,11 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     }
   }
   const double scale = mapping.scale;
+  // Polygon obstacles are filled paths (even-odd, as obstacleGap's inside), first in the z
+  // order: the convex-only polygon list above would not fill a non-convex outline in GL.
+  std::vector<DrawItem> obstacleItems;
   for (const Obstacle& o : scene.obstacles) {
+    if (!o.visible) continue;  // a drawn shape made an obstacle: the drawing paints it
     switch (o.kind) {
       case Obstacle::Kind::HalfPlane: {
         // Free space on the normal's side; flip the normal's y for pixels.
@@ -263,6 +267,18 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
       case Obstacle::Kind::Circle:
         d.discs.push_back({mapping.toPixels(o.a), o.radius * scale, obstacleColor});
         break;
+      case Obstacle::Kind::Polygon: {
+        PathDrawing pd;
+        PathDrawing::Subpath sp;
+        sp.closed = true;
+        for (const Vec2& q : o.points) sp.points.push_back(mapping.toPixels(q));
+        pd.subpaths.push_back(std::move(sp));
+        pd.fill = obstacleColor;
+        pd.evenOdd = true;
+        obstacleItems.push_back({DrawItem::Kind::Path, d.paths.size()});
+        d.paths.push_back(std::move(pd));
+        break;
+      }
     }
   }
 
@@ -456,8 +472,9 @@ FrameDrawing buildFrameDrawing(const Trajectory& trajectory, const TrajectoryFra
     }
   }
 
-  // The z order: ghosts first; then shapes and rods with an order by increasing order (a tie
+  // The z order: polygon obstacles, ghosts; then shapes and rods with an order by increasing order (a tie
   // keeps shapes before rods, each in file order); then rods without an order, in file order.
+  d.items = std::move(obstacleItems);
   for (std::size_t g = 0; g < ghosts.size(); ++g) d.items.push_back({DrawItem::Kind::Rod, g});
   struct Keyed {
     bool unordered;

@@ -483,8 +483,11 @@ function draw() {
     ctx.fillRect(px0, cy, px1 - px0, Math.max(0, py1 - cy));
   }
   for (const o of scene?.obstacles || []) {
+    if (o.visible === false) continue;  // a drawn shape made an obstacle: its shape is drawn
     ctx.fillStyle = '#737380'; ctx.strokeStyle = '#737380';
-    if (o.type === 'circle') {
+    if (o.type === 'polygon') {
+      drawPolyline(v, o.points, true); ctx.fill('evenodd');
+    } else if (o.type === 'circle') {
       const [cx, cy] = v.toCanvas(o.center[0], o.center[1]);
       ctx.beginPath(); ctx.arc(cx, cy, o.radius * v.scale, 0, 2 * Math.PI); ctx.fill();
     } else if (o.type === 'segment') {

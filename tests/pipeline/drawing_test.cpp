@@ -3,6 +3,7 @@
 #include "superclothoid/pipeline/drawing.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 
 #include "superclothoid/fitting/sketch.h"
 #include "superclothoid/geometry/input_error.h"
+#include "superclothoid/geometry/obstacle.h"
 #include "superclothoid/physics/scene.h"
 #include "superclothoid/pipeline/animate.h"
 #include "superclothoid/render/frame_renderer.h"
@@ -377,6 +379,104 @@ TEST(DrawingAssembly, AttachedShapesStayOnTheirRods) {
   }
   EXPECT_LE(worst, 1e-9);  // the issue's anchor error, m
   EXPECT_GT(moved, 1e-3);  // the head does move with the stem (m)
+}
+
+// A drawn face with strands (issue 16): with a "contact" object the static filled head is a
+// polygon obstacle (named in the notes, not drawn again), the eye inside it is not, and a
+// gust pressing the strands onto the face never pushes a strand point beyond its root run
+// deeper than 1e-3 L into the drawn head (the exact circle of the SVG, an independent truth:
+// the obstacle is its flattened outline). With "shapes": false the same gust pushes them in.
+const std::string kFace = R"(<svg xmlns="http://www.w3.org/2000/svg" width="800" height="800"
+  viewBox="0 0 800 800">
+  <circle id="head" cx="400" cy="400" r="160" style="fill:#f1c27d;stroke:none"/>
+  <circle id="eye" cx="360" cy="380" r="12" style="fill:#3e2723;stroke:none"/>
+  <g style="fill:none;stroke:#4e342e;stroke-width:4">
+    <path id="strand1" d="M 470 268 C 590 300 600 500 580 660"/>
+    <path id="strand2" d="M 500 300 C 600 340 610 520 600 690"/>
+    <path id="strand3" d="M 430 250 C 580 240 620 420 590 620"/>
+  </g>
+</svg>)";
+
+struct FaceRun {
+  SceneDef scene;
+  SimulationRecord run;
+  std::vector<std::string> notes;
+  double deepest = 0.0;  // m: the largest depth of a strand's surface in the drawn head
+  double L = 0.0;        // m: the shortest strand
+};
+
+FaceRun runFace(const std::string& name, const std::string& contact) {
+  const fs::path dir = tempDir(name);
+  std::ofstream(dir / "face.svg") << kFace;
+  std::ofstream(dir / "scene.json") << R"({"sketch": "face.svg", "duration": 1.5,
+    "defaults": {"elements": 6,
+                 "material": {"EI": 5e-5, "rhoS": 0.005, "damping": 0.02, "air": 0.01}},
+    "gust": {"strength": 3.0, "direction": [-1, 0], "from": 0.1, "to": 1.1},
+    "contact": )" << contact << "}";
+  AnimateOptions options;
+  options.input = dir / "scene.json";
+  FaceRun out;
+  std::vector<StageReport> stages;
+  out.scene = assembleScene(options, out.notes, stages);
+  out.run = simulateScene(out.scene);
+  // The drawn head in world metres: 800 px page, 0.5 m tall (1600 px/m), y up.
+  const double ppm = 1600.0;
+  const Obstacle drawnHead = Obstacle::circle(Vec2(400 / ppm, 400 / ppm), 160 / ppm, 0.0);
+  const double radius = out.scene.contact.radius;
+  out.L = 1e300;
+  for (std::size_t r = 0; r < out.scene.rods.size(); ++r) {
+    const AngleBasisCurve& drawn = *out.scene.rods[r].curve;
+    const double L = drawn.length();
+    out.L = std::min(out.L, L);
+    // The root run, as the contact rule has it (docs/DESIGN.md, 6): the strand as drawn from
+    // its root while inside the head or within the margin of it, and two candidate spacings
+    // more (the rule's "one more" candidate, and the candidate the run ends at; candidates are
+    // at most L / (4 N) apart).
+    const double margin = out.scene.contact.margin;
+    double exit = 0.0;
+    while (exit < L && obstacleGap(drawnHead, drawn.position(exit), nullptr) - radius < margin)
+      exit += 1e-4 * L;
+    exit += 2.0 * L / (4.0 * static_cast<double>(drawn.elementCount()));
+    for (std::size_t f = 0; f < out.run.frames.size(); ++f) {
+      const AngleBasisCurve c = curveAt(out.scene, out.run, f, r);
+      for (int j = 0; j <= 400; ++j) {
+        const double s = exit + (L - exit) * j / 400.0;
+        const double depth = radius - obstacleGap(drawnHead, c.position(s), nullptr);
+        out.deepest = std::max(out.deepest, depth);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(DrawingAssembly, ADrawnFaceIsAnObstacleForItsHair) {
+  const FaceRun on = runFace("face_contact", R"({"radius": 0.001, "friction": 0.2})");
+  ASSERT_EQ(on.scene.rods.size(), 3u);
+  ASSERT_EQ(on.scene.obstacles.size(), 1u);  // the head; the eye inside it is not one
+  const Obstacle& head = on.scene.obstacles[0];
+  EXPECT_EQ(head.kind, Obstacle::Kind::Polygon);
+  EXPECT_FALSE(head.visible);  // the drawing paints it
+  EXPECT_DOUBLE_EQ(head.friction, 0.2);
+  int drawnHeads = 0;
+  for (const Shape& shape : on.scene.render.shapes) drawnHeads += shape.id == "head";
+  EXPECT_EQ(drawnHeads, 1);
+  bool saidHead = false, saidEye = false;
+  for (const std::string& n : on.notes) {
+    saidHead = saidHead || (n.find("'head'") != std::string::npos &&
+                            n.find("an obstacle for the rods") != std::string::npos);
+    saidEye = saidEye || (n.find("'eye'") != std::string::npos &&
+                          n.find("not an obstacle (inside") != std::string::npos);
+  }
+  EXPECT_TRUE(saidHead);
+  EXPECT_TRUE(saidEye);
+  EXPECT_LE(on.deepest, 1e-3 * on.L);              // measured 1.7e-4 L
+  EXPECT_GT(on.run.contactStats->maxContacts, 3);  // the gust does press them on the face
+
+  const FaceRun off = runFace("face_no_shapes", R"({"radius": 0.001, "shapes": false})");
+  EXPECT_TRUE(off.scene.obstacles.empty());
+  EXPECT_GT(off.deepest, 1e-2 * off.L);  // without it the gust pushes them in (0.38 L)
+  std::printf("face: deepest %.2e L with the head an obstacle, %.2e L without\n", on.deepest / on.L,
+              off.deepest / off.L);
 }
 
 // --strict on a bare SVG names the element and its line, not a JSON path the user never

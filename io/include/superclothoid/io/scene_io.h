@@ -46,8 +46,10 @@ RodKeys readRodProperties(const JsonView& v, RodDef& rod,
 RodDef readRod(const JsonView& v, std::size_t index, const SceneDef& scene,
                const std::filesystem::path& baseDir);
 
-// "forces", "constraints", "ground", "obstacles", "contact", against scene.rods.
-void readInteractions(const JsonView& root, SceneDef& scene);
+// "forces", "constraints", "ground", "obstacles", "contact", against scene.rods;
+// `extraContactKeys` are keys of "contact" the caller reads itself (animate's "shapes").
+void readInteractions(const JsonView& root, SceneDef& scene,
+                      std::initializer_list<std::string_view> extraContactKeys = {});
 
 // The scene as a file a user can edit and run again with `superclothoid simulate`.
 nlohmann::json sceneToJson(const SceneDef& scene);

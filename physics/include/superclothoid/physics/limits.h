@@ -37,6 +37,9 @@ inline constexpr double kMinStep = 1e-9;            // s: dt (StepOptions::minSt
 inline constexpr double kMaxStep = 1.0;             // s: dt
 inline constexpr double kMaxFrameRate = 1e4;        // frames/s
 inline constexpr double kMaxPixelsPerMeter = 1e9;   // px/m
+// Vertices of a polygon obstacle: every gap evaluation visits every edge, per contact
+// candidate and step; a drawn outline simplified to 1e-4 m has ~100 (docs/DESIGN.md, 9).
+inline constexpr std::size_t kMaxPolygonPoints = 10'000;
 // A driven end moving faster than the step can sample is aliased, not simulated: the
 // frequency of a sine drive times dt is at most 1/2 (Nyquist), and at most this in Hz.
 inline constexpr double kMaxDriveFrequency = 1e4;  // Hz
