@@ -107,6 +107,42 @@ TEST(Backends, CairoAndGlAgreeOnTheSameFrame) {
   EXPECT_GE(iou, kMinIoU);
 }
 
+// A pentagram obstacle is filled by the even-odd rule in both back ends, as obstacleGap has
+// its inside: its tips are inked, its middle pentagon and the notches between the tips are
+// not; an invisible obstacle (a drawn shape made an obstacle) is not drawn.
+TEST(Backends, PolygonObstaclesAreFilledEvenOddAndInvisibleOnesAreNot) {
+  const AngleBasisCurve bar(CurveModel::Clothoid, {0.15, 0.19}, 0.0, {0.03}, {0.0, 0.0});
+  Trajectory tr = test::singleFrame({bar}, 200, 200, 4.0, true);
+  std::vector<Vec2> star;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 0.5 * M_PI + 4.0 * M_PI * k / 5.0;
+    star.push_back(Vec2(0.1, 0.1) + 0.08 * Vec2(std::cos(a), std::sin(a)));
+  }
+  tr.scene.obstacles.push_back(Obstacle::polygon(star, 0.0));
+  Obstacle hidden = Obstacle::polygon({{0.005, 0.005}, {0.035, 0.005}, {0.035, 0.035}}, 0.0);
+  hidden.visible = false;
+  tr.scene.obstacles.push_back(hidden);
+  RenderOptions options;
+  const FrameDrawing drawing =
+      buildFrameDrawing(tr, tr.frames[0], canvasMapping(tr, options), options, nullptr);
+  for (const Image& img : {CairoRenderer().render(drawing), GlRenderer().render(drawing)}) {
+    for (int k = 0; k < 5; ++k) {
+      // 65 px out along each tip's axis: inside the tip (the tips start 31 px out).
+      const double a = 0.5 * M_PI + 2.0 * M_PI * k / 5.0;
+      const Vec2 tip = test::toPixels(Vec2(0.1, 0.1) + 0.065 * Vec2(std::cos(a), std::sin(a)), 200);
+      EXPECT_TRUE(test::inked(img, static_cast<int>(tip.x()), static_cast<int>(tip.y()))) << k;
+      // Between two tips, 60 px out: the notch is free.
+      const double b = a + M_PI / 5.0;
+      const Vec2 notch =
+          test::toPixels(Vec2(0.1, 0.1) + 0.06 * Vec2(std::cos(b), std::sin(b)), 200);
+      EXPECT_TRUE(test::background(img, static_cast<int>(notch.x()), static_cast<int>(notch.y())))
+          << k;
+    }
+    EXPECT_TRUE(test::background(img, 100, 100));  // the middle pentagon: outside (even-odd)
+    EXPECT_TRUE(test::background(img, 28, 190));   // the invisible triangle
+  }
+}
+
 TEST(Backends, GlRowsAreTopFirst) {
   // A short horizontal rod near the top of the canvas must be inked near the top rows.
   const AngleBasisCurve bar(CurveModel::Clothoid, {0.02, 0.09}, 0.0, {0.06}, {0.0, 0.0});

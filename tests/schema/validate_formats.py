@@ -38,7 +38,8 @@ SHORT_ANIMATE = ("--no-video", "-q", "--duration", "0.1", "--fps", "10")
 ANIMATE_SAMPLES = ("cat/cat.svg", "drawings/flower.svg", "drawings/tree.svg", "drawings/face.svg",
                    "sketches/strokes.json", "ball/scene.json", "ball/slippery.json",
                    "cantilever/scene.json", "cat/scene.json", "flowers/scene.json",
-                   "grass/scene.json", "hair_on_table/scene.json", "pendulum/scene.json",
+                   "grass/scene.json", "hair/scene.json", "hair_on_table/scene.json",
+                   "pendulum/scene.json",
                    "rope/scene.json", "slope/scene.json", "statuette/scene.json",
                    "photos/chelsea.json")
 
