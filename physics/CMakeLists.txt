@@ -3,4 +3,4 @@
 file(GLOB SUPERCLOTHOID_PHYSICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 superclothoid_library(physics
   SOURCES ${SUPERCLOTHOID_PHYSICS_SOURCES}
-  DEPS superclothoid::geometry Eigen3::Eigen)
+  DEPS superclothoid::geometry Eigen3::Eigen Threads::Threads)

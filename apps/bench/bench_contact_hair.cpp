@@ -6,8 +6,11 @@
 //                  100 and 0.5 s for 300 (the cost chart; the strands drape from 0.2 s on) and
 //                  4 s for S = 60 (the target: <= 60 s CPU, no strand point deeper than
 //                  1e-3 L inside the head);
-//   BM_Meadow/1000 1,000 grass blades (0.08-0.16 m, N = 4, clamped) in a gust, no rod-rod
-//                  contact, 4 s of animation at the grass sample's dt = 5 ms.
+//   BM_Meadow/blades:1000/threads:T 1,000 grass blades (0.08-0.16 m, N = 4, clamped) in a
+//                  gust, no rod-rod contact, 4 s of animation at the grass sample's dt = 5 ms,
+//                  stepped on T threads (StepOptions::threads; Time is wall time); with
+//                  BENCH_STATE=file set, the blades' final q and v are written to file (17
+//                  digits: identical files, identical trajectories).
 // One iteration is the whole run; the counters are the CPU seconds of stepping and per
 // simulated second, steps, retries, contact solves, Newton-to-Gauss-Seidel fallbacks,
 // unconverged solves, the largest island and the deepest point inside the head.
@@ -107,6 +110,7 @@ void BM_Meadow(benchmark::State& state) {
   const double duration = 4.0;
   for (auto _ : state) {
     World world(Vec2(0.0, -9.81));
+    world.options().threads = static_cast<int>(state.range(1));
     world.options().integrator = Integrator::Midpoint;
     world.options().maxStep = 5e-3;
     Material grass;
@@ -125,6 +129,18 @@ void BM_Meadow(benchmark::State& state) {
       world.addDistributedForce({static_cast<std::size_t>(k), Vec2(0.05, 0.005), 0.4, 2.4});
     }
     world.advanceTo(duration);
+    if (const char* dump = std::getenv("BENCH_STATE")) {
+      // The final coordinates and velocities of every blade, at full precision: two builds
+      // (or thread counts) follow the same trajectory when these files are identical.
+      std::ofstream out(dump);
+      out.precision(17);
+      for (const Rod& r : world.rods()) {
+        const Eigen::VectorXd &q = r.coordinates(), &v = r.velocities();
+        for (Eigen::Index k = 0; k < q.size(); ++k) out << q[k] << ' ';
+        for (Eigen::Index k = 0; k < v.size(); ++k) out << v[k] << ' ';
+        out << '\n';
+      }
+    }
     state.counters["cpu_s"] = world.stats().cpuSeconds;
     state.counters["cpu_per_sim_s"] = world.stats().cpuSeconds / duration;
     state.counters["steps"] = static_cast<double>(world.stats().steps);
@@ -134,7 +150,13 @@ void BM_Meadow(benchmark::State& state) {
 
 BENCHMARK(BM_Head)->Arg(10)->Arg(30)->Arg(60)->Arg(100)->Arg(300)->Iterations(1)->Unit(
     benchmark::kSecond);
-BENCHMARK(BM_Meadow)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_Meadow)
+    ->ArgNames({"blades", "threads"})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 void writeChart(const std::filesystem::path& file) {
   sc::render::Chart chart;

@@ -331,7 +331,8 @@ void readSettings(const JsonView& root, SceneDef& scene,
   std::vector<std::string_view> known = {
       "$schema",    "gravity",          "duration",    "dt",        "adaptive", "fps",
       "integrator", "pixels_per_meter", "width",       "height",    "ground",   "render",
-      "rods",       "forces",           "constraints", "obstacles", "contact",  "inverse_statics"};
+      "rods",       "forces",           "constraints", "obstacles", "contact",  "inverse_statics",
+      "threads"};
   known.insert(known.end(), extraKeys.begin(), extraKeys.end());
   root.requireKeys(known);
   scene.source = root.source();
@@ -354,6 +355,15 @@ void readSettings(const JsonView& root, SceneDef& scene,
       in->fail("unknown integrator '" + in->string() +
                "' (expected \"implicit-midpoint\" or \"semi-implicit\")");
     scene.integrator = *integrator;
+  }
+  // "threads": worker threads for the stepping, 0 = every core (the motion is the same).
+  if (const auto t = root.find("threads")) {
+    constexpr long long kMaxThreads = 256;
+    const long long n = t->integer();
+    if (n < 0 || n > kMaxThreads)
+      t->fail("expected an integer from 0 (every core) to " + std::to_string(kMaxThreads) +
+              ", got " + readableNumber(double(n)));
+    scene.threads = static_cast<int>(n);
   }
   scene.fps = optionalPositiveAtMost(root, "fps", scene.fps, limits::kMaxFrameRate, "frames/s");
   scene.pixelsPerMeter = optionalPositiveAtMost(root, "pixels_per_meter", scene.pixelsPerMeter,
@@ -634,6 +644,7 @@ json sceneToJson(const SceneDef& scene) {
               {"height", scene.height},
               {"inverse_statics",
                {{"safety", scene.inverseStatics.safety}, {"strict", scene.inverseStatics.strict}}}};
+  if (scene.threads != SceneDef{}.threads) out["threads"] = scene.threads;
   json rods = json::array();
   for (const RodDef& rod : scene.rods) {
     json r = {{"name", rod.name},

@@ -53,7 +53,8 @@ struct Residual {
 }  // namespace
 
 bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse, RodStep& step,
-                         std::string* why) {
+                         RodOutcome& outcome) {
+  std::string* why = &outcome.why;
   Rod& r = rods_.at(i);
   const Material& mat = r.material();
   const auto n = static_cast<Eigen::Index>(r.size());
@@ -118,21 +119,23 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
   };
   auto residual = [&](const Eigen::VectorXd& wf, Residual& out) {
     r.setState(q + 0.5 * h * wf, wf);
-    out.dynamics = evaluateAt(r, i, tm);
+    evaluateAt(r, i, tm, out.dynamics);
     residualWith(wf, out.dynamics.mass, out.dynamics.force, out.value);
   };
 
-  Residual res;
+  // Scratch reused between calls on one thread (no allocation of the matrices per step).
+  thread_local Residual res, probe;
+  thread_local Eigen::MatrixXd A, Afull;
+  A.resize(nf, nf);
   const double lengthScale = r.length();
   const double tolerance = options_.newtonTolerance * lengthScale;
   bool converged = false;
-  Eigen::MatrixXd A(nf, nf);
   Eigen::VectorXd rf(nf);
   // The simplified Newton's matrix over the free coordinates at mass matrix M (the
   // semi-implicit one at h / 2), factored into step.factor.
   auto factorStepMatrix = [&](const Eigen::MatrixXd& M) {
-    const Eigen::MatrixXd Afull = (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * M +
-                                  (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
+    Afull = (1.0 + 0.5 * h * mat.airDrag / mat.massPerLength) * M +
+            (0.5 * h * mat.internalDamping + 0.25 * h * h) * K;
     for (Eigen::Index a = 0; a < nf; ++a)
       for (Eigen::Index c = 0; c < nf; ++c) A(a, c) = Afull(step.free[a], step.free[c]);
     if (freeAngle) {
@@ -223,7 +226,6 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
     residual(w, res);
     Eigen::VectorXd R = freePart(res);
     Eigen::MatrixXd Jf(nf, nf);
-    Residual probe;
     for (int it = 0; it < options_.maxNewtonIterations && !converged; ++it, ++iterations) {
       if (!R.allFinite()) break;
       for (Eigen::Index a = 0; a < nf; ++a) {
@@ -259,7 +261,7 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
       if (step.factor.info() != Eigen::Success) converged = false;
     }
   }
-  stats_.newtonIterations += iterations;
+  outcome.newtonIterations += iterations;
   if (!converged) {
     std::ostringstream os;
     os << "rod '" << r.name() << "': the implicit midpoint's Newton iteration did not converge in "
@@ -272,9 +274,12 @@ bool World::midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse
   for (Eigen::Index a = 0; a < nf; ++a) step.freeVelocity[a] = w[step.free[a]];
   step.b = A * step.freeVelocity;
   step.velocity = step.freeVelocity;
-  if (pendingStale_.size() != rods_.size()) pendingStale_.resize(rods_.size());
-  pendingStale_[i] = {true, res.dynamics.mass, res.dynamics.force, tm};
-  step.dynamics = std::move(res.dynamics);
+  PendingStale& pending = pendingStale_[i];  // sized by attemptMidpoint
+  pending.valid = true;
+  pending.mass = res.dynamics.mass;
+  pending.force = res.dynamics.force;
+  pending.time = tm;
+  std::swap(step.dynamics, res.dynamics);  // res keeps the old storage for the next call
   return true;
 }
 
@@ -302,87 +307,6 @@ void World::commitStale(bool accepted, bool fallback) {
   }
 }
 
-MotionEnergy motionEnergy(const Rod& rod, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                          const Vec2& gravity) {
-  const detail::GaussRule& rule = detail::gaussRule(rod.quadratureRule().points);
-  const int P = rule.points;
-  const std::vector<double>& lengths = rod.lengths();
-  const std::size_t N = lengths.size();
-  const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
-  const double rhoS = rod.material().massPerLength;
-  const RodModel model = rod.model();
-  // Element polynomials theta(u) = th + k u + a u^2 / 2 (Rod::evaluate), the same for thetadot.
-  auto slopeOf = [&](const Eigen::VectorXd& x, std::size_t e, double& k, double& a) {
-    const auto ei = static_cast<Eigen::Index>(e);
-    switch (model) {
-      case RodModel::SuperClothoid:
-        k = x[ei];
-        a = (x[ei + 1] - k) / lengths[e];
-        break;
-      case RodModel::SuperCircle:
-        k = x[ei];
-        a = 0.0;
-        break;
-      case RodModel::RigidChain: k = a = 0.0; break;
-    }
-  };
-  thread_local std::vector<double> thetaDot;
-  thread_local std::vector<Vec2> tangent, normal;
-  thetaDot.resize(static_cast<std::size_t>(P));
-  tangent.resize(static_cast<std::size_t>(P));
-  normal.resize(static_cast<std::size_t>(P));
-  const Vec2 r0(q[m + 1], q[m + 2]);
-  double theta0 = q[m], thetaDot0 = v[m];
-  Vec2 rho(0, 0), rdot(v[m + 1], v[m + 2]);  // at the cell start
-  MotionEnergy out;
-  out.gravity = -rhoS * rod.length() * gravity.dot(r0);
-  double kinetic = 0.0;
-  for (std::size_t e = 0; e < N; ++e) {
-    const double l = lengths[e];
-    if (model == RodModel::RigidChain && e > 0) {
-      theta0 += q[static_cast<Eigen::Index>(e - 1)];
-      thetaDot0 += v[static_cast<Eigen::Index>(e - 1)];
-    }
-    double k = 0, a = 0, kd = 0, ad = 0;
-    slopeOf(q, e, k, a);
-    slopeOf(v, e, kd, ad);
-    const double turn = std::abs(k) * l + 0.5 * std::abs(a) * l * l;
-    const int cells =
-        std::clamp(static_cast<int>(std::ceil(turn / rod.quadratureRule().maxTurnPerCell)), 1, 256);
-    const double hc = l / cells;
-    for (int c = 0; c < cells; ++c) {
-      for (int g = 0; g < P; ++g) {
-        const double u = (c + rule.nodes[g]) * hc;
-        const double th = theta0 + u * (k + 0.5 * a * u);
-        thetaDot[g] = thetaDot0 + u * (kd + 0.5 * ad * u);
-        tangent[g] = Vec2(std::cos(th), std::sin(th));
-        normal[g] = Vec2(-tangent[g].y(), tangent[g].x());
-      }
-      Vec2 rhoEnd = rho, rdotEnd = rdot;
-      for (int g = 0; g < P; ++g) {
-        Vec2 pr(0, 0), pv(0, 0);
-        for (int kk = 0; kk < P; ++kk) {
-          const double p = rule.partial(g, kk);
-          pr += p * tangent[kk];
-          pv += (p * thetaDot[kk]) * normal[kk];
-        }
-        const double wg = hc * rule.weights[g];
-        const Vec2 rhoG = rho + hc * pr, rdotG = rdot + hc * pv;
-        kinetic += wg * rdotG.squaredNorm();
-        out.gravity -= rhoS * wg * gravity.dot(rhoG);
-        rhoEnd += wg * tangent[g];
-        rdotEnd += (wg * thetaDot[g]) * normal[g];
-      }
-      rho = rhoEnd;
-      rdot = rdotEnd;
-    }
-    theta0 += l * (k + 0.5 * a * l);
-    thetaDot0 += l * (kd + 0.5 * ad * l);
-  }
-  out.kinetic = 0.5 * rhoS * kinetic;
-  return out;
-}
-
 namespace {
 
 // The centre of mass of `rod` at coordinates q, and its velocity along v: a central
@@ -390,7 +314,9 @@ namespace {
 void centreOf(const Rod& rod, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Vec2& position,
               Vec2& velocity) {
   thread_local std::optional<Rod> scratch;
-  if (!scratch || scratch->size() != rod.size() || scratch->name() != rod.name()) scratch = rod;
+  if (!scratch || scratch->size() != rod.size() || scratch->name() != rod.name() ||
+      scratch->lengths() != rod.lengths())
+    scratch = rod;
   const double L = rod.length();
   const auto m = static_cast<Eigen::Index>(rod.coordinateCount());
   const double speed = v.segment(m + 1, 2).norm() + L * v.head(m + 1).cwiseAbs().maxCoeff();
@@ -465,19 +391,24 @@ namespace {
 
 // The mechanical energy of a rod at its state (kinetic + elastic + gravity, J), its energy
 // scale (the same with gravity measured from the lowest a rod of its length can reach
-// hanging from its root (x0, y0): V_g + m g.r0 + m |g| L / 2 >= 0) and its mass matrix.
+// hanging from its root (x0, y0): V_g + m g.r0 + m |g| L / 2 >= 0), its centroid and, for
+// `other` (the step's mean velocity), 1/2 other^T M other, all from one Rod::motionEnergy pass.
 struct RodEnergy {
-  double energy = 0.0, scale = 0.0, kinetic = 0.0;
+  double energy = 0.0, scale = 0.0, kinetic = 0.0, otherKinetic = 0.0;
+  Vec2 centroid{0.0, 0.0};
 };
 
-RodEnergy rodEnergy(const Rod& r, const Vec2& gravity, double t) {
+RodEnergy rodEnergy(const Rod& r, const Vec2& gravity, double t,
+                    const Eigen::VectorXd* other = nullptr) {
   const Eigen::VectorXd& q = r.coordinates();
-  const MotionEnergy d = motionEnergy(r, q, r.velocities(), gravity);
+  const MotionEnergy d = r.motionEnergy(gravity, other);
   const Vec2 root(q[static_cast<Eigen::Index>(r.xIndex())],
                   q[static_cast<Eigen::Index>(r.yIndex())]);
   RodEnergy e;
   e.energy = d.kinetic + r.elasticEnergy(t) + d.gravity;
   e.kinetic = d.kinetic;
+  e.otherKinetic = d.otherKinetic;
+  e.centroid = d.centroid;
   e.scale =
       std::max(0.0, e.energy + r.mass() * (gravity.dot(root) + 0.5 * gravity.norm() * r.length()));
   return e;
@@ -496,86 +427,109 @@ bool driven(const Rod& r) {
 // fast whip at a coarse step it can gain energy without bound. The guard carries a budget,
 // the energy at the start plus the work of the loads minus the dissipation of damping and air
 // drag, and redoes with the semi-implicit scheme (which never gains energy) a step that
-// would take the energy above it by more than energyTolerance x the energy scale.
-World::EnergyStart World::beginEnergyGuard(double h) {
-  EnergyStart s;
-  if (options_.integrator != Integrator::Midpoint || !(options_.energyTolerance > 0.0)) return s;
+// would take the energy above it by more than energyTolerance x the energy scale. The rods'
+// terms are computed on their own tasks (forEachRod) and summed in rod order.
+void World::beginEnergyGuard(double h, EnergyStart& s) {
+  s.active = false;
+  if (options_.integrator != Integrator::Midpoint || !(options_.energyTolerance > 0.0)) return;
   for (const Rod& r : rods_)
     if (driven(r)) {
       energy_.valid = false;
-      return s;
+      return;
     }
-  bool same = energy_.valid && energy_.q.size() == rods_.size();
-  for (std::size_t i = 0; same && i < rods_.size(); ++i)
-    same = energy_.q[i].size() == rods_[i].coordinates().size() &&
-           energy_.q[i] == rods_[i].coordinates() && energy_.v[i] == rods_[i].velocities();
+  const std::size_t n = rods_.size();
+  // The state the guard measured at the end of the last step is the state now (compared on
+  // the rods' tasks by step(); else: a new run, or a state set from outside).
+  bool same = energy_.valid && energy_.q.size() == n && energy_.centroid.size() == n &&
+              sameState_.size() == n;
+  for (std::size_t i = 0; same && i < n; ++i) same = sameState_[i] != 0;
+  guardTerms_.resize(n);
+  guardQ_.resize(n);
+  guardV_.resize(n);
   if (!same) {
-    // A new run, or a state set from outside: the budget starts again from this energy.
+    // The budget starts again from this energy.
+    energy_.q.resize(n);
+    energy_.v.resize(n);
+    energy_.centroid.resize(n);
+    forEachRod([&](std::size_t i) {
+      const RodEnergy e = rodEnergy(rods_[i], gravity_, time_);
+      guardTerms_[i].energy = e.energy;
+      energy_.centroid[i] = e.centroid;
+      energy_.q[i] = rods_[i].coordinates();
+      energy_.v[i] = rods_[i].velocities();
+    });
     energy_.energy = 0.0;
-    energy_.q.clear();
-    energy_.v.clear();
-    for (const Rod& r : rods_) {
-      energy_.energy += rodEnergy(r, gravity_, time_).energy;
-      energy_.q.push_back(r.coordinates());
-      energy_.v.push_back(r.velocities());
-    }
+    for (std::size_t i = 0; i < n; ++i) energy_.energy += guardTerms_[i].energy;
     energy_.budget = energy_.energy;
     energy_.valid = true;
   }
   s.active = true;
   s.energy = energy_.energy;
   const double tm = time_ + 0.5 * h;
-  for (const PointForce& pf : pointForces_)
-    if (tm >= pf.from && tm < pf.to && pf.rod < rods_.size()) {
-      s.points.push_back(rods_[pf.rod].position(pf.s));
-      s.angles.push_back(rods_[pf.rod].angle(pf.s));
+  s.points.resize(pointForces_.size());
+  s.angles.resize(pointForces_.size());
+  for (std::size_t k = 0; k < pointForces_.size(); ++k) {
+    const PointForce& pf = pointForces_[k];
+    if (tm >= pf.from && tm < pf.to && pf.rod < n) {
+      s.points[k] = rods_[pf.rod].position(pf.s);
+      s.angles[k] = rods_[pf.rod].angle(pf.s);
     }
-  for (const DistributedForce& df : distributed_)
-    if (tm >= df.from && tm < df.to && df.rod < rods_.size())
-      s.points.push_back(rods_[df.rod].centerOfMass());
-  return s;
+  }
+  s.centres = energy_.centroid;
 }
 
-bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
-  if (!s.active || !energy_.valid) return true;
-  double energy = 0.0, scale = 0.0, dissipated = 0.0, work = 0.0, kinetic = 0.0;
-  std::vector<Eigen::VectorXd> q, v;
-  for (std::size_t i = 0; i < rods_.size(); ++i) {
-    const Rod& r = rods_[i];
-    const RodEnergy e = rodEnergy(r, gravity_, time_ + h);
-    energy += e.energy;
-    scale += e.scale;
-    kinetic += e.kinetic;
-    // Damping and air drag dissipate h w^T (mu K + nu / rhoS M + tau) w over the step
-    // (the midpoint equation times w), w the step's mean velocity.
-    const Material& mat = r.material();
-    const Eigen::VectorXd w = (r.coordinates() - energy_.q[i]) / h;
-    double rate = mat.internalDamping * w.dot(r.stiffness() * w);
-    if (mat.airDrag > 0.0)  // w^T M w = 2 x the kinetic energy at velocity w
-      rate += (mat.airDrag / mat.massPerLength) * 2.0 *
-              motionEnergy(r, r.coordinates(), w, Vec2(0.0, 0.0)).kinetic;
-    if (r.endMode(r.angleIndex()) == EndMode::Free) {
-      const double wa = w[static_cast<Eigen::Index>(r.angleIndex())];
-      rate += mat.angleDamping * wa * wa;
-    }
-    dissipated += h * rate;
-    q.push_back(r.coordinates());
-    v.push_back(r.velocities());
-  }
-  // The loads are constant over the step (world axes): their work is force x displacement.
+void World::computeGuardTerms(std::size_t i, const EnergyStart& s, double h) {
+  const Rod& r = rods_[i];
+  RodGuardTerms& g = guardTerms_[i];
   const double tm = time_ + 0.5 * h;
-  std::size_t k = 0, a = 0;
-  for (const PointForce& pf : pointForces_)
-    if (tm >= pf.from && tm < pf.to && pf.rod < rods_.size()) {
-      const Rod& r = rods_[pf.rod];
-      work += pf.force.dot(r.position(pf.s) - s.points[k++]) +
-              pf.torque * (r.angle(pf.s) - s.angles[a++]);
-    }
-  for (const DistributedForce& df : distributed_)
-    if (tm >= df.from && tm < df.to && df.rod < rods_.size()) {
-      const Rod& r = rods_[df.rod];
-      work += r.length() * df.forcePerLength.dot(r.centerOfMass() - s.points[k++]);
-    }
+  // Damping and air drag dissipate h w^T (mu K + nu / rhoS M + tau) w over the step (the
+  // midpoint equation times w), w the step's mean velocity; w^T M w is twice the kinetic
+  // energy at velocity w, from the same pass as the energy.
+  const Material& mat = r.material();
+  thread_local Eigen::VectorXd w;
+  w = (r.coordinates() - energy_.q[i]) / h;
+  const RodEnergy e = rodEnergy(r, gravity_, time_ + h, mat.airDrag > 0.0 ? &w : nullptr);
+  g.energy = e.energy;
+  g.scale = e.scale;
+  g.kinetic = e.kinetic;
+  g.centroid = e.centroid;
+  double rate = mat.internalDamping * w.dot(r.stiffness() * w);
+  if (mat.airDrag > 0.0) rate += (mat.airDrag / mat.massPerLength) * 2.0 * e.otherKinetic;
+  if (r.endMode(r.angleIndex()) == EndMode::Free) {
+    const double wa = w[static_cast<Eigen::Index>(r.angleIndex())];
+    rate += mat.angleDamping * wa * wa;
+  }
+  g.dissipated = h * rate;
+  // The loads are constant over the step (world axes): their work is force x displacement
+  // (of the centroid for a distributed load).
+  g.work = 0.0;
+  for (std::size_t k : loadsOf_[i].point) {
+    const PointForce& pf = pointForces_[k];
+    if (tm >= pf.from && tm < pf.to)
+      g.work +=
+          pf.force.dot(r.position(pf.s) - s.points[k]) + pf.torque * (r.angle(pf.s) - s.angles[k]);
+  }
+  for (std::size_t k : loadsOf_[i].distributed) {
+    const DistributedForce& df = distributed_[k];
+    if (tm >= df.from && tm < df.to)
+      g.work += r.length() * df.forcePerLength.dot(e.centroid - s.centres[i]);
+  }
+  guardQ_[i] = r.coordinates();
+  guardV_[i] = r.velocities();
+}
+
+bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback, bool termsReady) {
+  if (!s.active || !energy_.valid) return true;
+  const std::size_t n = rods_.size();
+  if (!termsReady) forEachRod([&](std::size_t i) { computeGuardTerms(i, s, h); });
+  double energy = 0.0, scale = 0.0, dissipated = 0.0, work = 0.0, kinetic = 0.0;
+  for (const RodGuardTerms& g : guardTerms_) {
+    energy += g.energy;
+    scale += g.scale;
+    kinetic += g.kinetic;
+    dissipated += g.dissipated;
+    work += g.work;
+  }
   const double budget = energy_.budget + work - dissipated;
   const double allowed = budget + options_.energyTolerance * scale;
   if (!fallback && energy > allowed) return false;
@@ -589,21 +543,22 @@ bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
     double potential = energy - kinetic;
     if (potential > allowed) {
       energy = kinetic = 0.0;
-      for (std::size_t i = 0; i < rods_.size(); ++i) {
-        q[i] = energy_.q[i];
-        v[i] = energy_.v[i];
-        rods_[i].setState(q[i], v[i]);
+      for (std::size_t i = 0; i < n; ++i) {
+        rods_[i].setState(energy_.q[i], energy_.v[i]);
         const RodEnergy e = rodEnergy(rods_[i], gravity_, time_ + h);
         energy += e.energy;
         kinetic += e.kinetic;
+        guardTerms_[i].centroid = e.centroid;
       }
       potential = energy - kinetic;
     }
     const double alpha =
         kinetic > 0.0 ? std::sqrt(std::clamp((budget - potential) / kinetic, 0.0, 1.0)) : 0.0;
-    for (std::size_t i = 0; i < rods_.size(); ++i) {
-      v[i] *= alpha;
-      rods_[i].setState(q[i], v[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      Rod& r = rods_[i];
+      r.setState(r.coordinates(), alpha * r.velocities());
+      guardQ_[i] = r.coordinates();
+      guardV_[i] = r.velocities();
     }
     energy = potential + alpha * alpha * kinetic;
     ++stats_.energyProjections;
@@ -612,8 +567,9 @@ bool World::checkEnergyGuard(const EnergyStart& s, double h, bool fallback) {
   // by the tolerance at each fallback): every accepted state stays within the tolerance.
   energy_.budget = budget;
   energy_.energy = energy;
-  energy_.q = std::move(q);
-  energy_.v = std::move(v);
+  energy_.q.swap(guardQ_);  // the end states; guardQ_ / V_ keep the storage for the next step
+  energy_.v.swap(guardV_);
+  for (std::size_t i = 0; i < n; ++i) energy_.centroid[i] = guardTerms_[i].centroid;
   return true;
 }
 

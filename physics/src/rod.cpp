@@ -105,6 +105,8 @@ Rod::Rod(std::string name, RodModel model, const AngleBasisCurve& shape, const M
     if (endMode(i) == EndMode::Driven)
       v_[static_cast<Eigen::Index>(i)] = prescribedVelocity(i, 0.0);
   rebuildStiffness();
+  for (std::size_t i = 0; i < size(); ++i)
+    if (!isPrescribed(i)) free_.push_back(static_cast<int>(i));
 }
 
 void Rod::setQuadratureRule(const QuadratureRule& rule) {
@@ -172,13 +174,6 @@ double Rod::prescribedVelocity(std::size_t i, double t) const {
   return 0.0;
 }
 
-std::vector<int> Rod::freeIndices() const {
-  std::vector<int> free;
-  for (std::size_t i = 0; i < size(); ++i)
-    if (!isPrescribed(i)) free.push_back(static_cast<int>(i));
-  return free;
-}
-
 Eigen::VectorXd Rod::elasticForce(double t) const {
   Eigen::VectorXd d = Eigen::VectorXd::Zero(q_.size());
   const auto m = static_cast<Eigen::Index>(m_);
@@ -218,10 +213,104 @@ Vec2 Rod::centerOfMass() const {
   return sum / length();
 }
 
-double Rod::kineticEnergy() const { return evaluate(Vec2(0.0, 0.0), 0.0).kineticEnergy; }
+double Rod::kineticEnergy() const { return motionEnergy(Vec2(0.0, 0.0)).kinetic; }
 
-double Rod::gravityEnergy(const Vec2& gravity) const {
-  return evaluate(gravity, 0.0).gravityEnergy;
+double Rod::gravityEnergy(const Vec2& gravity) const { return motionEnergy(gravity).gravity; }
+
+// The positions and point velocities r'(s) = r0' + int_0^s thetadot n at the Gauss points of
+// evaluate's cells, by the same spectral partial integrals, without the Jacobian columns.
+MotionEnergy Rod::motionEnergy(const Vec2& gravity, const Eigen::VectorXd* otherVelocity) const {
+  const detail::GaussRule& rule = detail::gaussRule(rule_.points);
+  const int P = rule.points;
+  const std::size_t N = lengths_.size();
+  const auto m = static_cast<Eigen::Index>(m_);
+  const double rhoS = material_.massPerLength;
+  const bool other = otherVelocity != nullptr && otherVelocity->size() == q_.size();
+  const Eigen::VectorXd& u = other ? *otherVelocity : v_;
+  // Element polynomials theta(u) = th + k u + a u^2 / 2 (evaluate), the same for thetadot.
+  auto slopeOf = [&](const Eigen::VectorXd& x, std::size_t e, double& k, double& a) {
+    const auto ei = static_cast<Eigen::Index>(e);
+    switch (model_) {
+      case RodModel::SuperClothoid:
+        k = x[ei];
+        a = (x[ei + 1] - k) / lengths_[e];
+        break;
+      case RodModel::SuperCircle:
+        k = x[ei];
+        a = 0.0;
+        break;
+      case RodModel::RigidChain: k = a = 0.0; break;
+    }
+  };
+  thread_local std::vector<double> thetaDot, otherThetaDot;
+  thread_local std::vector<Vec2> tangent, normal;
+  thetaDot.resize(static_cast<std::size_t>(P));
+  otherThetaDot.resize(static_cast<std::size_t>(P));
+  tangent.resize(static_cast<std::size_t>(P));
+  normal.resize(static_cast<std::size_t>(P));
+  const Vec2 r0(q_[m + 1], q_[m + 2]);
+  double theta0 = q_[m], thetaDot0 = v_[m], otherThetaDot0 = u[m];
+  Vec2 rho(0, 0), rdot(v_[m + 1], v_[m + 2]), udot(u[m + 1], u[m + 2]);  // at the cell start
+  Vec2 rhoSum(0, 0);                                                     // int rho ds
+  MotionEnergy out;
+  out.gravity = -rhoS * length() * gravity.dot(r0);
+  double kinetic = 0.0, otherKinetic = 0.0;
+  for (std::size_t e = 0; e < N; ++e) {
+    const double l = lengths_[e];
+    if (model_ == RodModel::RigidChain && e > 0) {
+      theta0 += q_[static_cast<Eigen::Index>(e - 1)];
+      thetaDot0 += v_[static_cast<Eigen::Index>(e - 1)];
+      otherThetaDot0 += u[static_cast<Eigen::Index>(e - 1)];
+    }
+    double k = 0, a = 0, kd = 0, ad = 0, ku = 0, au = 0;
+    slopeOf(q_, e, k, a);
+    slopeOf(v_, e, kd, ad);
+    if (other) slopeOf(u, e, ku, au);
+    const double turn = std::abs(k) * l + 0.5 * std::abs(a) * l * l;
+    const int cells = std::clamp(static_cast<int>(std::ceil(turn / rule_.maxTurnPerCell)), 1, 256);
+    const double hc = l / cells;
+    for (int c = 0; c < cells; ++c) {
+      for (int g = 0; g < P; ++g) {
+        const double s = (c + rule.nodes[g]) * hc;
+        const double th = theta0 + s * (k + 0.5 * a * s);
+        thetaDot[g] = thetaDot0 + s * (kd + 0.5 * ad * s);
+        if (other) otherThetaDot[g] = otherThetaDot0 + s * (ku + 0.5 * au * s);
+        tangent[g] = Vec2(std::cos(th), std::sin(th));
+        normal[g] = Vec2(-tangent[g].y(), tangent[g].x());
+      }
+      Vec2 rhoEnd = rho, rdotEnd = rdot, udotEnd = udot;
+      for (int g = 0; g < P; ++g) {
+        Vec2 pr(0, 0), pv(0, 0), pu(0, 0);
+        for (int kk = 0; kk < P; ++kk) {
+          const double p = rule.partial(g, kk);
+          pr += p * tangent[kk];
+          pv += (p * thetaDot[kk]) * normal[kk];
+          if (other) pu += (p * otherThetaDot[kk]) * normal[kk];
+        }
+        const double wg = hc * rule.weights[g];
+        const Vec2 rhoG = rho + hc * pr, rdotG = rdot + hc * pv;
+        kinetic += wg * rdotG.squaredNorm();
+        out.gravity -= rhoS * wg * gravity.dot(rhoG);
+        rhoSum += wg * rhoG;
+        rhoEnd += wg * tangent[g];
+        rdotEnd += (wg * thetaDot[g]) * normal[g];
+        if (other) {
+          otherKinetic += wg * (udot + hc * pu).squaredNorm();
+          udotEnd += (wg * otherThetaDot[g]) * normal[g];
+        }
+      }
+      rho = rhoEnd;
+      rdot = rdotEnd;
+      udot = udotEnd;
+    }
+    theta0 += l * (k + 0.5 * a * l);
+    thetaDot0 += l * (kd + 0.5 * ad * l);
+    otherThetaDot0 += l * (ku + 0.5 * au * l);
+  }
+  out.kinetic = 0.5 * rhoS * kinetic;
+  out.otherKinetic = other ? 0.5 * rhoS * otherKinetic : 0.0;
+  out.centroid = r0 + rhoSum / length();
+  return out;
 }
 
 RodDynamics Rod::evaluate(const Vec2& gravity, double t) const {

@@ -191,6 +191,7 @@ World buildWorld(const SceneDef& scene, std::vector<std::string>* notes) {
   world.options().adaptive = scene.adaptive;
   world.options().integrator = scene.integrator;
   world.options().tolerance = scene.tolerance;
+  world.options().threads = scene.threads;
   for (PointForce f : scene.pointForces) {
     f.s = std::min(f.s, world.rod(f.rod).length());
     world.addPointForce(f);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "superclothoid/geometry/input_error.h"
+#include "worker_pool.h"
 
 namespace sc::physics {
 using namespace sc::geometry;
@@ -19,19 +20,67 @@ std::size_t World::addRod(Rod rod) {
   return rods_.size() - 1;
 }
 
-RodDynamics World::evaluate(std::size_t i) const { return evaluateAt(rods_.at(i), i, time_); }
+RodDynamics World::evaluate(std::size_t i) const {
+  RodDynamics out;
+  evaluateAt(rods_.at(i), i, time_, out);
+  return out;
+}
+
+void World::indexLoads() {
+  if (loadsIndexed()) return;
+  loadsOf_.assign(rods_.size(), RodLoads{});
+  for (std::size_t k = 0; k < pointForces_.size(); ++k)
+    if (pointForces_[k].rod < rods_.size()) loadsOf_[pointForces_[k].rod].point.push_back(k);
+  for (std::size_t k = 0; k < distributed_.size(); ++k)
+    if (distributed_[k].rod < rods_.size()) loadsOf_[distributed_[k].rod].distributed.push_back(k);
+  indexedPoint_ = pointForces_.size();
+  indexedDistributed_ = distributed_.size();
+}
 
 // M, f and the energies of `r` (rod i of the world, possibly at a trial state) at time t.
-RodDynamics World::evaluateAt(const Rod& r, std::size_t i, double t) const {
-  RodDynamics dyn;
-  std::vector<PointLoad> loads;
+// The loads are those of rod i, in the order they were added (by the index when it is
+// current, else by a scan of all loads: the same loads in the same order).
+void World::evaluateAt(const Rod& r, std::size_t i, double t, RodDynamics& out) const {
+  thread_local std::vector<PointLoad> loads;
+  loads.clear();
   Vec2 dist(0, 0);
-  for (const PointForce& pf : pointForces_)
-    if (pf.rod == i && t >= pf.from && t < pf.to) loads.push_back({pf.s, pf.force, pf.torque});
-  for (const DistributedForce& df : distributed_)
-    if (df.rod == i && t >= df.from && t < df.to) dist += df.forcePerLength;
-  r.evaluate(gravity_, dist, loads, t, dyn);
-  return dyn;
+  auto point = [&](const PointForce& pf) {
+    if (t >= pf.from && t < pf.to) loads.push_back({pf.s, pf.force, pf.torque});
+  };
+  auto distributed = [&](const DistributedForce& df) {
+    if (t >= df.from && t < df.to) dist += df.forcePerLength;
+  };
+  if (loadsIndexed()) {
+    for (std::size_t k : loadsOf_[i].point) point(pointForces_[k]);
+    for (std::size_t k : loadsOf_[i].distributed) distributed(distributed_[k]);
+  } else {
+    for (const PointForce& pf : pointForces_)
+      if (pf.rod == i) point(pf);
+    for (const DistributedForce& df : distributed_)
+      if (df.rod == i) distributed(df);
+  }
+  r.evaluate(gravity_, dist, loads, t, out);
+}
+
+// Rods in chunks of kRodsPerTask (a task of ~50-100 us on the meadow's blades: fewer would
+// spend more on handing out tasks than on work); the chunks are independent, so their order
+// and threads do not change any result.
+void World::forEachRod(const std::function<void(std::size_t)>& body) {
+  constexpr std::size_t kRodsPerTask = 16;
+  const std::size_t n = rods_.size();
+  const std::size_t tasks = (n + kRodsPerTask - 1) / kRodsPerTask;
+  const int threads =
+      std::min<long long>(detail::resolveThreads(options_.threads), static_cast<long long>(tasks));
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  if (!workers_.pool || workers_.pool->workers() != threads - 1)
+    workers_.pool = std::make_shared<detail::WorkerPool>(threads - 1);
+  workers_.pool->run(tasks, [&](std::size_t task) {
+    const std::size_t end = std::min(n, (task + 1) * kRodsPerTask);
+    for (std::size_t i = task * kRodsPerTask; i < end; ++i) body(i);
+  });
 }
 
 // (M (1 + h nu/rhoS) + h mu K + h tau + h^2 K) v+ = M v + h (f - K (q - q_rest)), reduced to
@@ -39,7 +88,7 @@ RodDynamics World::evaluateAt(const Rod& r, std::size_t i, double t) const {
 RodStep World::assemble(std::size_t i, double h) const {
   const Rod& r = rods_.at(i);
   RodStep step;
-  step.dynamics = evaluate(i);
+  evaluateAt(r, i, time_, step.dynamics);
   const Material& mat = r.material();
   const auto n = static_cast<Eigen::Index>(r.size());
   const Eigen::MatrixXd& M = step.dynamics.mass;
@@ -113,39 +162,52 @@ void World::update(std::size_t i, const RodStep& step, double h) {
   r.setState(q, v);
 }
 
-bool World::attempt(double h, bool checkChange, std::string* why) {
-  std::vector<RodStep> steps;
-  steps.reserve(rods_.size());
-  auto describe = [&](std::size_t i, const std::string& what) {
-    if (why) *why = "rod '" + rods_[i].name() + "': " + what;
-  };
-  for (std::size_t i = 0; i < rods_.size(); ++i) {
-    steps.push_back(assemble(i, h));
-    const RodStep& s = steps.back();
-    if (!s.dynamics.mass.allFinite() || !s.dynamics.force.allFinite()) {
-      describe(i, "the mass matrix or the forces are not finite");
-      return false;
-    }
-    if (s.factor.info() != Eigen::Success) {
-      describe(i, "the step matrix is not positive definite");
-      return false;
+// The first rod (in rod order) whose task failed: its reason in `why`. The same rod for
+// any thread count, since every rod's task runs.
+bool World::collectOutcomes(std::string* why) {
+  bool ok = true;
+  for (RodOutcome& o : outcomes_) {
+    stats_.newtonIterations += o.newtonIterations;
+    o.newtonIterations = 0;
+    if (!o.ok && ok) {
+      ok = false;
+      if (why) *why = o.why;
     }
   }
+  return ok;
+}
+
+bool World::attempt(double h, bool checkChange, std::string* why) {
+  const std::size_t n = rods_.size();
+  steps_.resize(n);
+  outcomes_.assign(n, RodOutcome{});
+  auto fail = [&](std::size_t i, const std::string& what) {
+    outcomes_[i].ok = false;
+    outcomes_[i].why = "rod '" + rods_[i].name() + "': " + what;
+  };
+  forEachRod([&](std::size_t i) {
+    steps_[i] = assemble(i, h);
+    const RodStep& s = steps_[i];
+    if (!s.dynamics.mass.allFinite() || !s.dynamics.force.allFinite())
+      fail(i, "the mass matrix or the forces are not finite");
+    else if (s.factor.info() != Eigen::Success) fail(i, "the step matrix is not positive definite");
+  });
+  if (!collectOutcomes(why)) return false;
   for (const auto& hook : hooks_) {
     std::string reason;
-    if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
+    if (!hook->adjustVelocities(*this, steps_, time_, h, &reason)) {
       if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
       return false;
     }
   }
   const double gh = gravity_.norm() * h;
-  for (std::size_t i = 0; i < rods_.size(); ++i) {
-    const RodStep& s = steps[i];
+  forEachRod([&](std::size_t i) {
+    const RodStep& s = steps_[i];
     if (!s.velocity.allFinite()) {
-      describe(i, "the velocities are not finite");
-      return false;
+      fail(i, "the velocities are not finite");
+      return;
     }
-    if (!checkChange) continue;
+    if (!checkChange) return;
     const Rod& r = rods_[i];
     Eigen::VectorXd vNew = s.prescribedVelocityNext;
     for (std::size_t a = 0; a < s.free.size(); ++a)
@@ -158,11 +220,11 @@ bool World::attempt(double h, bool checkChange, std::string* why) {
     if (change > allowed) {
       std::ostringstream os;
       os << "velocity change " << change << " above " << allowed << " (kg^1/2 m/s)";
-      describe(i, os.str());
-      return false;
+      fail(i, os.str());
     }
-  }
-  for (std::size_t i = 0; i < rods_.size(); ++i) update(i, steps[i], h);
+  });
+  if (!collectOutcomes(why)) return false;
+  forEachRod([&](std::size_t i) { update(i, steps_[i], h); });
   return true;
 }
 
@@ -171,18 +233,34 @@ bool World::attempt(double h, bool checkChange, std::string* why) {
 bool World::step(double h, bool check, std::string* why) {
   lastWasFallback_ = false;
   errorRatio_ = 0.0;
+  indexLoads();
   if (options_.integrator == Integrator::SemiImplicit) return attempt(h, check, why);
   if (history_.size() != rods_.size()) history_.assign(rods_.size(), History{});
-  std::vector<History> start(rods_.size());
-  for (std::size_t i = 0; i < rods_.size(); ++i)
-    start[i] = {true, time_, rods_[i].coordinates(), rods_[i].velocities()};
-  const EnergyStart energyStart = beginEnergyGuard(h);
+  // The start states, and whether each is the state the energy guard measured last
+  // (beginEnergyGuard), on the rods' tasks.
+  const std::size_t n = rods_.size();
+  start_.resize(n);
+  const bool compare = energy_.valid && energy_.q.size() == n && energy_.v.size() == n;
+  sameState_.assign(n, 0);
+  forEachRod([&](std::size_t i) {
+    History& s = start_[i];
+    const Rod& r = rods_[i];
+    s.valid = true;
+    s.t = time_;
+    s.q = r.coordinates();
+    s.v = r.velocities();
+    if (compare)
+      sameState_[i] =
+          energy_.q[i].size() == s.q.size() && energy_.q[i] == s.q && energy_.v[i] == s.v;
+  });
+  EnergyStart& energyStart = energyStart_;
+  beginEnergyGuard(h, energyStart);
   bool touching = false;
   bool ok = attemptMidpoint(h, check, why, &touching);
-  if (ok && !checkEnergyGuard(energyStart, h, false)) {
+  if (ok && !checkEnergyGuard(energyStart, h, false, true)) {
     // The step broke the energy budget (integrator.cpp, the energy guard): undo it and take
     // it with the semi-implicit scheme.
-    for (std::size_t i = 0; i < rods_.size(); ++i) rods_[i].setState(start[i].q, start[i].v);
+    for (std::size_t i = 0; i < rods_.size(); ++i) rods_[i].setState(start_[i].q, start_[i].v);
     ++stats_.energyFallbacks;
     ok = false;
     touching = true;
@@ -197,10 +275,10 @@ bool World::step(double h, bool check, std::string* why) {
     lastWasFallback_ = true;
     errorRatio_ = 0.0;
     ok = attempt(h, check, why);
-    if (ok) checkEnergyGuard(energyStart, h, true);
+    if (ok) checkEnergyGuard(energyStart, h, true, false);
   }
   commitStale(ok, lastWasFallback_);
-  if (ok) history_ = std::move(start);
+  if (ok) history_.swap(start_);  // start_ keeps the old vectors' storage for the next step
   return ok;
 }
 
@@ -209,51 +287,24 @@ bool World::attemptMidpoint(double h, bool checkError, std::string* why, bool* t
   // with the impulse of the previous pass held fixed (the velocity-product and mass terms
   // then see the constrained motion; without it a spinning looped ring loses energy at first
   // order), until the hooks change the mean velocity by less than newtonTolerance x L / h.
-  std::vector<RodStep> steps(rods_.size());
-  std::vector<Eigen::VectorXd> impulses(rods_.size());
-  constexpr int kConstraintPasses = 4;
-  for (int pass = 0; pass < kConstraintPasses; ++pass) {
-    for (std::size_t i = 0; i < rods_.size(); ++i) {
-      steps[i].touching = false;
-      steps[i].endVelocity.resize(0);
-      if (!midpointStep(i, h, impulses[i], steps[i], why)) return false;
-    }
-    for (const auto& hook : hooks_) {
-      std::string reason;
-      if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
-        if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
-        return false;
-      }
-    }
-    for (const RodStep& s : steps)
-      if (s.touching) {
-        *touching = true;
-        return false;
-      }
-    double worst = 0.0;
-    for (std::size_t i = 0; i < rods_.size(); ++i) {
-      const RodStep& s = steps[i];
-      const Eigen::VectorXd dw = s.velocity - s.freeVelocity;
-      if (!dw.allFinite()) break;
-      const double change = h * std::sqrt(std::max(0.0, dw.dot(s.A * dw)) / rods_[i].mass());
-      worst = std::max(worst, change / (options_.newtonTolerance * rods_[i].length()));
-      // The impulse of this pass in momentum units: 2 A (w' - w_free) (A is half the
-      // midpoint equation's matrix).
-      if (impulses[i].size() == 0) impulses[i] = Eigen::VectorXd::Zero(rods_[i].size());
-      const Eigen::VectorXd di = 2.0 * (s.A * dw);
-      for (std::size_t a = 0; a < s.free.size(); ++a)
-        impulses[i][s.free[a]] += di[static_cast<Eigen::Index>(a)];
-    }
-    if (worst <= 1.0) break;
-  }
-  for (std::size_t i = 0; i < rods_.size(); ++i) {
+  const std::size_t n = rods_.size();
+  steps_.resize(n);
+  std::vector<RodStep>& steps = steps_;
+  impulses_.resize(n);
+  for (Eigen::VectorXd& impulse : impulses_) impulse.resize(0);
+  if (pendingStale_.size() != n) pendingStale_.resize(n);
+  outcomes_.assign(n, RodOutcome{});
+  // Rod i's end check and local error estimate (on its task).
+  auto estimate = [&](std::size_t i) {
     const RodStep& s = steps[i];
     const Rod& r = rods_[i];
+    RodOutcome& outcome = outcomes_[i];
     if (!s.velocity.allFinite()) {
-      if (why) *why = "rod '" + r.name() + "': the velocities are not finite";
-      return false;
+      outcome.ok = false;
+      outcome.why = "rod '" + r.name() + "': the velocities are not finite";
+      return;
     }
-    if (!checkError) continue;
+    if (!checkError) return;
     // The local error estimate (Milne's device): the distance between the step's positions
     // and those of the cubic Hermite extrapolation of the last two states (q + h v on the
     // first step), as the mass-weighted RMS distance of the rod's points (m) relative to L.
@@ -275,8 +326,57 @@ bool World::attemptMidpoint(double h, bool checkError, std::string* why, bool* t
     }
     const double error = std::sqrt(std::max(0.0, diff.dot(s.dynamics.mass * diff)) / r.mass());
     const double ratio = error / (options_.tolerance * r.length());
-    errorRatio_ = std::max(errorRatio_, std::isfinite(ratio) ? ratio : 1e300);
+    outcome.errorRatio = std::isfinite(ratio) ? ratio : 1e300;
+  };
+  constexpr int kConstraintPasses = 4;
+  for (int pass = 0; pass < kConstraintPasses; ++pass) {
+    forEachRod([&](std::size_t i) {
+      steps[i].touching = false;
+      steps[i].endVelocity.resize(0);
+      outcomes_[i].ok = midpointStep(i, h, impulses_[i], steps[i], outcomes_[i]);
+      // Without hooks the step is final: its estimate on the same task.
+      if (hooks_.empty() && outcomes_[i].ok) estimate(i);
+    });
+    if (!collectOutcomes(why)) return false;
+    // Without hooks nothing changes the velocities: one pass (the loop below would find
+    // zero impulses and stop).
+    if (hooks_.empty()) break;
+    for (const auto& hook : hooks_) {
+      std::string reason;
+      if (!hook->adjustVelocities(*this, steps, time_, h, &reason)) {
+        if (why) *why = reason.empty() ? std::string("a step hook failed") : reason;
+        return false;
+      }
+    }
+    for (const RodStep& s : steps)
+      if (s.touching) {
+        *touching = true;
+        return false;
+      }
+    double worst = 0.0;
+    for (std::size_t i = 0; i < rods_.size(); ++i) {
+      const RodStep& s = steps[i];
+      const Eigen::VectorXd dw = s.velocity - s.freeVelocity;
+      if (!dw.allFinite()) break;
+      const double change = h * std::sqrt(std::max(0.0, dw.dot(s.A * dw)) / rods_[i].mass());
+      worst = std::max(worst, change / (options_.newtonTolerance * rods_[i].length()));
+      // The impulse of this pass in momentum units: 2 A (w' - w_free) (A is half the
+      // midpoint equation's matrix).
+      Eigen::VectorXd& impulse = impulses_[i];
+      if (impulse.size() == 0) impulse = Eigen::VectorXd::Zero(rods_[i].size());
+      const Eigen::VectorXd di = 2.0 * (s.A * dw);
+      for (std::size_t a = 0; a < s.free.size(); ++a)
+        impulse[s.free[a]] += di[static_cast<Eigen::Index>(a)];
+    }
+    if (worst <= 1.0) break;
   }
+  if (!hooks_.empty()) forEachRod(estimate);
+  // The error ratio over the rods before the first failing one (the rods in order).
+  for (const RodOutcome& o : outcomes_) {
+    if (!o.ok) break;
+    errorRatio_ = std::max(errorRatio_, o.errorRatio);
+  }
+  if (!collectOutcomes(why)) return false;
   if (checkError && errorRatio_ > 1.0) {
     std::ostringstream os;
     os << "local error " << errorRatio_ << " x the tolerance";
@@ -284,13 +384,14 @@ bool World::attemptMidpoint(double h, bool checkError, std::string* why, bool* t
     return false;
   }
   if (centres_.size() != rods_.size()) centres_.assign(rods_.size(), Centre{});
-  for (std::size_t i = 0; i < rods_.size(); ++i) {
+  forEachRod([&](std::size_t i) {
     // A hook that changed the velocities (a constraint) also moved the centre of mass.
     const bool constrained = steps[i].velocity != steps[i].freeVelocity;
     if (!constrained && !centres_[i].valid) correctCentre(i, 0.0, false);  // starts carrying
     update(i, steps[i], h);
     correctCentre(i, h, constrained);
-  }
+    if (energyStart_.active && energy_.valid) computeGuardTerms(i, energyStart_, h);
+  });
   return true;
 }
 

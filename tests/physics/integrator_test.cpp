@@ -241,10 +241,12 @@ TEST(Midpoint, ClosedLoopUnderConstraintsKeepsItsEnergy) {
 }
 
 TEST(Midpoint, EnergyPassMatchesTheFullEvaluation) {
-  // The energy guard's pass (motionEnergy: no Jacobians) against Rod::evaluate's 1/2 v^T M v
-  // and gravity energy, on bent rods of the three models with every coordinate moving. Both
-  // are quadratures of the same integrals on the same cells (each within 1e-10 relative,
-  // rod.h), so they agree to 1e-10 of the energy.
+  // The energy guard's pass (Rod::motionEnergy: no Jacobians) against Rod::evaluate's
+  // 1/2 v^T M v and gravity energy, the second velocity's 1/2 u^T M u against M from
+  // evaluate, and the centroid against Rod::centerOfMass (16-point Gauss on the exact
+  // positions), on bent rods of the three models with every coordinate moving. All are
+  // quadratures of the same integrals (each within 1e-10 relative, rod.h), so they agree to
+  // 1e-10 of the energy and 1e-10 L of the centre.
   constexpr double kRelTol = 1e-10;
   for (RodModel model : {RodModel::SuperClothoid, RodModel::SuperCircle, RodModel::RigidChain}) {
     Rod rod("bent", model, test::straightShape(model, 5, kLength), Material{kHeavyEI, kRhoS},
@@ -257,9 +259,21 @@ TEST(Midpoint, EnergyPassMatchesTheFullEvaluation) {
     rod.setState(q, v);
     const Vec2 g(0.3, -kG);
     const RodDynamics full = rod.evaluate(g, 0.0);
-    const MotionEnergy pass = motionEnergy(rod, q, v, g);
+    Eigen::VectorXd u = v;
+    for (Eigen::Index k = 0; k < u.size(); ++k) u[k] = 1.5 * std::sin(0.6 * double(k) - 0.2);
+    const MotionEnergy pass = rod.motionEnergy(g, &u);
     EXPECT_NEAR(pass.kinetic, full.kineticEnergy, kRelTol * full.kineticEnergy)
         << rodModelName(model);
+    const double otherKinetic = 0.5 * u.dot(full.mass * u);
+    EXPECT_NEAR(pass.otherKinetic, otherKinetic, kRelTol * otherKinetic) << rodModelName(model);
+    EXPECT_NEAR((pass.centroid - rod.centerOfMass()).norm(), 0.0, kRelTol * kLength)
+        << rodModelName(model);
+    // Without the second velocity: the same numbers, bit for bit (one pass, two sums).
+    const MotionEnergy alone = rod.motionEnergy(g);
+    EXPECT_EQ(alone.kinetic, pass.kinetic);
+    EXPECT_EQ(alone.gravity, pass.gravity);
+    EXPECT_EQ(rod.kineticEnergy(), pass.kinetic);
+    EXPECT_EQ(rod.gravityEnergy(g), pass.gravity);
     EXPECT_NEAR(pass.gravity, full.gravityEnergy,
                 kRelTol * (std::abs(full.gravityEnergy) + rod.mass() * kG * kLength))
         << rodModelName(model);
@@ -291,6 +305,95 @@ TEST(Midpoint, AdaptiveStepFollowsTheStiffCantilever) {
       worst / sag, adaptive.stats().steps, adaptive.stats().retries);
   EXPECT_LT(worst / sag, kFollowTol);
   EXPECT_GT(adaptive.stats().retries, 0);
+}
+
+// A world of rods of every kind, stepped on `threads` threads: clamped blades in a gust (the
+// meadow), free rods falling with point forces (the centre-of-mass correction), a driven base
+// (no energy guard while driven) and, with `ground`, a contact hook (the semi-implicit
+// redo). 40 rods: three tasks of at most 16 (World::forEachRod).
+World mixedWorld(Integrator integrator, int threads, bool driven, bool ground) {
+  World w(Vec2(0.0, -kG));
+  w.options().integrator = integrator;
+  w.options().maxStep = 5e-3;
+  w.options().threads = threads;
+  Material grass{4e-4, 0.01, 0.01, 0.05, 0.0};
+  for (int k = 0; k < 40; ++k) {
+    const double len = 0.08 + 0.04 * (1.0 + std::sin(1.7 * k));
+    const double angle = 0.5 * std::numbers::pi + 0.2 * std::sin(0.37 * k);
+    LeftEnd end;
+    if (k % 5 == 1) end = test::freeEnd();
+    if (driven && k == 7) {
+      end.angle.mode = EndMode::Driven;
+      end.angle.motion = Motion::sine(angle, 0.2, 2.0);
+    }
+    const AngleBasisCurve shape(CurveModel::Clothoid, Vec2(0.01 * k, 0.05 * (k % 5 == 1)), angle,
+                                std::vector<double>(4, len / 4), std::vector<double>(5, 1.0));
+    w.addRod(Rod("rod" + std::to_string(k), RodModel::SuperClothoid, shape, grass, end));
+    w.addDistributedForce({static_cast<std::size_t>(k), Vec2(0.05, 0.005), 0.05, 0.2});
+    if (k % 5 == 1) w.addPointForce({static_cast<std::size_t>(k), len, Vec2(0.0, 0.01), 1e-4});
+  }
+  if (ground) {
+    auto hook = std::make_shared<ConstraintContactHook>();
+    hook->addObstacle(Obstacle::ground(0.0, 0.5));
+    hook->validate(w);
+    w.addHook(hook);
+  }
+  return w;
+}
+
+TEST(Threads, OneAndTwoThreadsGiveIdenticalStates) {
+  // The rods' per-step work on worker threads (StepOptions::threads): the states, the step
+  // sequence and the counters must be bit-identical to one thread (no sum depends on the
+  // order the tasks finish in; the shared step's accept/reject decision is taken on the
+  // calling thread from per-rod values).
+  struct Case {
+    Integrator integrator;
+    bool driven, ground;
+  };
+  for (const Case c :
+       {Case{Integrator::Midpoint, false, false}, Case{Integrator::Midpoint, true, false},
+        Case{Integrator::Midpoint, false, true}, Case{Integrator::SemiImplicit, false, true}}) {
+    World one = mixedWorld(c.integrator, 1, c.driven, c.ground);
+    World two = mixedWorld(c.integrator, 2, c.driven, c.ground);
+    one.advanceTo(0.3);
+    two.advanceTo(0.3);
+    const std::string what = std::string(integratorName(c.integrator)) +
+                             (c.driven ? ", driven" : "") + (c.ground ? ", ground" : "");
+    EXPECT_GE(one.stats().steps, 60) << what;  // 0.3 s at most 5 ms
+    if (c.ground && c.integrator == Integrator::Midpoint) {
+      EXPECT_GT(one.stats().semiImplicitFallbacks, 0) << what;  // the contact's redo
+    }
+    std::printf("%s: %lld steps, %lld retries, %lld Newton iterations, %lld fallbacks\n",
+                what.c_str(), one.stats().steps, one.stats().retries, one.stats().newtonIterations,
+                one.stats().semiImplicitFallbacks);
+    EXPECT_EQ(one.stats().steps, two.stats().steps) << what;
+    EXPECT_EQ(one.stats().retries, two.stats().retries) << what;
+    EXPECT_EQ(one.stats().newtonIterations, two.stats().newtonIterations) << what;
+    EXPECT_EQ(one.stats().semiImplicitFallbacks, two.stats().semiImplicitFallbacks) << what;
+    EXPECT_EQ(one.stats().energyFallbacks, two.stats().energyFallbacks) << what;
+    EXPECT_EQ(one.stats().minStep, two.stats().minStep) << what;
+    for (std::size_t i = 0; i < one.rods().size(); ++i) {
+      EXPECT_EQ(one.rod(i).coordinates(), two.rod(i).coordinates()) << what << ", rod " << i;
+      EXPECT_EQ(one.rod(i).velocities(), two.rod(i).velocities()) << what << ", rod " << i;
+    }
+  }
+}
+
+TEST(Threads, ZeroMeansEveryCoreAndACopyStepsOnItsOwn) {
+  // threads = 0 (hardware concurrency) gives the one-thread states too; a copied World
+  // (bench_physics copies one) makes its own workers and steps to the same states.
+  World one = mixedWorld(Integrator::Midpoint, 1, false, false);
+  World all = mixedWorld(Integrator::Midpoint, 0, false, false);
+  one.advanceTo(0.05);
+  all.advanceTo(0.05);
+  World copy = all;
+  one.advanceTo(0.1);
+  all.advanceTo(0.1);
+  copy.advanceTo(0.1);
+  for (std::size_t i = 0; i < one.rods().size(); ++i) {
+    EXPECT_EQ(one.rod(i).coordinates(), all.rod(i).coordinates()) << "rod " << i;
+    EXPECT_EQ(one.rod(i).coordinates(), copy.rod(i).coordinates()) << "rod " << i;
+  }
 }
 
 }  // namespace

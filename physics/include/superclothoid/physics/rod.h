@@ -86,6 +86,14 @@ struct PointLoad {
   double torque = 0.0;   // N m, counter-clockwise (a couple at s)
 };
 
+// Rod::motionEnergy: energies and the centroid at one state, without the Jacobians.
+struct MotionEnergy {
+  double kinetic = 0.0;       // J, 1/2 v^T M v
+  double gravity = 0.0;       // J, -rhoS int g . r ds
+  Vec2 centroid{0.0, 0.0};    // m, int r ds / L (the centre of mass)
+  double otherKinetic = 0.0;  // J, 1/2 u^T M u for the optional second velocity u
+};
+
 // Everything the equations of motion need at one state (q, v).
 struct RodDynamics {
   Eigen::MatrixXd mass;        // M, n x n, symmetric positive definite
@@ -137,7 +145,7 @@ class Rod {
   double prescribedValue(std::size_t i, double t) const;
   double prescribedVelocity(std::size_t i, double t) const;
   // Indices of the free coordinates (the unknowns of the stepper), ascending.
-  std::vector<int> freeIndices() const;
+  const std::vector<int>& freeIndices() const { return free_; }
 
   // A rigid chain with a prescribed angle has a root spring EI / (l_1 / 2) on theta0 toward
   // the prescribed angle (docs/DESIGN.md, Rod dynamics): its coordinate then stays free.
@@ -168,8 +176,16 @@ class Rod {
                 const std::vector<PointLoad>& pointLoads, double t, RodDynamics& out) const;
   RodDynamics evaluate(const Vec2& gravity, double t = 0.0) const;
 
-  double gravityEnergy(const Vec2& gravity) const;  // J
-  double kineticEnergy() const;                     // J
+  // The energy-only pass at the current state (no Jacobians, no M: the energy guard's,
+  // docs/DESIGN.md, Time stepping): 1/2 rhoS int |r'|^2 ds with r'(s) = r0' + int_0^s
+  // thetadot n, -rhoS int g . r ds and the centroid int r ds / L, on the cells and Gauss rule
+  // of evaluate (they agree with its 1/2 v^T M v and gravity energy to the quadrature's
+  // error, 1e-10 relative). `otherVelocity` (n), if given: also 1/2 u^T M u for that velocity
+  // u at the same positions, in the same pass.
+  MotionEnergy motionEnergy(const Vec2& gravity,
+                            const Eigen::VectorXd* otherVelocity = nullptr) const;
+  double gravityEnergy(const Vec2& gravity) const;  // J, by motionEnergy
+  double kineticEnergy() const;                     // J, by motionEnergy
 
  private:
   void rebuildStiffness();
@@ -186,6 +202,7 @@ class Rod {
   Eigen::VectorXd q_, v_, rest_;
   Eigen::VectorXd initialBase_;  // theta0, x0, y0 at construction (clamped values)
   Eigen::MatrixXd stiffness_;
+  std::vector<int> free_;  // freeIndices(): fixed by the end modes at construction
   mutable AngleBasisCurve curve_;
   mutable bool curveValid_ = false;
 };

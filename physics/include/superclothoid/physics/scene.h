@@ -110,6 +110,9 @@ struct SceneDef {
   Integrator integrator = Integrator::Midpoint;
   // Adaptive implicit midpoint: accepted local error per step, a fraction of each rod's length.
   double tolerance = StepOptions{}.tolerance;
+  // Worker threads for the rods' per-step work (StepOptions::threads): 0 = every core. The
+  // motion is the same for every value.
+  int threads = 0;
   double fps = 30.0;                                            // output frames per second
   double pixelsPerMeter = SketchFrame::kDefaultPixelsPerMeter;  // how frames map metres to pixels
   double width = 0.0, height = 0.0;                             // canvas px (0 = unknown)

@@ -60,17 +60,6 @@ std::string_view integratorName(Integrator integrator);
 // Accepts the names above and "midpoint".
 std::optional<Integrator> parseIntegrator(std::string_view name);
 
-// The kinetic and gravity energy (J) of `rod` at coordinates q and velocities v, without the
-// Jacobians (the energy guard's pass, integrator.cpp): 1/2 rhoS int |r'|^2 ds with
-// r'(s) = r0' + int_0^s thetadot n, and -rhoS int g . r ds, on the cells and Gauss rule of
-// Rod::evaluate (its 1/2 v^T M v and gravityEnergy agree to the quadrature's error).
-struct MotionEnergy {
-  double kinetic = 0.0;
-  double gravity = 0.0;
-};
-MotionEnergy motionEnergy(const Rod& rod, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                          const Vec2& gravity);
-
 struct StepOptions {
   double maxStep = 0.01;  // s: the nominal step h (the scene's dt)
   bool adaptive = true;   // halve / grow h; otherwise every step uses maxStep
@@ -103,6 +92,10 @@ struct StepOptions {
   // last accepted step kept.
   long long maxAttempts = 0;
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  // Worker threads for the rods' per-step work (docs/DESIGN.md, Time stepping, "Threads"):
+  // 1 steps on the calling thread, 0 takes std::thread::hardware_concurrency. The results are
+  // bit-identical for every value; a WebAssembly build without pthreads always uses 1.
+  int threads = 1;
 };
 
 // A run stopped by a bound of StepOptions (the time limit, the step budget): the state is
@@ -136,6 +129,9 @@ struct RodStep {
 };
 
 class World;
+namespace detail {
+class WorkerPool;
+}
 
 // Runs between assembly and update. Return false (and set `why`) if it failed; the adaptive
 // driver then retries with a smaller step.
@@ -206,15 +202,61 @@ class World {
   RodDynamics evaluate(std::size_t i) const;
 
  private:
+  struct RodOutcome;
   bool step(double h, bool check, std::string* why);
   bool attempt(double h, bool checkChange, std::string* why);
   bool attemptMidpoint(double h, bool checkError, std::string* why, bool* touching);
   // Implicit midpoint for rod i (integrator.cpp): the unconstrained step as a RodStep.
   // `impulse` (n, N s): a generalized impulse held fixed in the midpoint equation (the
   // constraint impulse of the previous pass, attemptMidpoint).
+  // Runs on rod i's task: writes only rod i's state (restored), `step`, `outcome` and
+  // pendingStale_[i].
   bool midpointStep(std::size_t i, double h, const Eigen::VectorXd& impulse, RodStep& step,
-                    std::string* why);
-  RodDynamics evaluateAt(const Rod& rod, std::size_t i, double t) const;
+                    RodOutcome& outcome);
+  void evaluateAt(const Rod& rod, std::size_t i, double t, RodDynamics& out) const;
+
+  // Runs body(i) for every rod i, on StepOptions::threads threads (worker_pool.h): body must
+  // write only what belongs to rod i (results independent of the thread count).
+  void forEachRod(const std::function<void(std::size_t)>& body);
+  // The loads of each rod (indices into pointForces_ / distributed_), rebuilt by indexLoads
+  // when a load or a rod was added: evaluateAt reads only those of its rod.
+  struct RodLoads {
+    std::vector<std::size_t> point, distributed;
+  };
+  std::vector<RodLoads> loadsOf_;
+  std::size_t indexedPoint_ = 0, indexedDistributed_ = 0;
+  void indexLoads();
+  bool loadsIndexed() const {
+    return loadsOf_.size() == rods_.size() && indexedPoint_ == pointForces_.size() &&
+           indexedDistributed_ == distributed_.size();
+  }
+  // What one rod's part of a step reports (written by that rod's task only).
+  struct RodOutcome {
+    bool ok = true;
+    std::string why;
+    long long newtonIterations = 0;
+    double errorRatio = 0.0;
+  };
+  std::vector<RodOutcome> outcomes_;
+  // Adds the rods' Newton iterations to the stats; false (and the first failure's reason)
+  // when a rod failed.
+  bool collectOutcomes(std::string* why);
+  // Reused from step to step (no allocation per step): the rods' systems and start states.
+  std::vector<RodStep> steps_;
+  std::vector<Eigen::VectorXd> impulses_;
+  // The worker threads, made on first use; a copy of the World starts without them.
+  struct Workers {
+    Workers() = default;
+    Workers(const Workers&) {}
+    Workers& operator=(const Workers&) {
+      pool.reset();
+      return *this;
+    }
+    Workers(Workers&&) noexcept = default;
+    Workers& operator=(Workers&&) noexcept = default;
+    std::shared_ptr<detail::WorkerPool> pool;
+  };
+  Workers workers_;
 
   // Per rod, the state at the start of the previous accepted step (the error estimate's
   // history; empty before the first step).
@@ -223,7 +265,7 @@ class World {
     double t = 0.0;
     Eigen::VectorXd q, v;
   };
-  std::vector<History> history_;
+  std::vector<History> history_, start_;  // start_: the states at the start of this step
   // Implicit midpoint, per rod: the mass matrix and forces of the last evaluations of the
   // previous accepted steps and their times (the predictor's stale linear step,
   // integrator.cpp); `pending` is the attempt in progress, committed when it is accepted.
@@ -257,20 +299,36 @@ class World {
     bool valid = false;  // budget, energy and the state below belong together
     double budget = 0.0, energy = 0.0, time = 0.0;
     std::vector<Eigen::VectorXd> q, v;
+    std::vector<Vec2> centroid;  // per rod, at q (Rod::motionEnergy)
   };
+  // One rod's part of the guard at the end of a step (checkEnergyGuard).
+  struct RodGuardTerms {
+    double energy = 0.0, scale = 0.0, kinetic = 0.0, dissipated = 0.0, work = 0.0;
+    Vec2 centroid{0.0, 0.0};
+  };
+  std::vector<RodGuardTerms> guardTerms_;
+  std::vector<char> sameState_;  // per rod: the state is the guard's (beginEnergyGuard)
+  // Per rod: the end state the guard measured, swapped into energy_.q / v when it accepts.
+  std::vector<Eigen::VectorXd> guardQ_, guardV_;
   // What a step needs from its start (the loads' points, the energy) and its verdict.
   struct EnergyStart {
     bool active = false;
     double energy = 0.0;
-    std::vector<Vec2> points;    // the loads' points and centres at the start
+    std::vector<Vec2> points;    // the point forces' points at the start (pointForces_ order)
     std::vector<double> angles;  // the point torques' angles at the start
+    std::vector<Vec2> centres;   // the rods' centroids at the start (rods_ order)
   };
+  EnergyStart energyStart_;
   EnergyGuard energy_;
-  EnergyStart beginEnergyGuard(double h);
+  void beginEnergyGuard(double h, EnergyStart& start);
   // After a step of h (the state is the end state, time_ not yet advanced): true when the
   // midpoint step kept its energy budget (or `fallback`: the budget is carried through a
   // semi-implicit step, which is accepted whatever its energy).
-  bool checkEnergyGuard(const EnergyStart& start, double h, bool fallback);
+  // Rod i's part of checkEnergyGuard at the end state (on rod i's task: the midpoint
+  // attempt's update computes it with the update).
+  void computeGuardTerms(std::size_t i, const EnergyStart& start, double h);
+  // `termsReady`: guardTerms_ were computed with the update (attemptMidpoint).
+  bool checkEnergyGuard(const EnergyStart& start, double h, bool fallback, bool termsReady);
 
   Vec2 gravity_;
   double time_ = 0.0;
