@@ -50,5 +50,40 @@ TEST(SceneFile, CommentsAreAllowedEverywhere) {
   EXPECT_DOUBLE_EQ(scene.rods[0].material.bendingStiffness, 1.0);
 }
 
+TEST(SceneFile, ThreadsAreReadWrittenAndDoNotChangeTheMotion) {
+  // "threads" (StepOptions::threads): read, written back when not the default 0, refused
+  // outside [0, 256] with the key named; 40 blades in a gust (three tasks of 16 rods) run the
+  // same motion, bit for bit, on 1 and 2 threads.
+  std::string rods;
+  for (int k = 0; k < 40; ++k)
+    rods += std::string(k ? "," : "") + R"({"name": "b)" + std::to_string(k) +
+            R"(", "points": [[)" + std::to_string(0.01 * k) + R"(, 0], [)" +
+            std::to_string(0.01 * k + 0.01) +
+            R"(, 0.1]], "elements": 4, "material": {"EI": 4e-4, "rhoS": 0.01}})";
+  std::string forces;
+  for (int k = 0; k < 40; ++k)
+    forces += std::string(k ? "," : "") + R"({"type": "gust", "rod": "b)" + std::to_string(k) +
+              R"(", "force": [0.05, 0.0], "from": 0, "to": 1})";
+  const std::string text = R"({"duration": 0.1, "dt": 0.005, "threads": 2, "rods": [)" + rods +
+                           R"(], "forces": [)" + forces + "]}";
+  const auto doc = JsonView::parseString(text, "t.json");
+  SceneDef two = io::parseScene(doc.root());
+  EXPECT_EQ(two.threads, 2);
+  const SceneDef again = io::parseScene(JsonView(io::sceneToJson(two), "t.json"));
+  EXPECT_EQ(again.threads, 2);
+  SceneDef one = two;
+  one.threads = 1;
+  expectSameMotion(simulateScene(one), simulateScene(two), "threads 1 vs 2");
+  EXPECT_FALSE(io::sceneToJson(SceneDef{}).contains("threads"));
+  for (const char* bad : {R"({"threads": -1, "rods": []})", R"({"threads": 1000, "rods": []})"}) {
+    try {
+      io::parseScene(JsonView::parseString(bad, "t.json").root());
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sc
