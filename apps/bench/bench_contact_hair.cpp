@@ -57,7 +57,10 @@ Material hair() {
 
 void BM_Head(benchmark::State& state) {
   const auto strands = static_cast<int>(state.range(0));
-  const double duration = strands == 60 ? 4.0 : strands >= 300 ? 0.5 : 1.0;
+  double duration = strands == 60 ? 4.0 : strands >= 300 ? 0.5 : 1.0;
+  // BENCH_HEAD_SECONDS=T simulates T seconds instead (profiling; the counters stay per second).
+  if (const char* t = std::getenv("BENCH_HEAD_SECONDS"); t && std::atof(t) > 0.0)
+    duration = std::atof(t);
   for (auto _ : state) {
     World world(Vec2(0.0, -9.81));
     world.options().integrator = Integrator::Midpoint;
@@ -94,6 +97,7 @@ void BM_Head(benchmark::State& state) {
     state.counters["retries"] = static_cast<double>(world.stats().retries);
     state.counters["contact_solves"] = static_cast<double>(cs.contactSolves);
     state.counters["fallbacks"] = static_cast<double>(cs.fallbacks);
+    state.counters["gs_sweeps"] = static_cast<double>(cs.gaussSeidelSweeps);
     state.counters["unconverged"] = static_cast<double>(cs.unconverged);
     state.counters["max_contacts"] = cs.maxContacts;
     state.counters["max_residual"] = cs.maxResidual;

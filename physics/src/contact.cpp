@@ -4,12 +4,16 @@
 #include "superclothoid/physics/contact.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "quadrature.h"
 #include "superclothoid/physics/broad_phase.h"
@@ -36,8 +40,11 @@ std::string ContactOptions::validate() const {
   if (!(restitution >= 0.0 && restitution <= 1.0)) return "restitution must be in [0, 1]";
   if (!nonNegative(maxAcceptedResidual)) return "maxAcceptedResidual must be >= 0 (m/s)";
   if (!positive(solver.maxGaussSeidelWork)) return "the solver's work bound must be > 0";
-  if (solver.maxNewtonIterations < 0 || solver.maxGaussSeidelSweeps < 0)
+  if (solver.maxNewtonIterations < 0 || solver.maxGaussSeidelSweeps < 0 ||
+      solver.matrixFreeAbove < 0)
     return "solver iteration caps must be >= 0";
+  if (!(solver.overRelaxation > 0.0 && solver.overRelaxation < 2.0))
+    return "the solver's over-relaxation must be in (0, 2)";
   if (!positive(solver.tolerance) || !positive(solver.gaussSeidelTolerance))
     return "solver tolerances must be > 0 (m/s)";
   return "";
@@ -332,7 +339,7 @@ double polylineDistance(const RodSamples& a, const RodSamples& b) {
 }
 
 // Which islands the matrix-free Gauss-Seidel solves (no bilateral constraints): an island
-// of several rods with more than kSparseContacts contacts, or of one rod with more than
+// of several rods with more than ContactSolverOptions::matrixFreeAbove (24) contacts, or of one rod with more than
 // kDenseContacts. On several rods each contact couples only to the contacts on its two rods
 // and the rows far outnumber the free coordinates (strands of 5 coordinates draped on each
 // other: 36-92 contacts, 72-184 rows on 20-35 coordinates, rank W <= 33), where the dense
@@ -341,7 +348,6 @@ double polylineDistance(const RodSamples& a, const RodSamples& b) {
 // On one rod every contact couples to every other and Gauss-Seidel converges slowly (a rod
 // lying flat on the ground with 73 contacts needs thousands of sweeps where Newton needs a
 // few steps).
-constexpr Eigen::Index kSparseContacts = 24;
 constexpr Eigen::Index kDenseContacts = 160;
 // m/s: the fastest a penetration is pushed out (docs/DESIGN.md, 6).
 constexpr double kMaxPushOut = 0.1;
@@ -397,30 +403,41 @@ double scatterRow(const Eigen::RowVectorXd& grad, const RodStep& step, Eigen::In
 struct SparseContact {
   struct Side {
     Eigen::Index offset = 0;  // into the island's local velocity
-    // nf x 4 over the rod's free coordinates: (n^T J)^T, (t^T J)^T, then A^-1 of each (the
-    // columns of A^-1 h^T); contiguous columns, so the sweeps are plain dot products.
-    Eigen::Matrix<double, Eigen::Dynamic, 4> m;
+    Eigen::Index rows = 0;    // the rod's free coordinates
+    // rows x 4, column-major, in one block shared by the island's contacts (contiguous, in
+    // sweep order): (n^T J)^T, (t^T J)^T, then A^-1 of each (the columns of A^-1 h^T), so the
+    // sweeps are plain dot products.
+    const double* m = nullptr;
+    Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4>> matrix() const {
+      return {m, rows, 4};
+    }
   };
-  std::vector<Side> sides;
+  std::array<Side, 2> sides;
+  int sideCount = 0;
   Eigen::Matrix2d W = Eigen::Matrix2d::Zero();
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   double mu = 0.0;
 };
 
 Eigen::Vector2d sparseVelocity(const SparseContact& c, const Eigen::VectorXd& v) {
-  Eigen::Vector2d u = c.shift;
-  for (const SparseContact::Side& side : c.sides) {
-    const auto vs = v.segment(side.offset, side.m.rows());
-    u[0] += side.m.col(0).dot(vs);
-    u[1] += side.m.col(1).dot(vs);
+  double u0 = c.shift[0], u1 = c.shift[1];
+  for (int k = 0; k < c.sideCount; ++k) {
+    const SparseContact::Side& side = c.sides[static_cast<std::size_t>(k)];
+    const double* vs = v.data() + side.offset;
+    const double *h0 = side.m, *h1 = side.m + side.rows;
+    for (Eigen::Index j = 0; j < side.rows; ++j) u0 += h0[j] * vs[j], u1 += h1[j] * vs[j];
   }
-  return u;
+  return {u0, u1};
 }
 
 // v += A^-1 h^T d over the contact's rods.
 void sparseApply(const SparseContact& c, const Eigen::Vector2d& d, Eigen::VectorXd& v) {
-  for (const SparseContact::Side& side : c.sides)
-    v.segment(side.offset, side.m.rows()) += side.m.col(2) * d[0] + side.m.col(3) * d[1];
+  for (int k = 0; k < c.sideCount; ++k) {
+    const SparseContact::Side& side = c.sides[static_cast<std::size_t>(k)];
+    double* vs = v.data() + side.offset;
+    const double *x0 = side.m + 2 * side.rows, *x1 = side.m + 3 * side.rows;
+    for (Eigen::Index j = 0; j < side.rows; ++j) vs[j] += x0[j] * d[0] + x1[j] * d[1];
+  }
 }
 
 double sparseResidual(const std::vector<SparseContact>& cs, const Eigen::VectorXd& v,
@@ -440,10 +457,127 @@ double sparseResidual(const std::vector<SparseContact>& cs, const Eigen::VectorX
   return worst;
 }
 
+// One generalized Newton step of the Alart-Curnier function (solveFrictionalContact's) with
+// the active set read off the current iterate, solved on the island's sparse structure
+// (docs/DESIGN.md, 6, step 4'): per contact z_n = r_n - rho u_n, z_t = r_t - rho u_t; a
+// contact with z_n <= 0 is released (r = 0); a pressing one gets u_n = 0 and either u_t = 0
+// (sticking, |z_t| < mu z_n) or r_t = sign(z_t) mu r_n (sliding). The unknowns are the
+// active impulses; the rows are M dr = -u with M_kl = c_k^T A^-1 d_l (c_k the constraint
+// row, d_l the direction of impulse l: n, t, or n + sign mu t when sliding), non-zero only
+// for rows on a common rod, plus `eps` on the diagonal (the compliance that the local solves
+// see in W). Gauss-Seidel finds the active set long before it converges on the impulses
+// (islands of redundant contacts, 4-5 rows per coordinate, converge linearly and slowly); this
+// step lands on the solution once the active set is right. Returns false (v, r unchanged)
+// when the sparse LU fails; `work` estimates its multiply-adds: forming M (entries x 2
+// coordinates per rod) and the LU (2 (nnz L + nnz U)^2 / rows, n^3 for a dense one).
+bool sparseNewtonStep(const std::vector<SparseContact>& cs, double eps, Eigen::VectorXd& v,
+                      Eigen::VectorXd& r, double& work) {
+  struct Row {
+    std::size_t contact;
+    int kind;            // 0: normal (u_n = 0), 1: tangent (u_t = 0)
+    double slide = 0.0;  // normal rows of a sliding contact: r_t = slide r_n
+  };
+  std::vector<Row> rows;
+  Eigen::VectorXd rNew = r, vNew = v;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const SparseContact& c = cs[i];
+    const auto k = 2 * static_cast<Eigen::Index>(i);
+    const Eigen::Vector2d u = sparseVelocity(c, vNew);
+    const double d = std::max(c.W(0, 0), c.W(1, 1));
+    const double rho = d > 0.0 ? 1.0 / d : 1.0;
+    const double zn = r[k] - rho * u[0], zt = r[k + 1] - rho * u[1];
+    Eigen::Vector2d target = r.segment<2>(k);
+    if (!(zn > 0.0)) {
+      target.setZero();
+    } else {
+      rows.push_back({i, 0});
+      if (std::abs(zt) < c.mu * zn) {
+        rows.push_back({i, 1});
+      } else {
+        rows.back().slide = (zt > 0.0 ? 1.0 : -1.0) * c.mu;
+        target[1] = rows.back().slide * target[0];
+      }
+    }
+    const Eigen::Vector2d delta = target - rNew.segment<2>(k);
+    if (delta[0] != 0.0 || delta[1] != 0.0) {
+      sparseApply(c, delta, vNew);
+      rNew.segment<2>(k) = target;
+    }
+  }
+  const auto activeRows = static_cast<Eigen::Index>(rows.size());
+  work = 0.0;
+  if (rows.empty()) {
+    v = vNew;
+    r = rNew;
+    return true;
+  }
+  // Rows by rod (a side's offset names its rod in the island).
+  std::vector<std::tuple<Eigen::Index, std::size_t, std::size_t>> byRod;  // offset, row, side
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    for (std::size_t sd = 0; sd < static_cast<std::size_t>(cs[rows[k].contact].sideCount); ++sd)
+      byRod.emplace_back(cs[rows[k].contact].sides[sd].offset, k, sd);
+  std::sort(byRod.begin(), byRod.end());
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs(activeRows);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    rhs[static_cast<Eigen::Index>(k)] = -sparseVelocity(cs[rows[k].contact], vNew)[rows[k].kind];
+    entries.emplace_back(k, k, eps);
+  }
+  for (std::size_t a = 0; a < byRod.size();) {
+    std::size_t b = a;
+    while (b < byRod.size() && std::get<0>(byRod[b]) == std::get<0>(byRod[a])) ++b;
+    for (std::size_t x = a; x < b; ++x) {
+      const auto& [o1, k, sk] = byRod[x];
+      const auto ck = cs[rows[k].contact].sides[sk].matrix().col(rows[k].kind);
+      for (std::size_t y = a; y < b; ++y) {
+        const auto& [o2, l, sl] = byRod[y];
+        const auto ml = cs[rows[l].contact].sides[sl].matrix();
+        const double value = rows[l].kind == 1
+                                 ? ck.dot(ml.col(3))
+                                 : ck.dot(ml.col(2)) + rows[l].slide * ck.dot(ml.col(3));
+        entries.emplace_back(k, l, value);
+      }
+    }
+    a = b;
+  }
+  Eigen::SparseMatrix<double> M(activeRows, activeRows);
+  M.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(M);
+  work = 2.0 * static_cast<double>(entries.size()) *
+         static_cast<double>(cs.front().sides.front().rows);
+  if (lu.info() != Eigen::Success) return false;
+  const auto factor = static_cast<double>(lu.nnzL() + lu.nnzU());
+  work += 2.0 * factor * factor / static_cast<double>(activeRows);
+  const Eigen::VectorXd dr = lu.solve(rhs);
+  if (lu.info() != Eigen::Success || !dr.allFinite()) return false;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const SparseContact& c = cs[rows[k].contact];
+    const double x = dr[static_cast<Eigen::Index>(k)];
+    const Eigen::Vector2d delta =
+        rows[k].kind == 1 ? Eigen::Vector2d(0.0, x) : Eigen::Vector2d(x, rows[k].slide * x);
+    sparseApply(c, delta, vNew);
+    rNew.segment<2>(2 * static_cast<Eigen::Index>(rows[k].contact)) += delta;
+  }
+  v = vNew;
+  r = rNew;
+  return true;
+}
+
+// Projected successive over-relaxation with exact local solves, and the active-set Newton
+// step (sparseNewtonStep) between sweeps: tried after 10 sweeps and then whenever the sweeps
+// since the last try cost at least as much as it did (its work: the entries of M and their
+// LU, estimated as entries x 8 + rows^2 / 4 at worst; a sweep: contacts x 8 x coordinates per
+// rod), so it at most doubles the work bound; kept only when it lowers the residual. Sweeps
+// count toward the cap; steps do not. Returns the sweeps done.
 int sparseGaussSeidel(const std::vector<SparseContact>& cs, int sweeps, double tolerance,
+                      double omega, bool newton, double eps, double coordinatesPerRod,
                       Eigen::VectorXd& v, Eigen::VectorXd& r, double& residual) {
   int done = 0;
   residual = sparseResidual(cs, v, r);
+  double previous = residual;
+  const double sweepWork = 8.0 * static_cast<double>(cs.size()) * coordinatesPerRod;
+  int nextNewton = 10;
   // The residual costs about one sweep: checked every 10 sweeps.
   for (; done < sweeps && residual > tolerance; ++done) {
     for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -451,13 +585,33 @@ int sparseGaussSeidel(const std::vector<SparseContact>& cs, int sweeps, double t
       const SparseContact& c = cs[i];
       const Eigen::Vector2d ri = r.segment<2>(k);
       const Eigen::Vector2d q = sparseVelocity(c, v) - c.W * ri;
-      const Eigen::Vector2d rn = localContactSolve(c.W, q, c.mu);
+      // q_n >= 0: the contact opens (localContactSolve's first case), the common one.
+      Eigen::Vector2d rn = q[0] >= 0.0 ? Eigen::Vector2d::Zero() : localContactSolve(c.W, q, c.mu);
+      if (omega != 1.0) {  // over-relaxed, back into the cone
+        rn = ri + omega * (rn - ri);
+        rn[0] = std::max(0.0, rn[0]);
+        rn[1] = std::clamp(rn[1], -c.mu * rn[0], c.mu * rn[0]);
+      }
       const Eigen::Vector2d d = rn - ri;
       if (d[0] == 0.0 && d[1] == 0.0) continue;
       sparseApply(c, d, v);
       r.segment<2>(k) = rn;
     }
-    if (done % 10 == 9 || done + 1 == sweeps) residual = sparseResidual(cs, v, r);
+    if (done % 10 != 9 && done + 1 != sweeps) continue;
+    residual = sparseResidual(cs, v, r);
+    if (residual > 2.0 * previous) omega = 1.0 + 0.5 * (omega - 1.0);  // diverging: relax less
+    previous = residual;
+    if (newton && residual > tolerance && done + 1 >= nextNewton) {
+      Eigen::VectorXd vTry = v, rTry = r;
+      double work = 0.0;
+      if (sparseNewtonStep(cs, eps, vTry, rTry, work)) {
+        const double after = sparseResidual(cs, vTry, rTry);
+        if (after < residual) v = vTry, r = rTry, residual = previous = after;
+      }
+      nextNewton =
+          done + 1 +
+          std::max({10, (done + 1) / 4, static_cast<int>(std::ceil(10.0 * work / sweepWork))});
+    }
   }
   return done;
 }
@@ -774,24 +928,39 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         v0l.segment(loff[i], off[i + 1] - off[i]) = v0.segment(off[i], off[i + 1] - off[i]);
       ContactSolution sol;
       Eigen::VectorXd xl;  // A^-1 H_c^T r over the island's coordinates
-      if (nb == 0 && nc > (islandRods.size() > 1 ? kSparseContacts : kDenseContacts)) {
+      if (nb == 0 &&
+          nc > (islandRods.size() > 1 ? options_.solver.matrixFreeAbove : kDenseContacts)) {
         // 4'. A large island: the matrix-free projected Gauss-Seidel (sparseGaussSeidel).
         std::vector<SparseContact> sparse(static_cast<std::size_t>(nc));
+        auto sidesOf = [&](const Contact& c) {
+          std::vector<std::size_t> out;
+          for (const std::optional<std::size_t> rod :
+               {std::optional<std::size_t>(c.rod), c.otherRod})
+            if (rod && loff[*rod] >= 0 && !(rod == c.otherRod && *rod == c.rod))
+              out.push_back(*rod);
+          return out;
+        };
+        Eigen::Index arenaSize = 0;
+        for (Eigen::Index ci = 0; ci < nc; ++ci)
+          for (const std::size_t rod : sidesOf(contacts[members[static_cast<std::size_t>(ci)]]))
+            arenaSize += 4 * (off[rod + 1] - off[rod]);
+        std::vector<double> arena(static_cast<std::size_t>(arenaSize));
         double wMax = 0.0;
+        Eigen::Index used = 0;
         for (Eigen::Index ci = 0; ci < nc; ++ci) {
           const Contact& c = contacts[members[static_cast<std::size_t>(ci)]];
           SparseContact& sc = sparse[static_cast<std::size_t>(ci)];
-          for (const std::optional<std::size_t> rod :
-               {std::optional<std::size_t>(c.rod), c.otherRod}) {
-            if (!rod || loff[*rod] < 0 || (rod == c.otherRod && *rod == c.rod)) continue;
-            const Eigen::Index nf = off[*rod + 1] - off[*rod];
-            SparseContact::Side side;
-            side.offset = loff[*rod];
-            side.m.resize(nf, 4);
-            side.m.leftCols<2>() = Hc.block(2 * ci, loff[*rod], 2, nf).transpose();
-            side.m.rightCols<2>() = steps[*rod].factor.solve(side.m.leftCols<2>());
-            sc.W += side.m.leftCols<2>().transpose() * side.m.rightCols<2>();
-            sc.sides.push_back(std::move(side));
+          for (const std::size_t rod : sidesOf(c)) {
+            const Eigen::Index nf = off[rod + 1] - off[rod];
+            SparseContact::Side& side = sc.sides[static_cast<std::size_t>(sc.sideCount++)];
+            side.offset = loff[rod];
+            side.rows = nf;
+            side.m = arena.data() + used;
+            Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4>> m(arena.data() + used, nf, 4);
+            used += 4 * nf;
+            m.leftCols<2>() = Hc.block(2 * ci, loff[rod], 2, nf).transpose();
+            m.rightCols<2>() = steps[rod].factor.solve(m.leftCols<2>());
+            sc.W += m.leftCols<2>().transpose() * m.rightCols<2>();
           }
           sc.W = 0.5 * (sc.W + sc.W.transpose()).eval();
           sc.shift = uShift.segment<2>(2 * ci);
@@ -819,7 +988,11 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
                              std::max(20.0, options_.solver.maxGaussSeidelWork / perSweep)));
         double residual = 0.0;
         sol.gaussSeidelSweeps = sparseGaussSeidel(
-            sparse, sweeps, options_.solver.gaussSeidelTolerance, vl, r, residual);
+            sparse, sweeps, options_.solver.gaussSeidelTolerance, options_.solver.overRelaxation,
+            options_.solver.activeSetNewton, options_.compliance * (wMax > 0.0 ? wMax : 1.0),
+            static_cast<double>(nl) /
+                static_cast<double>(std::max<std::size_t>(1, islandRods.size())),
+            vl, r, residual);
         sol.solver = ContactSolver::GaussSeidel;
         sol.impulses = r;
         sol.residual = residual;

@@ -2,7 +2,7 @@
 # loop closure, friction closed forms, penetration, rolling vs sliding, scene errors, samples.
 superclothoid_test(physics_contact_tests
   SOURCES contact_solver_test.cpp constraints_test.cpp friction_test.cpp scene_contact_test.cpp
-          samples_test.cpp layers_test.cpp jacobian_test.cpp
+          samples_test.cpp layers_test.cpp jacobian_test.cpp matrix_free_test.cpp
   LIBS superclothoid::physics superclothoid::io
   LABELS physics contact)
 target_compile_definitions(physics_contact_tests PRIVATE

@@ -52,6 +52,15 @@ struct ContactSolverOptions {
   // Bound on the fallback's work: sweeps x (2 contacts)^2 <= this (multiply-adds), so that a
   // large island costs at most ~0.1 s per solve; at least 20 sweeps always run.
   double maxGaussSeidelWork = 2e8;
+  // The matrix-free Gauss-Seidel of large islands (docs/DESIGN.md, 6, step 4'): the
+  // over-relaxation omega of each local solve (r <- r + omega (r_local - r), then projected
+  // onto the friction cone; 1 = plain Gauss-Seidel, halved towards 1 when the residual grows)
+  // and the active-set Newton step tried between sweeps (off: sweeps only).
+  double overRelaxation = 1.7;
+  bool activeSetNewton = true;
+  // An island of several rods without bilateral constraints and with more contacts than this
+  // is solved by the matrix-free Gauss-Seidel, not the dense Newton (docs/DESIGN.md, 6).
+  int matrixFreeAbove = 24;
 };
 
 enum class ContactSolver { None, Newton, GaussSeidel };
