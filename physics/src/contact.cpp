@@ -877,7 +877,16 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
       Eigen::Index nl = 0;
       for (const std::size_t i : islandRods) loff[i] = nl, nl += off[i + 1] - off[i];
       const auto nc = static_cast<Eigen::Index>(members.size());
-      Eigen::MatrixXd Hc = Eigen::MatrixXd::Zero(2 * nc, nl);
+      // Large islands go to the matrix-free Gauss-Seidel (4'), which needs each contact's rows
+      // over its one or two rods only: they are kept per contact and side (c.rod, then the
+      // other rod) instead of in the dense H_c (2 contacts x coordinates: 280 MB at 300
+      // strands, zeroed and filled every step).
+      const bool matrixFree =
+          nb == 0 &&
+          nc > (islandRods.size() > 1 ? options_.solver.matrixFreeAbove : kDenseContacts);
+      Eigen::MatrixXd Hc = matrixFree ? Eigen::MatrixXd() : Eigen::MatrixXd::Zero(2 * nc, nl);
+      std::vector<std::array<Eigen::MatrixXd, 2>> compact(matrixFree ? static_cast<std::size_t>(nc)
+                                                                     : 0);
       Eigen::VectorXd uShift(2 * nc), mu(nc), r0(2 * nc);
       bool anyWarm = false;
       for (Eigen::Index ci = 0; ci < nc; ++ci) {
@@ -890,7 +899,10 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         // A rod without free coordinates (fully driven) has no columns: its rows only shift.
         auto scatter = [&](const Eigen::RowVectorXd& grad, std::size_t rod, Eigen::Index row) {
           if (loff[rod] < 0) return grad.dot(steps[rod].prescribedVelocityNext);
-          return scatterRow(grad, steps[rod], loff[rod], Hc.row(row));
+          if (!matrixFree) return scatterRow(grad, steps[rod], loff[rod], Hc.row(row));
+          Eigen::MatrixXd& m = compact[static_cast<std::size_t>(ci)][rod == c.rod ? 0 : 1];
+          if (m.size() == 0) m = Eigen::MatrixXd::Zero(2, off[rod + 1] - off[rod]);
+          return scatterRow(grad, steps[rod], 0, m.row(row - 2 * ci));
         };
         uShift[2 * ci] = scatter(jn, c.rod, 2 * ci);
         uShift[2 * ci + 1] = scatter(jt, c.rod, 2 * ci + 1);
@@ -928,8 +940,7 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
         v0l.segment(loff[i], off[i + 1] - off[i]) = v0.segment(off[i], off[i + 1] - off[i]);
       ContactSolution sol;
       Eigen::VectorXd xl;  // A^-1 H_c^T r over the island's coordinates
-      if (nb == 0 &&
-          nc > (islandRods.size() > 1 ? options_.solver.matrixFreeAbove : kDenseContacts)) {
+      if (matrixFree) {
         // 4'. A large island: the matrix-free projected Gauss-Seidel (sparseGaussSeidel).
         std::vector<SparseContact> sparse(static_cast<std::size_t>(nc));
         auto sidesOf = [&](const Contact& c) {
@@ -958,7 +969,8 @@ bool ConstraintContactHook::adjustVelocities(const World& world, std::vector<Rod
             side.m = arena.data() + used;
             Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4>> m(arena.data() + used, nf, 4);
             used += 4 * nf;
-            m.leftCols<2>() = Hc.block(2 * ci, loff[rod], 2, nf).transpose();
+            m.leftCols<2>() =
+                compact[static_cast<std::size_t>(ci)][rod == c.rod ? 0 : 1].transpose();
             m.rightCols<2>() = steps[rod].factor.solve(m.leftCols<2>());
             sc.W += m.leftCols<2>().transpose() * m.rightCols<2>();
           }
