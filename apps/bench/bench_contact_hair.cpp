@@ -10,7 +10,9 @@
 //                  contact, 4 s of animation at the grass sample's dt = 5 ms.
 // One iteration is the whole run; the counters are the CPU seconds of stepping and per
 // simulated second, steps, retries, contact solves, Newton-to-Gauss-Seidel fallbacks,
-// unconverged solves, the largest island and the deepest point inside the head.
+// unconverged solves, the matrix-free Gauss-Seidel sweeps, the largest island and the
+// deepest point inside the head. BENCH_HEAD_SECONDS=T simulates T seconds of every BM_Head
+// (profiling, or 300 strands over a shorter time; the counters stay per simulated second).
 //   build/apps/bench/bench_contact_hair [--benchmark_filter=Head/60]
 // With BENCH_CHART=file.png set, the BM_Head runs are also drawn as the
 // cost chart (CPU per simulated second against strands, log-log; render's chart module),
