@@ -48,4 +48,27 @@ inline double minimumGap(const Rod& rod, const Obstacle& o, std::size_t count = 
   return g;
 }
 
+// A world under gravity with the constraint-and-contact hook (docs/DESIGN.md, 6), stepped at
+// most at `maxStep`; `install()` after the rods, obstacles and contact options are set.
+struct ContactScene {
+  World world{Vec2(0.0, -9.81)};
+  std::shared_ptr<ConstraintContactHook> hook = std::make_shared<ConstraintContactHook>();
+  ContactScene(double maxStep, Integrator integrator, bool adaptive) {
+    world.options().adaptive = adaptive;
+    world.options().maxStep = maxStep;
+    world.options().integrator = integrator;
+  }
+  void install() {
+    hook->validate(world);
+    world.addHook(hook);
+  }
+};
+
+// Every rod's coordinates and velocities finite.
+inline bool finiteState(const World& w) {
+  for (const Rod& r : w.rods())
+    if (!r.coordinates().allFinite() || !r.velocities().allFinite()) return false;
+  return true;
+}
+
 }  // namespace sc::test

@@ -20,6 +20,7 @@ namespace {
 constexpr double kG = 9.81;
 // No point deeper than this fraction of the rod's length inside an obstacle (issue 16).
 constexpr double kPenetrationTol = 1e-3;
+using test::finiteState;
 
 Material strandMaterial() {
   Material m;
@@ -29,25 +30,11 @@ Material strandMaterial() {
   return m;
 }
 
-struct Scene {
-  World world{Vec2(0.0, -kG)};
-  std::shared_ptr<ConstraintContactHook> hook = std::make_shared<ConstraintContactHook>();
-  explicit Scene(double h = 1e-3, Integrator integrator = Integrator::SemiImplicit) {
-    world.options().adaptive = false;
-    world.options().maxStep = h;
-    world.options().integrator = integrator;
-  }
-  void install() {
-    hook->validate(world);
-    world.addHook(hook);
-  }
+// Fixed steps of h (1 ms by default) unless a test turns the adaptive driver on.
+struct Scene : test::ContactScene {
+  explicit Scene(double h = 1e-3, Integrator integrator = Integrator::SemiImplicit)
+      : ContactScene(h, integrator, false) {}
 };
-
-bool finiteState(const World& w) {
-  for (const Rod& r : w.rods())
-    if (!r.coordinates().allFinite() || !r.velocities().allFinite()) return false;
-  return true;
-}
 
 // The broad phase finds exactly the overlapping pairs a check of every pair finds: random
 // boxes of mixed sizes (many overlaps), degenerate boxes (points, touching edges, equal x).

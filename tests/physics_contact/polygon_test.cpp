@@ -17,6 +17,7 @@ namespace {
 constexpr double kG = 9.81;
 // No point deeper than this fraction of the rod's length inside an obstacle (issue 16).
 constexpr double kPenetrationTol = 1e-3;
+using test::finiteState;
 
 Material strandMaterial() {
   Material m;
@@ -37,25 +38,11 @@ Obstacle notchedHead(double friction) {
   return Obstacle::polygon(points, friction);
 }
 
-struct Scene {
-  World world{Vec2(0.0, -kG)};
-  std::shared_ptr<ConstraintContactHook> hook = std::make_shared<ConstraintContactHook>();
-  explicit Scene(Integrator integrator = Integrator::SemiImplicit) {
-    world.options().adaptive = true;
-    world.options().maxStep = 1e-3;
-    world.options().integrator = integrator;
-  }
-  void install() {
-    hook->validate(world);
-    world.addHook(hook);
-  }
+// Adaptive steps of at most 1 ms.
+struct Scene : test::ContactScene {
+  explicit Scene(Integrator integrator = Integrator::SemiImplicit)
+      : ContactScene(1e-3, integrator, true) {}
 };
-
-bool finiteState(const World& w) {
-  for (const Rod& r : w.rods())
-    if (!r.coordinates().allFinite() || !r.velocities().allFinite()) return false;
-  return true;
-}
 
 // As the circle head's test (layers_test.cpp): clamped 2 mm above the top vertex, pushed down
 // at its tip, the strand wraps on the notched head; measured at 400 points per frame.
