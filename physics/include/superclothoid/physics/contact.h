@@ -5,11 +5,11 @@
 //   1. enforces the bilateral constraints (constraints.h) with the KKT system
 //      [A H^T; H 0]: v0 = A^-1 b + Y S^-1 (e - H A^-1 b), Y = A^-1 H^T, S = H Y;
 //   2. detects contacts between the rods and the obstacles (ground, half-planes, segments,
-//      circles) and, when asked, between rods: candidate material points at a spacing tied to
-//      each element's length and curvature (the curve between two samples deviates from
-//      their chord by at most `sagTolerance`) plus the point of each element nearest to the
-//      obstacle; a candidate is a contact when its gap, now or after the unconstrained step,
-//      is below `margin`;
+//      circles, filled polygons) and, when asked, between rods: candidate material points at a
+//      spacing tied to each element's length and curvature (the curve between two samples
+//      deviates from their chord by at most `sagTolerance`) plus the point of each element
+//      nearest to the obstacle; a candidate is a contact when its gap, now or after the
+//      unconstrained step, is below `margin`;
 //   3. builds each contact's frame (normal n, tangent t), the rows H_c = [n^T; t^T] J(s) over
 //      the free coordinates, the Delassus operator W = H_c P H_c^T with P the inverse of A
 //      restricted to the constraint manifold, and u = W r + u_free;
