@@ -49,18 +49,22 @@ Obstacle Obstacle::polygon(std::vector<Vec2> points, double friction) {
   return o;
 }
 
+namespace {
+
+// Whether the edge a-b straddles the horizontal line through p (half-open, so a vertex on the
+// line counts once) and crosses it to the right of p: one step of the even-odd count.
+bool crossesRightOf(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return (a.y() > p.y()) != (b.y() > p.y()) &&
+         p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+}
+
+}  // namespace
+
 bool insidePolygon(const std::vector<Vec2>& poly, const Vec2& p) {
   bool inside = false;
   const std::size_t n = poly.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    // The edge straddles the horizontal line through p (half-open, so a vertex on the line
-    // counts once) and crosses it to the right of p.
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      inside = !inside;
-  }
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+    if (crossesRightOf(poly[i], poly[j], p)) inside = !inside;
   return inside;
 }
 
@@ -81,16 +85,6 @@ std::string polygonProblem(const std::vector<Vec2>& points) {
   if (!(off > 1e-12 * axis.squaredNorm()))
     return "the polygon has no area (its points are on a line)";
   return "";
-}
-
-double signedDoubleArea(const std::vector<Vec2>& poly) {
-  double a2 = 0.0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % poly.size()];
-    a2 += p.x() * q.y() - p.y() * q.x();
-  }
-  return a2;
 }
 
 namespace {
@@ -116,9 +110,7 @@ double polygonGap(const std::vector<Vec2>& poly, const Vec2& p, Vec2* normal) {
     const Vec2 c = a + t * ab;
     const double d2 = (p - c).squaredNorm();
     if (d2 < best2) best2 = d2, nearest = c, bestEdge = j;
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      inside = !inside;
+    if (crossesRightOf(a, b, p)) inside = !inside;
   }
   const double d = std::sqrt(best2);
   if (normal) {

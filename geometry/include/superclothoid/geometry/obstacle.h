@@ -52,9 +52,6 @@ bool insidePolygon(const std::vector<Vec2>& polygon, const Vec2& p);
 // line; a self-intersecting outline is fine), else what is wrong.
 std::string polygonProblem(const std::vector<Vec2>& points);
 
-// Twice the signed area of a closed polygon (shoelace; positive counter-clockwise, y up).
-double signedDoubleArea(const std::vector<Vec2>& polygon);
-
 // A closed outline with fewer vertices: the closed polyline `outline` (implicitly closed)
 // simplified so that every input point is within `tolerance` of the result's edges (the
 // result's vertices are input points, the first one kept; greedy longest chords). Outlines
